@@ -1,0 +1,67 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   WETLB - wet stereomechanical collisions and lattice-Boltzmann fluid for LAMMPS
+   Pure physics: no LAMMPS header may be included here.
+------------------------------------------------------------------------- */
+
+#ifndef WETLB_COLLISION_CONTACT_SOLVER_H
+#define WETLB_COLLISION_CONTACT_SOLVER_H
+
+#include "stereo_impact.h"
+
+#include <vector>
+
+namespace WETLB {
+namespace Collision {
+
+// How the impulse and the detection of one contact are computed.
+struct ImpactModel {
+  RestitutionLaw law;           // e(St)
+  double mu = 1.0;              // fluid dynamic viscosity in St (Eq. 3)
+  double gap_threshold = 0.0;   // detection gap of Sec. 2.3 (one lattice spacing in a fluid)
+};
+
+// A contact between bodies[body1] and bodies[body2], or bodies[body1] and a wall (body2 < 0).
+struct SolverContact {
+  int body1 = -1;
+  int body2 = -1;            // < 0: the wall below
+  Body wall;                 // the wall, when body2 < 0
+  Contact contact;           // normal from body 1 to body 2 (towards the wall), R*, e_dry, f
+  double gap = 0.0;          // surface separation h0 of Sec. 2.3, negative when overlapping
+  ImpactModel model;
+};
+
+// Sec. 2.3: a pair is corrected when it approaches (C0 > tolerance) and either its gap is below the
+// detection threshold or the first-order prediction of the gap at the next step, h0 - C0 dt, is
+// negative. Since |x1 - x2 + t (v1 - v2)| is convex in t, the true gap after a straight drift over dt is
+// never below that prediction, so a pair that passes this test cannot overlap at the next step.
+bool needs_correction(double gap, double normal_approach_velocity, double dt, double gap_threshold,
+                      double velocity_tolerance = 0.0);
+
+struct ResolvedImpact {
+  int contact = -1;          // index into the contact list
+  Impact impact;
+  double energy_loss = 0.0;  // kinetic energy removed by this impact (>= 0)
+};
+
+struct SolveResult {
+  std::vector<ResolvedImpact> impacts;   // in the order applied
+  int sweeps = 0;                        // passes over the contact list
+  int unresolved = 0;                    // contacts still needing correction at the sweep cap
+  double energy_dissipated = 0.0;
+  bool converged() const { return unresolved == 0; }
+};
+
+// Relative tolerance on the normal approach velocity below which a contact counts as resting, so that
+// Gauss-Seidel sweeps over contacts with e = 0 end in a finite number of passes.
+constexpr double kRestingVelocityTolerance = 1e-10;
+
+// Resolve all contacts by repeated impacts in the given (deterministic) order, Gauss-Seidel style:
+// each impact uses the velocities left by the ones before it, and passes repeat until no contact
+// needs correction or max_sweeps passes were made. Velocities in bodies are updated in place.
+SolveResult resolve_contacts(std::vector<Body> &bodies, const std::vector<SolverContact> &contacts,
+                             double dt, int max_sweeps);
+
+}    // namespace Collision
+}    // namespace WETLB
+
+#endif

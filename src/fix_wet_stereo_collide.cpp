@@ -1,0 +1,436 @@
+/* ----------------------------------------------------------------------
+   WETLB - internal fix WET_STEREO_COLLIDE: detection (Sec. 2.3) and resolution of wet
+   stereomechanical impacts, identical on any number of ranks
+------------------------------------------------------------------------- */
+
+#include "fix_wet_stereo_collide.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "fix_wall_wet_stereo.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "pair_wet_stereo.h"
+#include "update.h"
+#include "utils.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <unordered_map>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using WETLB::Collision::Body;
+using WETLB::Collision::Contact;
+using WETLB::Collision::kSphereInertiaFactor;
+using WETLB::Collision::SolverContact;
+using WETLB::Collision::Vec3;
+
+namespace {
+// records exchanged between ranks (all doubles; atom IDs are exact up to 2^53)
+enum ContactField { C_TAG1, C_KEY2, C_NX, C_NY, C_NZ, C_GAP, C_RSTAR, C_EDRY, C_FRIC, C_MODEL, C_SIZE };
+enum BodyField { B_TAG, B_VX, B_VY, B_VZ, B_WX, B_WY, B_WZ, B_INVM, B_RAD, B_SIZE };
+
+// spheres overlapping by more than this fraction of the reduced radius at the start of a run are an
+// error: the impact law needs separated surfaces
+constexpr double kStartOverlapTolerance = 1e-6;
+
+// gather variable-length double buffers from all ranks onto all ranks
+void allgather(MPI_Comm world, int nprocs, const std::vector<double> &mine, std::vector<double> &all)
+{
+  int n = static_cast<int>(mine.size());
+  std::vector<int> counts(nprocs), displs(nprocs);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  int total = 0;
+  for (int p = 0; p < nprocs; p++) {
+    displs[p] = total;
+    total += counts[p];
+  }
+  all.resize(total);
+  MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
+                 world);
+}
+}    // namespace
+
+FixWetStereoCollide::FixWetStereoCollide(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), pair_(nullptr), iterations_(WetStereoSettings::kDefaultIterations),
+    nmax_(0), vdrift_(nullptr), wdrift_(nullptr), impacts_total_(0.0),
+    energy_total_(0.0), unresolved_total_(0.0), warned_unresolved_(0)
+{
+  vector_flag = 1;
+  size_vector = NUM_OUTPUTS;
+  global_freq = 1;
+  extvector = 0;
+  restart_global = 1;
+  comm_forward = 6;
+  for (double &s : step_) s = 0.0;
+}
+
+FixWetStereoCollide::~FixWetStereoCollide()
+{
+  memory->destroy(vdrift_);
+  memory->destroy(wdrift_);
+}
+
+void FixWetStereoCollide::ensure(LAMMPS *lmp)
+{
+  if (lmp->modify->find_fix(kId) < 0) lmp->modify->add_fix(fmt::format("{} all {}", kId, kId));
+}
+
+int FixWetStereoCollide::setmask()
+{
+  return END_OF_STEP;
+}
+
+void FixWetStereoCollide::init()
+{
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "Wet stereomechanical collisions require atom attributes radius, rmass, omega "
+               "and torque (atom style sphere)");
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "Wet stereomechanical collisions do not support run_style respa");
+}
+
+// Collect the pair and wall models here rather than in init(): fix wall/wet/stereo may be defined
+// after this fix and so be initialised after it.
+void FixWetStereoCollide::setup(int /*vflag*/)
+{
+  pair_ = dynamic_cast<PairWetStereo *>(force->pair_match("wet/stereo", 1));
+  walls_.clear();
+  for (int i = 0; i < modify->nfix; i++)
+    if (strcmp(modify->fix[i]->style, "wall/wet/stereo") == 0)
+      walls_.push_back(dynamic_cast<FixWallWetStereo *>(modify->fix[i]));
+
+  models_.assign(1, WETLB::Collision::ImpactModel());
+  int iterations = -1;
+  if (pair_) {
+    models_[0] = pair_->impact_model();
+    iterations = std::max(iterations, pair_->user_settings().iterations);
+  }
+  for (auto wall : walls_) {
+    models_.push_back(wall->impact_model());
+    iterations = std::max(iterations, wall->user_settings().iterations);
+  }
+  iterations_ = iterations > 0 ? iterations : WetStereoSettings::kDefaultIterations;
+
+  resolve(true);
+}
+
+void FixWetStereoCollide::end_of_step()
+{
+  resolve(false);
+}
+
+void FixWetStereoCollide::grow_arrays()
+{
+  if (atom->nmax > nmax_) {
+    nmax_ = atom->nmax;
+    memory->destroy(vdrift_);
+    memory->destroy(wdrift_);
+    memory->create(vdrift_, nmax_, 3, "wet/stereo:vdrift");
+    memory->create(wdrift_, nmax_, 3, "wet/stereo:wdrift");
+  }
+}
+
+// Append the contacts of this rank's atoms that need an impulse (Sec. 2.3), with the states of the
+// atoms involved. A pair is reported by the owner of its lower atom ID only. Returns the number of
+// contacts found; max_overlap gets the largest overlap relative to R* over all candidate pairs.
+int FixWetStereoCollide::find_contacts(std::vector<double> &contacts, std::vector<double> &bodies,
+                                       double &max_overlap)
+{
+  const double dt = update->dt;
+  double **x = atom->x;
+  double *radius = atom->radius;
+  double *rmass = atom->rmass;
+  tagint *tag = atom->tag;
+  int *mask = atom->mask;
+  int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  int found = 0;
+
+  auto body_of = [&](int i) {
+    return Body::sphere(Vec3(vdrift_[i][0], vdrift_[i][1], vdrift_[i][2]),
+                        Vec3(wdrift_[i][0], wdrift_[i][1], wdrift_[i][2]), rmass[i], radius[i]);
+  };
+  auto push_body = [&](int i) {
+    const double rec[B_SIZE] = {static_cast<double>(tag[i]), vdrift_[i][0], vdrift_[i][1],
+                                vdrift_[i][2], wdrift_[i][0], wdrift_[i][1], wdrift_[i][2],
+                                1.0 / rmass[i], radius[i]};
+    bodies.insert(bodies.end(), rec, rec + B_SIZE);
+  };
+  auto push_contact = [&](double tag1, double key2, const Vec3 &n, double gap, double rstar,
+                          double e_dry, double friction, int model) {
+    const double rec[C_SIZE] = {tag1, key2, n.x(), n.y(), n.z(), gap, rstar, e_dry, friction,
+                                static_cast<double>(model)};
+    contacts.insert(contacts.end(), rec, rec + C_SIZE);
+    found++;
+  };
+
+  if (pair_ && pair_->list) {
+    NeighList *list = pair_->list;
+    const double gap_threshold = models_[0].gap_threshold;
+    for (int ii = 0; ii < list->inum; ii++) {
+      const int i = list->ilist[ii];
+      const int *jlist = list->firstneigh[i];
+      const Body bi = body_of(i);
+      for (int jj = 0; jj < list->numneigh[i]; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        if (tag[i] >= tag[j]) continue;    // each pair once, from the owner of the lower ID
+        const Vec3 d(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
+        const double radsum = radius[i] + radius[j];
+        const double dist = d.norm();
+        const double gap = dist - radsum;    // h0 of Sec. 2.3
+        const double rstar = WETLB::Collision::reduced(radius[i], radius[j]);
+        max_overlap = std::max(max_overlap, -gap / rstar);
+        const Vec3 n = d / dist;
+        const Body bj = body_of(j);
+        const double c0 = WETLB::Collision::contact_velocity(bi, bj, n).dot(n);
+        if (!WETLB::Collision::needs_correction(gap, c0, dt, gap_threshold)) continue;
+        push_contact(static_cast<double>(tag[i]), static_cast<double>(tag[j]), n, gap, rstar,
+                     pair_->e_dry(type[i], type[j]), pair_->friction(type[i], type[j]), 0);
+        push_body(i);
+        push_body(j);
+      }
+    }
+  }
+
+  for (int k = 0; k < static_cast<int>(walls_.size()); k++) {
+    const FixWallWetStereo *wall = walls_[k];
+    const auto &model = models_[1 + k];
+    const auto &planes = wall->planes();
+    for (int i = 0; i < nlocal; i++) {
+      if (!(mask[i] & wall->groupbit)) continue;
+      const Body bi = body_of(i);
+      const Body bw = Body::wall();
+      for (int p = 0; p < static_cast<int>(planes.size()); p++) {
+        const auto &plane = planes[p];
+        // normal from the sphere to the wall; gap = distance to the plane minus R (Sec. 2.3)
+        Vec3 n = Vec3::Zero();
+        n[plane.dim] = plane.side;
+        const double gap = plane.side * (plane.position - x[i][plane.dim]) - radius[i];
+        max_overlap = std::max(max_overlap, -gap / radius[i]);
+        const double c0 = WETLB::Collision::contact_velocity(bi, bw, n).dot(n);
+        if (!WETLB::Collision::needs_correction(gap, c0, dt, model.gap_threshold)) continue;
+        // walls sort before the pairs of the same atom, in the order the walls were defined
+        const double key2 = -(1.0 + 8.0 * k + p);
+        push_contact(static_cast<double>(tag[i]), key2, n, gap, radius[i], wall->e_dry(),
+                     wall->friction(), 1 + k);
+        push_body(i);
+      }
+    }
+  }
+  return found;
+}
+
+void FixWetStereoCollide::resolve(bool check_overlap)
+{
+  for (double &s : step_) s = 0.0;
+  rows_.clear();
+  if (!pair_ && walls_.empty()) return;
+
+  grow_arrays();
+  const int nlocal = atom->nlocal;
+  double **v = atom->v;
+  double **omega = atom->omega;
+  double **f = atom->f;
+  double **torque = atom->torque;
+  double *rmass = atom->rmass;
+  double *radius = atom->radius;
+  tagint *tag = atom->tag;
+
+  // drift velocities: what fix nve/sphere will move the atoms with in the next step
+  const double dtf = 0.5 * update->dt * force->ftm2v;
+  const double dtfrotate = dtf / kSphereInertiaFactor;
+  for (int i = 0; i < nlocal; i++) {
+    const double dtfm = dtf / rmass[i];
+    const double dtirotate = dtfrotate / (radius[i] * radius[i] * rmass[i]);
+    for (int d = 0; d < 3; d++) {
+      vdrift_[i][d] = v[i][d] + dtfm * f[i][d];
+      wdrift_[i][d] = omega[i][d] + dtirotate * torque[i][d];
+    }
+  }
+  std::vector<double> v0(3 * nlocal), w0(3 * nlocal);
+  for (int i = 0; i < nlocal; i++)
+    for (int d = 0; d < 3; d++) {
+      v0[3 * i + d] = vdrift_[i][d];
+      w0[3 * i + d] = wdrift_[i][d];
+    }
+
+  std::unordered_map<tagint, int> owned;    // atom ID -> local index, built when first needed
+  std::vector<double> my_contacts, my_bodies, all_contacts, all_bodies;
+  double max_overlap = -INFINITY;
+
+  for (int round = 1;; round++) {
+    comm->forward_comm_fix(this);
+    my_contacts.clear();
+    my_bodies.clear();
+    double overlap = -INFINITY;
+    const int nfound = find_contacts(my_contacts, my_bodies, overlap);
+    if (round == 1) {
+      MPI_Allreduce(&overlap, &max_overlap, 1, MPI_DOUBLE, MPI_MAX, world);
+      if (check_overlap && max_overlap > kStartOverlapTolerance) {
+        error->all(FLERR, "Wet stereomechanical collisions: spheres overlap by {:.3g} of their "
+                   "reduced radius at the start of the run (or a sphere crosses a wall); the "
+                   "impact law needs separated surfaces: remove the overlap, e.g. with "
+                   "delete_atoms overlap", max_overlap);
+      }
+    }
+    int ntotal = 0;
+    MPI_Allreduce(&nfound, &ntotal, 1, MPI_INT, MPI_SUM, world);
+    if (ntotal == 0) break;
+    if (round > iterations_) {
+      step_[UNRESOLVED_STEP] += ntotal;
+      break;
+    }
+    step_[ROUNDS_STEP] = round;
+
+    allgather(world, comm->nprocs, my_contacts, all_contacts);
+    allgather(world, comm->nprocs, my_bodies, all_bodies);
+
+    // the same global problem on every rank: bodies in order of atom ID, contacts by (ID, key)
+    std::map<tagint, int> index;
+    for (size_t b = 0; b < all_bodies.size(); b += B_SIZE)
+      index.emplace(static_cast<tagint>(all_bodies[b + B_TAG]), static_cast<int>(b));
+    std::vector<Body> bodies;
+    std::vector<tagint> body_tag;
+    std::map<tagint, int> slot;
+    for (const auto &entry : index) {
+      const double *r = &all_bodies[entry.second];
+      Body b;
+      b.v = Vec3(r[B_VX], r[B_VY], r[B_VZ]);
+      b.omega = Vec3(r[B_WX], r[B_WY], r[B_WZ]);
+      b.inv_mass = r[B_INVM];
+      b.radius = r[B_RAD];
+      slot[entry.first] = static_cast<int>(bodies.size());
+      bodies.push_back(b);
+      body_tag.push_back(entry.first);
+    }
+    const int ncontacts = static_cast<int>(all_contacts.size() / C_SIZE);
+    std::vector<int> order(ncontacts);
+    for (int c = 0; c < ncontacts; c++) order[c] = c;
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      const double *ra = &all_contacts[a * C_SIZE], *rb = &all_contacts[b * C_SIZE];
+      if (ra[C_TAG1] != rb[C_TAG1]) return ra[C_TAG1] < rb[C_TAG1];
+      return ra[C_KEY2] < rb[C_KEY2];
+    });
+    std::vector<SolverContact> contacts(ncontacts);
+    for (int c = 0; c < ncontacts; c++) {
+      const double *r = &all_contacts[order[c] * C_SIZE];
+      SolverContact &sc = contacts[c];
+      sc.body1 = slot[static_cast<tagint>(r[C_TAG1])];
+      sc.body2 = r[C_KEY2] > 0.0 ? slot[static_cast<tagint>(r[C_KEY2])] : -1;
+      sc.wall = Body::wall();
+      sc.contact = Contact{Vec3(r[C_NX], r[C_NY], r[C_NZ]), r[C_RSTAR], r[C_EDRY], r[C_FRIC]};
+      sc.gap = r[C_GAP];
+      sc.model = models_[static_cast<int>(r[C_MODEL])];
+    }
+
+    const auto result = WETLB::Collision::resolve_contacts(bodies, contacts, update->dt, iterations_);
+    step_[IMPACTS_STEP] += result.impacts.size();
+    step_[ENERGY_STEP] += result.energy_dissipated * force->mvv2e;
+    step_[SWEEPS_STEP] += result.sweeps;
+
+    if (owned.empty())
+      for (int i = 0; i < nlocal; i++) owned[tag[i]] = i;
+
+    for (const auto &impact : result.impacts) {
+      const double *r = &all_contacts[order[impact.contact] * C_SIZE];
+      const auto it = owned.find(static_cast<tagint>(r[C_TAG1]));
+      if (it == owned.end()) continue;    // reported by the owner of atom 1
+      const auto &imp = impact.impact;
+      rows_.push_back(ImpactRow{r[C_TAG1], r[C_KEY2] > 0.0 ? r[C_KEY2] : 0.0, imp.stokes,
+                                imp.restitution, static_cast<double>(imp.regime),
+                                imp.normal_impulse, imp.tangential_impulse,
+                                imp.normal_approach_velocity, atom->mask[it->second]});
+    }
+    for (size_t b = 0; b < bodies.size(); b++) {
+      const auto it = owned.find(body_tag[b]);
+      if (it == owned.end()) continue;
+      const int i = it->second;
+      for (int d = 0; d < 3; d++) {
+        vdrift_[i][d] = bodies[b].v[d];
+        wdrift_[i][d] = bodies[b].omega[d];
+      }
+    }
+    if (result.impacts.empty()) break;    // only resting contacts within tolerance were left
+  }
+
+  // the impulses change v and omega by as much as they changed the drift velocities
+  for (int i = 0; i < nlocal; i++)
+    for (int d = 0; d < 3; d++) {
+      v[i][d] += vdrift_[i][d] - v0[3 * i + d];
+      omega[i][d] += wdrift_[i][d] - w0[3 * i + d];
+    }
+
+  step_[MAX_OVERLAP] = std::max(0.0, max_overlap);
+  impacts_total_ += step_[IMPACTS_STEP];
+  energy_total_ += step_[ENERGY_STEP];
+  unresolved_total_ += step_[UNRESOLVED_STEP];
+  step_[IMPACTS_TOTAL] = impacts_total_;
+  step_[ENERGY_TOTAL] = energy_total_;
+  step_[UNRESOLVED_TOTAL] = unresolved_total_;
+  if (step_[UNRESOLVED_STEP] > 0 && comm->me == 0) {
+    const auto total = static_cast<bigint>(unresolved_total_);
+    if (total >= 2 * warned_unresolved_ || warned_unresolved_ == 0) {
+      error->warning(FLERR, "Wet stereomechanical collisions: {} contact(s) still approaching after "
+                     "{} iterations at step {} ({} so far); raise the iterations keyword",
+                     static_cast<bigint>(step_[UNRESOLVED_STEP]), iterations_, update->ntimestep,
+                     total);
+      warned_unresolved_ = std::max<bigint>(1, total);
+    }
+  }
+}
+
+double FixWetStereoCollide::compute_vector(int n)
+{
+  return step_[n];
+}
+
+void FixWetStereoCollide::write_restart(FILE *fp)
+{
+  const double list[3] = {impacts_total_, energy_total_, unresolved_total_};
+  if (comm->me == 0) {
+    int size = 3 * sizeof(double);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list, sizeof(double), 3, fp);
+  }
+}
+
+void FixWetStereoCollide::restart(char *buf)
+{
+  const auto *list = reinterpret_cast<const double *>(buf);
+  impacts_total_ = list[0];
+  energy_total_ = list[1];
+  unresolved_total_ = list[2];
+}
+
+int FixWetStereoCollide::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/,
+                                           int * /*pbc*/)
+{
+  int m = 0;
+  for (int k = 0; k < n; k++) {
+    const int j = list[k];
+    for (int d = 0; d < 3; d++) buf[m++] = vdrift_[j][d];
+    for (int d = 0; d < 3; d++) buf[m++] = wdrift_[j][d];
+  }
+  return m;
+}
+
+void FixWetStereoCollide::unpack_forward_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++) {
+    for (int d = 0; d < 3; d++) vdrift_[i][d] = buf[m++];
+    for (int d = 0; d < 3; d++) wdrift_[i][d] = buf[m++];
+  }
+}
+
+double FixWetStereoCollide::memory_usage()
+{
+  return 6.0 * nmax_ * sizeof(double);
+}

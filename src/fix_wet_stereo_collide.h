@@ -1,0 +1,90 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   WETLB - wet stereomechanical collisions for LAMMPS
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(WET_STEREO_COLLIDE,FixWetStereoCollide);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_WET_STEREO_COLLIDE_H
+#define LMP_FIX_WET_STEREO_COLLIDE_H
+
+#include "contact_solver.h"
+#include "fix.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+// Internal fix, created by pair_style wet/stereo and fix wall/wet/stereo: at the end of every step it
+// finds the sphere-sphere and sphere-wall contacts that need an impulse (Sec. 2.3) and resolves them
+// by repeated impacts in the order of atom IDs, identically on every rank.
+class FixWetStereoCollide : public Fix {
+ public:
+  static constexpr const char *kId = "WET_STEREO_COLLIDE";
+
+  // one row of local output per impact
+  struct ImpactRow {
+    double tag1, tag2;    // atom IDs; tag2 = 0 for a wall
+    double stokes, restitution, regime, normal_impulse, tangential_impulse, approach_velocity;
+    int mask1;            // group mask of atom 1 (owned by this rank)
+  };
+  static constexpr int kLocalColumns = 8;
+
+  enum Output {
+    IMPACTS_STEP = 0,
+    IMPACTS_TOTAL,
+    ENERGY_STEP,
+    ENERGY_TOTAL,
+    SWEEPS_STEP,
+    ROUNDS_STEP,
+    UNRESOLVED_STEP,
+    UNRESOLVED_TOTAL,
+    MAX_OVERLAP,
+    NUM_OUTPUTS
+  };
+
+  FixWetStereoCollide(class LAMMPS *, int, char **);
+  ~FixWetStereoCollide() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void end_of_step() override;
+  double compute_vector(int) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  double memory_usage() override;
+
+  const std::vector<ImpactRow> &impacts() const { return rows_; }
+
+  // create the fix if it does not exist yet
+  static void ensure(class LAMMPS *);
+
+ protected:
+  class PairWetStereo *pair_;
+  std::vector<class FixWallWetStereo *> walls_;
+  std::vector<WETLB::Collision::ImpactModel> models_;    // 0: pair, 1 + k: wall fix k
+  int iterations_;
+
+  int nmax_;
+  double **vdrift_, **wdrift_;    // drift velocities v + dt/2 F/m and omega + dt/2 T/I
+
+  double step_[NUM_OUTPUTS];
+  double impacts_total_, energy_total_, unresolved_total_;
+  bigint warned_unresolved_;
+
+  std::vector<ImpactRow> rows_;
+
+  void resolve(bool check_overlap);
+  int find_contacts(std::vector<double> &contacts, std::vector<double> &bodies, double &max_overlap);
+  void grow_arrays();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

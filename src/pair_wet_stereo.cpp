@@ -1,0 +1,199 @@
+/* ----------------------------------------------------------------------
+   WETLB - pair_style wet/stereo: sphere-sphere wet stereomechanical impacts
+   (seed paper Secs. 2.1-2.3)
+------------------------------------------------------------------------- */
+
+#include "pair_wet_stereo.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "fix_wet_stereo_collide.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_request.h"
+#include "neighbor.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+
+static const char *const kStyle = "Pair style wet/stereo";
+
+PairWetStereo::PairWetStereo(LAMMPS *lmp) :
+    Pair(lmp), e_dry_(nullptr), friction_(nullptr), maxrad_(nullptr)
+{
+  single_enable = 0;
+  restartinfo = 1;
+  no_virial_fdotr_compute = 1;    // impulses, not forces: no virial contribution
+}
+
+PairWetStereo::~PairWetStereo()
+{
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(e_dry_);
+    memory->destroy(friction_);
+    delete[] maxrad_;
+  }
+}
+
+void PairWetStereo::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes;
+  memory->create(setflag, n + 1, n + 1, "pair:setflag");
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) setflag[i][j] = 0;
+  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+  memory->create(e_dry_, n + 1, n + 1, "pair:e_dry");
+  memory->create(friction_, n + 1, n + 1, "pair:friction");
+  maxrad_ = new double[n + 1];
+}
+
+// The impulses are applied by FixWetStereoCollide at the end of the step; no force here.
+void PairWetStereo::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+}
+
+// pair_style wet/stereo mu St_c [keyword value ...]
+void PairWetStereo::settings(int narg, char **arg)
+{
+  if (narg < 2) error->all(FLERR, "Illegal pair_style wet/stereo command: expected mu St_c [keyword value ...]");
+  WetStereoSettings s;
+  s.mu = utils::numeric(FLERR, arg[0], false, lmp);
+  if (s.mu <= 0.0) error->all(FLERR, "{}: mu (fluid dynamic viscosity) must be > 0 (got {})", kStyle, s.mu);
+  s.critical_stokes = utils::numeric(FLERR, arg[1], false, lmp);
+  if (s.critical_stokes < 0.0)
+    error->all(FLERR, "{}: St_c (critical Stokes number) must be >= 0 (got {})", kStyle,
+               s.critical_stokes);
+  int iarg = 2;
+  while (iarg < narg) {
+    const int used = s.parse(lmp, kStyle, narg, arg, iarg, false);
+    if (used == 0) error->all(FLERR, "{}: unknown keyword {}", kStyle, arg[iarg]);
+    iarg += used;
+  }
+  settings_ = s;
+}
+
+// pair_coeff I J e_dry f
+void PairWetStereo::coeff(int narg, char **arg)
+{
+  if (narg != 4) error->all(FLERR, "Incorrect args for pair coefficients: expected I J e_dry f");
+  if (!allocated) allocate();
+
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  const double e = utils::numeric(FLERR, arg[2], false, lmp);
+  const double f = utils::numeric(FLERR, arg[3], false, lmp);
+  if (e < 0.0 || e > 1.0)
+    error->all(FLERR, "{}: e_dry (dry restitution) must be between 0 and 1 (got {})", kStyle, e);
+  if (f < 0.0) error->all(FLERR, "{}: f (friction coefficient) must be >= 0 (got {})", kStyle, f);
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = MAX(jlo, i); j <= jhi; j++) {
+      e_dry_[i][j] = e;
+      friction_[i][j] = f;
+      setflag[i][j] = 1;
+      count++;
+    }
+  if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients");
+}
+
+void PairWetStereo::init_style()
+{
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "{} requires atom attributes radius, rmass, omega and torque (atom style sphere)",
+               kStyle);
+
+  model_ = settings_.model(lmp, kStyle);
+
+  // full list: each rank sees every neighbor of its own atoms, and the pair is kept by the owner
+  // of the lower atom ID, so every pair is found exactly once whatever the newton setting
+  int irequest = neighbor->request(this, instance_me);
+  neighbor->requests[irequest]->half = 0;
+  neighbor->requests[irequest]->full = 1;
+
+  // largest radius of each type, for the cutoff
+  const int ntypes = atom->ntypes;
+  double *local = new double[ntypes + 1];
+  for (int i = 0; i <= ntypes; i++) local[i] = 0.0;
+  for (int i = 0; i < atom->nlocal; i++)
+    local[atom->type[i]] = MAX(local[atom->type[i]], atom->radius[i]);
+  MPI_Allreduce(local, maxrad_, ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
+  delete[] local;
+
+  FixWetStereoCollide::ensure(lmp);
+}
+
+double PairWetStereo::init_one(int i, int j)
+{
+  if (setflag[i][j] == 0) {
+    // mixing: geometric means, so that a frictionless or perfectly plastic type stays so
+    e_dry_[i][j] = sqrt(e_dry_[i][i] * e_dry_[j][j]);
+    friction_[i][j] = sqrt(friction_[i][i] * friction_[j][j]);
+  }
+  e_dry_[j][i] = e_dry_[i][j];
+  friction_[j][i] = friction_[i][j];
+  // pairs are candidates once their surfaces are within the detection gap; the neighbor skin
+  // covers the motion of one step (the predicted-overlap test of Sec. 2.3)
+  return maxrad_[i] + maxrad_[j] + model_.gap_threshold;
+}
+
+void PairWetStereo::write_restart(FILE *fp)
+{
+  write_restart_settings(fp);
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      fwrite(&setflag[i][j], sizeof(int), 1, fp);
+      if (setflag[i][j]) {
+        fwrite(&e_dry_[i][j], sizeof(double), 1, fp);
+        fwrite(&friction_[i][j], sizeof(double), 1, fp);
+      }
+    }
+}
+
+void PairWetStereo::read_restart(FILE *fp)
+{
+  read_restart_settings(fp);
+  allocate();
+  const int me = comm->me;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      if (setflag[i][j]) {
+        if (me == 0) {
+          utils::sfread(FLERR, &e_dry_[i][j], sizeof(double), 1, fp, nullptr, error);
+          utils::sfread(FLERR, &friction_[i][j], sizeof(double), 1, fp, nullptr, error);
+        }
+        MPI_Bcast(&e_dry_[i][j], 1, MPI_DOUBLE, 0, world);
+        MPI_Bcast(&friction_[i][j], 1, MPI_DOUBLE, 0, world);
+      }
+    }
+}
+
+void PairWetStereo::write_restart_settings(FILE *fp)
+{
+  settings_.write(fp);
+}
+
+void PairWetStereo::read_restart_settings(FILE *fp)
+{
+  settings_.read(lmp, fp);
+}
+
+void *PairWetStereo::extract(const char *name, int &dim)
+{
+  dim = 2;
+  if (strcmp(name, "e_dry") == 0) return (void *) e_dry_;
+  if (strcmp(name, "friction") == 0) return (void *) friction_;
+  return nullptr;
+}

@@ -1,0 +1,136 @@
+/* ----------------------------------------------------------------------
+   WETLB - keywords shared by pair_style wet/stereo and fix wall/wet/stereo
+------------------------------------------------------------------------- */
+
+#include "wet_stereo_settings.h"
+
+#include "comm.h"
+#include "error.h"
+#include "utils.h"
+
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using WETLB::Collision::ImpactModel;
+using WETLB::Collision::RestitutionLaw;
+
+int WetStereoSettings::parse(LAMMPS *lmp, const char *style, int narg, char **arg, int iarg,
+                             bool allow_fluid)
+{
+  Error *error = lmp->error;
+  const char *key = arg[iarg];
+  auto need = [&](int n) {
+    if (iarg + n >= narg) error->all(FLERR, "{}: keyword {} needs {} value(s)", style, key, n);
+  };
+  if (strcmp(key, "restitution") == 0) {
+    need(1);
+    const char *kind = arg[iarg + 1];
+    if (strcmp(kind, "linear") == 0) {
+      law = static_cast<int>(RestitutionLaw::Kind::Linear);
+      return 2;
+    }
+    if (strcmp(kind, "dry") == 0) {
+      law = static_cast<int>(RestitutionLaw::Kind::Dry);
+      return 2;
+    }
+    if (strcmp(kind, "exponential") == 0) {
+      law = static_cast<int>(RestitutionLaw::Kind::Exponential);
+      // optional k, Legendre et al. 2006 value by default
+      if (iarg + 2 < narg && utils::is_double(arg[iarg + 2])) {
+        exponent = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+        if (exponent <= 0.0)
+          error->all(FLERR, "{}: exponential restitution k must be > 0 (got {})", style, exponent);
+        return 3;
+      }
+      return 2;
+    }
+    error->all(FLERR, "{}: restitution must be linear, exponential [k] or dry (got {})", style,
+               kind);
+  }
+  if (strcmp(key, "gap") == 0) {
+    need(1);
+    gap = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    if (gap < 0.0) error->all(FLERR, "{}: gap must be >= 0 (got {})", style, gap);
+    return 2;
+  }
+  if (strcmp(key, "iterations") == 0) {
+    need(1);
+    iterations = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+    if (iterations < 1) error->all(FLERR, "{}: iterations must be >= 1 (got {})", style, iterations);
+    return 2;
+  }
+  if (allow_fluid && strcmp(key, "mu") == 0) {
+    need(1);
+    mu = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    if (mu <= 0.0) error->all(FLERR, "{}: mu must be > 0 (got {})", style, mu);
+    return 2;
+  }
+  if (allow_fluid && strcmp(key, "stc") == 0) {
+    need(1);
+    critical_stokes = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    if (critical_stokes < 0.0)
+      error->all(FLERR, "{}: St_c must be >= 0 (got {})", style, critical_stokes);
+    return 2;
+  }
+  return 0;
+}
+
+WetStereoSettings WetStereoSettings::merged(const WetStereoSettings &fallback) const
+{
+  WetStereoSettings out = *this;
+  if (out.mu < 0.0) out.mu = fallback.mu;
+  if (out.critical_stokes < 0.0) out.critical_stokes = fallback.critical_stokes;
+  if (out.exponent < 0.0) out.exponent = fallback.exponent;
+  if (out.gap < 0.0) out.gap = fallback.gap;
+  if (out.law < 0) out.law = fallback.law;
+  if (out.iterations < 0) out.iterations = fallback.iterations;
+  return out;
+}
+
+ImpactModel WetStereoSettings::model(LAMMPS *lmp, const char *style) const
+{
+  ImpactModel m;
+  if (mu <= 0.0)
+    lmp->error->all(FLERR, "{}: the fluid viscosity mu is not set: define pair_style wet/stereo "
+                    "or use the keyword mu (must be > 0)", style);
+  m.mu = mu;
+  const auto kind = law < 0 ? RestitutionLaw::Kind::Linear : static_cast<RestitutionLaw::Kind>(law);
+  switch (kind) {
+    case RestitutionLaw::Kind::Linear:
+      if (critical_stokes < 0.0)
+        lmp->error->all(FLERR, "{}: the critical Stokes number is not set: define pair_style "
+                        "wet/stereo or use the keyword stc (must be >= 0)", style);
+      m.law = RestitutionLaw::linear(critical_stokes);
+      break;
+    case RestitutionLaw::Kind::Exponential:
+      m.law = RestitutionLaw::exponential(exponent > 0.0 ? exponent
+                                                         : RestitutionLaw::kLegendreExponent);
+      break;
+    case RestitutionLaw::Kind::Dry:
+      m.law = RestitutionLaw::dry();
+      break;
+  }
+  m.gap_threshold = gap < 0.0 ? 0.0 : gap;
+  return m;
+}
+
+void WetStereoSettings::write(FILE *fp) const
+{
+  const double values[6] = {mu, critical_stokes, exponent, gap, static_cast<double>(law),
+                            static_cast<double>(iterations)};
+  fwrite(values, sizeof(double), 6, fp);
+}
+
+void WetStereoSettings::read(LAMMPS *lmp, FILE *fp)
+{
+  double values[6];
+  if (lmp->comm->me == 0)
+    utils::sfread(FLERR, values, sizeof(double), 6, fp, nullptr, lmp->error);
+  MPI_Bcast(values, 6, MPI_DOUBLE, 0, lmp->world);
+  mu = values[0];
+  critical_stokes = values[1];
+  exponent = values[2];
+  gap = values[3];
+  law = static_cast<int>(values[4]);
+  iterations = static_cast<int>(values[5]);
+}

@@ -1,0 +1,41 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   WETLB - keywords shared by pair_style wet/stereo and fix wall/wet/stereo
+------------------------------------------------------------------------- */
+
+#ifndef LMP_WET_STEREO_SETTINGS_H
+#define LMP_WET_STEREO_SETTINGS_H
+
+#include "contact_solver.h"
+#include "pointers.h"
+
+namespace LAMMPS_NS {
+
+// Settings of the impact model as given in an input script; a field not given is taken from the
+// pair style (for a wall) or from the defaults when the model is resolved.
+struct WetStereoSettings {
+  double mu = -1.0;                // fluid dynamic viscosity (Eq. 3)
+  double critical_stokes = -1.0;   // St_c of Eq. 2
+  double exponent = -1.0;          // k of the exponential law
+  double gap = -1.0;               // detection gap of Sec. 2.3 (distance units)
+  int law = -1;                    // WETLB::Collision::RestitutionLaw::Kind, -1 if not given
+  int iterations = -1;             // cap on Gauss-Seidel sweeps and rounds per step
+
+  static constexpr int kDefaultIterations = 1000;
+
+  // Parse one keyword at arg[iarg]; return the number of words used, 0 if the keyword is unknown.
+  // allow_fluid: also accept mu and stc (the wall fix's way to set them without a pair style).
+  int parse(LAMMPS *lmp, const char *style, int narg, char **arg, int iarg, bool allow_fluid);
+
+  // Fields not set here are taken from fallback.
+  WetStereoSettings merged(const WetStereoSettings &fallback) const;
+
+  // The kernel's model; errors name the missing or invalid parameter.
+  WETLB::Collision::ImpactModel model(LAMMPS *lmp, const char *style) const;
+
+  void write(FILE *fp) const;
+  void read(LAMMPS *lmp, FILE *fp);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

@@ -1,0 +1,196 @@
+// Unit tests of the repeated resolution of simultaneous contacts (seed paper Sec. 2.3), no LAMMPS.
+
+#include "contact_solver.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace WETLB::Collision;
+
+namespace {
+
+ImpactModel dry_model(double gap_threshold = 0.0)
+{
+  ImpactModel m;
+  m.law = RestitutionLaw::dry();
+  m.gap_threshold = gap_threshold;
+  return m;
+}
+
+SolverContact pair_contact(int i, int j, const Vec3 &xi, const Vec3 &xj, double ri, double rj,
+                           double e_dry, double f, const ImpactModel &model)
+{
+  SolverContact c;
+  c.body1 = i;
+  c.body2 = j;
+  const Vec3 d = xj - xi;
+  c.contact = Contact{d.normalized(), reduced(ri, rj), e_dry, f};
+  c.gap = d.norm() - ri - rj;
+  c.model = model;
+  return c;
+}
+
+SolverContact floor_contact(int i, const Vec3 &xi, double ri, double e_dry, double f,
+                            const ImpactModel &model)
+{
+  SolverContact c;
+  c.body1 = i;
+  c.body2 = -1;
+  c.wall = Body::wall();
+  c.contact = Contact{Vec3(0, 0, -1), ri, e_dry, f};
+  c.gap = xi.z() - ri;
+  c.model = model;
+  return c;
+}
+
+}    // namespace
+
+TEST(DetectionCriterion, FollowsSection2_3)
+{
+  const double dt = 0.1;
+  EXPECT_TRUE(needs_correction(0.05, 1.0, dt, 0.0)) << "predicted gap 0.05 - 0.1 < 0";
+  EXPECT_FALSE(needs_correction(0.15, 1.0, dt, 0.0)) << "predicted gap stays positive";
+  EXPECT_TRUE(needs_correction(0.15, 1.0, dt, 0.2)) << "within the detection gap, approaching";
+  EXPECT_FALSE(needs_correction(0.15, -1.0, dt, 0.2)) << "separating pairs are left alone";
+  EXPECT_FALSE(needs_correction(-0.01, -1.0, dt, 0.0)) << "an overlapping pair that separates";
+  EXPECT_FALSE(needs_correction(0.0, 0.0, dt, 0.0)) << "resting contact";
+}
+
+TEST(ContactSolver, NewtonsCradleTransfersMomentumDownTheRow)
+{
+  // A ball hits a touching row of four equal balls head-on: e = 1, f = 0; the last ball leaves with
+  // the impact velocity and all others come to rest (sequential impacts, Sec. 2.3 sub-stepping).
+  const double r = 0.5, v0 = 1.0, dt = 0.01;
+  std::vector<Body> bodies;
+  std::vector<Vec3> x;
+  for (int i = 0; i < 5; ++i) {
+    x.emplace_back(i * 2 * r + (i > 0 ? 0.001 : 0.0), 0, 0);
+    bodies.push_back(Body::sphere(Vec3(i == 0 ? v0 : 0.0, 0, 0), Vec3::Zero(), 1.0, r));
+  }
+  std::vector<SolverContact> contacts;
+  for (int i = 0; i + 1 < 5; ++i)
+    contacts.push_back(pair_contact(i, i + 1, x[i], x[i + 1], r, r, 1.0, 0.0, dry_model()));
+  const SolveResult res = resolve_contacts(bodies, contacts, dt, 100);
+  EXPECT_TRUE(res.converged());
+  EXPECT_EQ(res.impacts.size(), 4u);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(bodies[i].v.norm(), 0.0, 1e-15) << "ball " << i;
+  EXPECT_NEAR(bodies[4].v.x(), v0, 1e-15);
+  EXPECT_NEAR(res.energy_dissipated, 0.0, 1e-15);
+}
+
+TEST(ContactSolver, ReversedOrderGivesTheSameCradle)
+{
+  const double r = 0.5, dt = 0.01;
+  std::vector<Body> bodies;
+  std::vector<Vec3> x;
+  for (int i = 0; i < 4; ++i) {
+    x.emplace_back(i * 2 * r, 0, 0);
+    bodies.push_back(Body::sphere(Vec3(i == 0 ? 1.0 : 0.0, 0, 0), Vec3::Zero(), 1.0, r));
+  }
+  std::vector<SolverContact> contacts;
+  for (int i = 2; i >= 0; --i)
+    contacts.push_back(pair_contact(i, i + 1, x[i], x[i + 1], r, r, 1.0, 0.0, dry_model()));
+  const SolveResult res = resolve_contacts(bodies, contacts, dt, 100);
+  EXPECT_TRUE(res.converged());
+  EXPECT_EQ(res.sweeps, 4) << "three sweeps with one impact each and a final clean one";
+  EXPECT_NEAR(bodies[3].v.x(), 1.0, 1e-15);
+}
+
+TEST(ContactSolver, SphereOnWallUnderTwoOthersEndsWithNoApproachingContact)
+{
+  // one sphere on a frictionless floor, two falling on it from either side, all inelastic, with
+  // friction between the spheres; after the resolution no contact approaches, and momentum along x is
+  // conserved since the frictionless floor only pushes along z
+  const double r = 0.5, dt = 1e-3;
+  const Vec3 x0(0, 0, r), x1(-0.6, 0, r + 0.8), x2(0.6, 0, r + 0.8);
+  const double s = 1.0 / (x1 - x0).norm();
+  const Vec3 x1c = x0 + (x1 - x0) * s, x2c = x0 + (x2 - x0) * s;    // exactly touching
+  std::vector<Body> bodies = {Body::sphere(Vec3(0, 0, -0.5), Vec3::Zero(), 1.0, r),
+                              Body::sphere(Vec3(0.1, 0, -2.0), Vec3::Zero(), 1.0, r),
+                              Body::sphere(Vec3(-0.1, 0, -2.0), Vec3::Zero(), 1.0, r)};
+  ImpactModel wet;
+  wet.law = RestitutionLaw::linear(10.0);
+  wet.mu = 1.0;    // St << St_c: every impact is perfectly inelastic
+  std::vector<SolverContact> contacts = {
+      floor_contact(0, x0, r, 0.9, 0.0, wet), pair_contact(0, 1, x0, x1c, r, r, 0.9, 0.3, wet),
+      pair_contact(0, 2, x0, x2c, r, r, 0.9, 0.3, wet)};
+  const SolveResult res = resolve_contacts(bodies, contacts, dt, 1000);
+  ASSERT_TRUE(res.converged()) << "sweeps " << res.sweeps;
+  for (const SolverContact &c : contacts) {
+    const Body &b2 = c.body2 >= 0 ? bodies[c.body2] : c.wall;
+    const double c0 = contact_velocity(bodies[c.body1], b2, c.contact.normal).dot(c.contact.normal);
+    EXPECT_LE(c0, 1e-9) << "contact " << c.body1 << "-" << c.body2 << " still approaches";
+  }
+  EXPECT_NEAR(bodies[0].v.x() + bodies[1].v.x() + bodies[2].v.x(), 0.0, 1e-14);
+  EXPECT_GT(res.energy_dissipated, 0.0);
+}
+
+TEST(ContactSolver, SweepCapIsReportedNotSilent)
+{
+  // a cradle of 6 with the contacts listed from the far end needs 6 sweeps; allow 2
+  const double r = 0.5;
+  std::vector<Body> bodies;
+  std::vector<Vec3> x;
+  for (int i = 0; i < 6; ++i) {
+    x.emplace_back(i * 2 * r, 0, 0);
+    bodies.push_back(Body::sphere(Vec3(i == 0 ? 1.0 : 0.0, 0, 0), Vec3::Zero(), 1.0, r));
+  }
+  std::vector<SolverContact> contacts;
+  for (int i = 4; i >= 0; --i)
+    contacts.push_back(pair_contact(i, i + 1, x[i], x[i + 1], r, r, 1.0, 0.0, dry_model()));
+  const SolveResult res = resolve_contacts(bodies, contacts, 0.01, 2);
+  EXPECT_EQ(res.sweeps, 2);
+  EXPECT_FALSE(res.converged());
+  EXPECT_EQ(res.unresolved, 1);
+}
+
+TEST(ContactSolver, DistantPairOutsideTheGapIsLeftAlone)
+{
+  const double r = 0.5, dt = 0.01;
+  std::vector<Body> bodies = {Body::sphere(Vec3(1, 0, 0), Vec3::Zero(), 1.0, r),
+                              Body::sphere(Vec3::Zero(), Vec3::Zero(), 1.0, r)};
+  // gap 0.02 > C0 dt = 0.01 and above the threshold 0.015: no correction yet
+  std::vector<SolverContact> contacts = {
+      pair_contact(0, 1, Vec3::Zero(), Vec3(1.02, 0, 0), r, r, 1.0, 0.0, dry_model(0.015))};
+  SolveResult res = resolve_contacts(bodies, contacts, dt, 10);
+  EXPECT_TRUE(res.impacts.empty());
+  contacts[0].model.gap_threshold = 0.025;    // now inside the detection gap
+  res = resolve_contacts(bodies, contacts, dt, 10);
+  EXPECT_EQ(res.impacts.size(), 1u);
+  EXPECT_NEAR(bodies[0].v.x(), 0.0, 1e-15);
+}
+
+TEST(ContactSolver, RestingColumnUnderGravityDoesNotSink)
+{
+  // a column of spheres on a floor, each step accelerated by gravity and then corrected: the
+  // first-order prediction keeps every gap non-negative, but for the resting tolerance: a contact is
+  // left alone once it approaches slower than kRestingVelocityTolerance times the largest speed
+  // (here g dt), so its gap may shrink by at most that times dt per step
+  const int n = 5;
+  const double r = 0.5, g = 9.81, dt = 1e-3;
+  std::vector<Vec3> x;
+  std::vector<Body> bodies;
+  for (int i = 0; i < n; ++i) {
+    x.emplace_back(0, 0, r + i * 2 * r);
+    bodies.push_back(Body::sphere(Vec3::Zero(), Vec3::Zero(), 1.0, r));
+  }
+  ImpactModel wet;
+  wet.law = RestitutionLaw::linear(10.0);
+  wet.mu = 1.0;
+  double min_gap = 0.0;
+  for (int step = 0; step < 2000; ++step) {
+    for (Body &b : bodies) b.v.z() -= g * dt;
+    std::vector<SolverContact> contacts = {floor_contact(0, x[0], r, 0.9, 0.3, wet)};
+    for (int i = 0; i + 1 < n; ++i)
+      contacts.push_back(pair_contact(i, i + 1, x[i], x[i + 1], r, r, 0.9, 0.3, wet));
+    const SolveResult res = resolve_contacts(bodies, contacts, dt, 1000);
+    ASSERT_TRUE(res.converged()) << "step " << step;
+    for (int i = 0; i < n; ++i) x[i] += dt * bodies[i].v;
+    min_gap = std::min(min_gap, x[0].z() - r);
+    for (int i = 0; i + 1 < n; ++i) min_gap = std::min(min_gap, (x[i + 1] - x[i]).norm() - 2 * r);
+  }
+  const double bound = 2000 * kRestingVelocityTolerance * (g * dt) * dt;
+  EXPECT_GE(min_gap, -bound) << "bound " << bound;
+  EXPECT_LT(-min_gap, 1e-11 * r);
+}
