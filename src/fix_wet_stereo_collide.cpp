@@ -60,7 +60,8 @@ void allgather(MPI_Comm world, int nprocs, const std::vector<double> &mine, std:
 FixWetStereoCollide::FixWetStereoCollide(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), pair_(nullptr), iterations_(WetStereoSettings::kDefaultIterations),
     nmax_(0), vdrift_(nullptr), wdrift_(nullptr), impacts_total_(0.0),
-    energy_total_(0.0), unresolved_total_(0.0), warned_unresolved_(0)
+    energy_total_(0.0), unresolved_total_(0.0), max_overlap_total_(0.0),
+    warned_unresolved_(0)
 {
   vector_flag = 1;
   size_vector = NUM_OUTPUTS;
@@ -374,6 +375,8 @@ void FixWetStereoCollide::resolve(bool check_overlap)
   step_[IMPACTS_TOTAL] = impacts_total_;
   step_[ENERGY_TOTAL] = energy_total_;
   step_[UNRESOLVED_TOTAL] = unresolved_total_;
+  max_overlap_total_ = std::max(max_overlap_total_, step_[MAX_OVERLAP]);
+  step_[MAX_OVERLAP_TOTAL] = max_overlap_total_;
   if (step_[UNRESOLVED_STEP] > 0 && comm->me == 0) {
     const auto total = static_cast<bigint>(unresolved_total_);
     if (total >= 2 * warned_unresolved_ || warned_unresolved_ == 0) {
@@ -393,11 +396,11 @@ double FixWetStereoCollide::compute_vector(int n)
 
 void FixWetStereoCollide::write_restart(FILE *fp)
 {
-  const double list[3] = {impacts_total_, energy_total_, unresolved_total_};
+  const double list[4] = {impacts_total_, energy_total_, unresolved_total_, max_overlap_total_};
   if (comm->me == 0) {
-    int size = 3 * sizeof(double);
+    int size = 4 * sizeof(double);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 3, fp);
+    fwrite(list, sizeof(double), 4, fp);
   }
 }
 
@@ -407,6 +410,7 @@ void FixWetStereoCollide::restart(char *buf)
   impacts_total_ = list[0];
   energy_total_ = list[1];
   unresolved_total_ = list[2];
+  max_overlap_total_ = list[3];
 }
 
 int FixWetStereoCollide::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/,

@@ -43,6 +43,7 @@ class FixWetStereoCollide : public Fix {
     UNRESOLVED_STEP,
     UNRESOLVED_TOTAL,
     MAX_OVERLAP,
+    MAX_OVERLAP_TOTAL,
     NUM_OUTPUTS
   };
 
@@ -74,7 +75,7 @@ class FixWetStereoCollide : public Fix {
   double **vdrift_, **wdrift_;    // drift velocities v + dt/2 F/m and omega + dt/2 T/I
 
   double step_[NUM_OUTPUTS];
-  double impacts_total_, energy_total_, unresolved_total_;
+  double impacts_total_, energy_total_, unresolved_total_, max_overlap_total_;
   bigint warned_unresolved_;
 
   std::vector<ImpactRow> rows_;
