@@ -34,11 +34,22 @@ using WETLB::Collision::Vec3;
 namespace {
 // records exchanged between ranks (all doubles; atom IDs are exact up to 2^53)
 enum ContactField { C_TAG1, C_KEY2, C_NX, C_NY, C_NZ, C_GAP, C_RSTAR, C_EDRY, C_FRIC, C_MODEL, C_SIZE };
-enum BodyField { B_TAG, B_VX, B_VY, B_VZ, B_WX, B_WY, B_WZ, B_INVM, B_RAD, B_SIZE };
+enum BodyField { B_TAG, B_VX, B_VY, B_VZ, B_WX, B_WY, B_WZ, B_INVM, B_RAD, B_HEIGHT, B_SIZE };
 
 // spheres overlapping by more than this fraction of the reduced radius at the start of a run are an
 // error: the impact law needs separated surfaces
 constexpr double kStartOverlapTolerance = 1e-6;
+
+// Contacts closer than the detection gap plus kNearMargin * dt * v_max (v_max the largest surface
+// speed of any sphere) join the resolution even if they do not need an impulse yet: an impact can at
+// most double the speeds of the two spheres it involves, so these are the contacts that earlier
+// impacts of the same step can activate. Resolving them together (e.g. the whole contact network of a
+// resting bed) converges in far fewer sweeps than discovering them round by round.
+constexpr double kNearMargin = 4.0;
+
+// A contact approaching slower than the forces accelerate it in this many steps is resting: once
+// only such contacts are left, they go to shock propagation instead of more Gauss-Seidel passes.
+constexpr double kRestingSteps = 4.0;
 
 // gather variable-length double buffers from all ranks onto all ranks
 void allgather(MPI_Comm world, int nprocs, const std::vector<double> &mine, std::vector<double> &all)
@@ -61,7 +72,7 @@ FixWetStereoCollide::FixWetStereoCollide(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), pair_(nullptr), iterations_(WetStereoSettings::kDefaultIterations),
     nmax_(0), vdrift_(nullptr), wdrift_(nullptr), impacts_total_(0.0),
     energy_total_(0.0), unresolved_total_(0.0), max_overlap_total_(0.0),
-    warned_unresolved_(0)
+    shock_total_(0.0), warned_unresolved_(0), velocity_tolerance_(0.0), resting_velocity_(0.0), up_axis_(2), up_sign_(1.0)
 {
   vector_flag = 1;
   size_vector = NUM_OUTPUTS;
@@ -95,6 +106,29 @@ void FixWetStereoCollide::init()
                "and torque (atom style sphere)");
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "Wet stereomechanical collisions do not support run_style respa");
+  move_to_end_of_fix_list();
+}
+
+// The impulses must see the complete force of the step (fix gravity, the fluid's force, ...) in
+// setup() and end_of_step(), so this fix runs after every other one. It may have been created
+// before fixes the user defined later (by fix wall/wet/stereo); then it moves itself to the end of
+// the fix list here, inside Modify::init()'s loop over fix init() and before that loop builds the
+// per-stage lists. The fix that takes its place would be skipped by the loop, so it is
+// initialised here.
+void FixWetStereoCollide::move_to_end_of_fix_list()
+{
+  const int me = modify->find_fix(id);
+  const int last = modify->nfix - 1;
+  if (me < 0 || me == last) return;
+  const int mymask = modify->fmask[me];
+  for (int i = me + 1; i <= last; i++) {
+    modify->fix[i - 1] = modify->fix[i];
+    modify->fmask[i - 1] = modify->fmask[i];
+  }
+  atom->update_callback(me);    // per-atom callbacks of the fixes that moved down by one
+  modify->fix[last] = this;
+  modify->fmask[last] = mymask;
+  modify->fix[me]->init();
 }
 
 // Collect the pair and wall models here rather than in init(): fix wall/wet/stereo may be defined
@@ -138,11 +172,12 @@ void FixWetStereoCollide::grow_arrays()
   }
 }
 
-// Append the contacts of this rank's atoms that need an impulse (Sec. 2.3), with the states of the
-// atoms involved. A pair is reported by the owner of its lower atom ID only. Returns the number of
-// contacts found; max_overlap gets the largest overlap relative to R* over all candidate pairs.
-int FixWetStereoCollide::find_contacts(std::vector<double> &contacts, std::vector<double> &bodies,
-                                       double &max_overlap)
+// Append the contacts of this rank's atoms that need an impulse (Sec. 2.3) or are within near_margin
+// of the detection gap, with the states of the atoms involved. A pair is reported by the owner of its
+// lower atom ID only. Returns the number of contacts that need an impulse; max_overlap gets the
+// largest overlap relative to R* over all candidate pairs.
+int FixWetStereoCollide::find_contacts(double near_margin, std::vector<double> &contacts,
+                                       std::vector<double> &bodies, double &max_overlap)
 {
   const double dt = update->dt;
   double **x = atom->x;
@@ -152,7 +187,7 @@ int FixWetStereoCollide::find_contacts(std::vector<double> &contacts, std::vecto
   int *mask = atom->mask;
   int *type = atom->type;
   const int nlocal = atom->nlocal;
-  int found = 0;
+  int active = 0;
 
   auto body_of = [&](int i) {
     return Body::sphere(Vec3(vdrift_[i][0], vdrift_[i][1], vdrift_[i][2]),
@@ -161,7 +196,7 @@ int FixWetStereoCollide::find_contacts(std::vector<double> &contacts, std::vecto
   auto push_body = [&](int i) {
     const double rec[B_SIZE] = {static_cast<double>(tag[i]), vdrift_[i][0], vdrift_[i][1],
                                 vdrift_[i][2], wdrift_[i][0], wdrift_[i][1], wdrift_[i][2],
-                                1.0 / rmass[i], radius[i]};
+                                1.0 / rmass[i], radius[i], up_sign_ * x[i][up_axis_]};
     bodies.insert(bodies.end(), rec, rec + B_SIZE);
   };
   auto push_contact = [&](double tag1, double key2, const Vec3 &n, double gap, double rstar,
@@ -169,7 +204,6 @@ int FixWetStereoCollide::find_contacts(std::vector<double> &contacts, std::vecto
     const double rec[C_SIZE] = {tag1, key2, n.x(), n.y(), n.z(), gap, rstar, e_dry, friction,
                                 static_cast<double>(model)};
     contacts.insert(contacts.end(), rec, rec + C_SIZE);
-    found++;
   };
 
   if (pair_ && pair_->list) {
@@ -191,7 +225,10 @@ int FixWetStereoCollide::find_contacts(std::vector<double> &contacts, std::vecto
         const Vec3 n = d / dist;
         const Body bj = body_of(j);
         const double c0 = WETLB::Collision::contact_velocity(bi, bj, n).dot(n);
-        if (!WETLB::Collision::needs_correction(gap, c0, dt, gap_threshold)) continue;
+        const bool needs =
+            WETLB::Collision::needs_correction(gap, c0, dt, gap_threshold, velocity_tolerance_);
+        active += needs;
+        if (!needs && gap >= gap_threshold + near_margin) continue;
         push_contact(static_cast<double>(tag[i]), static_cast<double>(tag[j]), n, gap, rstar,
                      pair_->e_dry(type[i], type[j]), pair_->friction(type[i], type[j]), 0);
         push_body(i);
@@ -216,7 +253,10 @@ int FixWetStereoCollide::find_contacts(std::vector<double> &contacts, std::vecto
         const double gap = plane.side * (plane.position - x[i][plane.dim]) - radius[i];
         max_overlap = std::max(max_overlap, -gap / radius[i]);
         const double c0 = WETLB::Collision::contact_velocity(bi, bw, n).dot(n);
-        if (!WETLB::Collision::needs_correction(gap, c0, dt, model.gap_threshold)) continue;
+        const bool needs = WETLB::Collision::needs_correction(gap, c0, dt, model.gap_threshold,
+                                                              velocity_tolerance_);
+        active += needs;
+        if (!needs && gap >= model.gap_threshold + near_margin) continue;
         // walls sort before the pairs of the same atom, in the order the walls were defined
         const double key2 = -(1.0 + 8.0 * k + p);
         push_contact(static_cast<double>(tag[i]), key2, n, gap, radius[i], wall->e_dry(),
@@ -225,7 +265,7 @@ int FixWetStereoCollide::find_contacts(std::vector<double> &contacts, std::vecto
       }
     }
   }
-  return found;
+  return active;
 }
 
 void FixWetStereoCollide::resolve(bool check_overlap)
@@ -262,6 +302,40 @@ void FixWetStereoCollide::resolve(bool check_overlap)
       w0[3 * i + d] = wdrift_[i][d];
     }
 
+  double vmax_local = 0.0, vmax = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    const double vi = sqrt(vdrift_[i][0] * vdrift_[i][0] + vdrift_[i][1] * vdrift_[i][1] +
+                           vdrift_[i][2] * vdrift_[i][2]);
+    const double wi = sqrt(wdrift_[i][0] * wdrift_[i][0] + wdrift_[i][1] * wdrift_[i][1] +
+                           wdrift_[i][2] * wdrift_[i][2]);
+    vmax_local = MAX(vmax_local, vi + radius[i] * wi);
+  }
+  MPI_Allreduce(&vmax_local, &vmax, 1, MPI_DOUBLE, MPI_MAX, world);
+  const double near_margin = kNearMargin * update->dt * vmax;
+  // one resting tolerance for the whole step, in detection and resolution alike
+  velocity_tolerance_ = WETLB::Collision::kRestingVelocityTolerance * vmax;
+
+  // "up" for shock propagation: against the largest component of the mean acceleration (gravity);
+  // an axis, not a direction, so that the order of heights is exact on any number of ranks
+  // and the resting speed: what the forces add to an approach in kRestingSteps steps
+  double acc_local[4] = {0.0, 0.0, 0.0, 0.0}, acc[4];
+  for (int i = 0; i < nlocal; i++) {
+    for (int d = 0; d < 3; d++) acc_local[d] += f[i][d] / rmass[i];
+    acc_local[3] = MAX(acc_local[3], sqrt(f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2]) / rmass[i]);
+  }
+  MPI_Allreduce(acc_local, acc, 3, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(&acc_local[3], &acc[3], 1, MPI_DOUBLE, MPI_MAX, world);
+  resting_velocity_ = kRestingSteps * update->dt * force->ftm2v * acc[3];
+  up_axis_ = 2;
+  up_sign_ = 1.0;
+  if (fabs(acc[0]) > 0.0 || fabs(acc[1]) > 0.0 || fabs(acc[2]) > 0.0) {
+    int d = 0;
+    for (int k = 1; k < 3; k++)
+      if (fabs(acc[k]) > fabs(acc[d])) d = k;
+    up_axis_ = d;
+    up_sign_ = acc[d] < 0.0 ? 1.0 : -1.0;
+  }
+
   std::unordered_map<tagint, int> owned;    // atom ID -> local index, built when first needed
   std::vector<double> my_contacts, my_bodies, all_contacts, all_bodies;
   double max_overlap = -INFINITY;
@@ -271,7 +345,7 @@ void FixWetStereoCollide::resolve(bool check_overlap)
     my_contacts.clear();
     my_bodies.clear();
     double overlap = -INFINITY;
-    const int nfound = find_contacts(my_contacts, my_bodies, overlap);
+    const int nfound = find_contacts(near_margin, my_contacts, my_bodies, overlap);
     if (round == 1) {
       MPI_Allreduce(&overlap, &max_overlap, 1, MPI_DOUBLE, MPI_MAX, world);
       if (check_overlap && max_overlap > kStartOverlapTolerance) {
@@ -297,7 +371,10 @@ void FixWetStereoCollide::resolve(bool check_overlap)
     std::map<tagint, int> index;
     for (size_t b = 0; b < all_bodies.size(); b += B_SIZE)
       index.emplace(static_cast<tagint>(all_bodies[b + B_TAG]), static_cast<int>(b));
+    Vec3 up = Vec3::Zero();
+    up[up_axis_] = up_sign_;
     std::vector<Body> bodies;
+    std::vector<double> heights;
     std::vector<tagint> body_tag;
     std::map<tagint, int> slot;
     for (const auto &entry : index) {
@@ -309,6 +386,7 @@ void FixWetStereoCollide::resolve(bool check_overlap)
       b.radius = r[B_RAD];
       slot[entry.first] = static_cast<int>(bodies.size());
       bodies.push_back(b);
+      heights.push_back(r[B_HEIGHT]);
       body_tag.push_back(entry.first);
     }
     const int ncontacts = static_cast<int>(all_contacts.size() / C_SIZE);
@@ -331,8 +409,16 @@ void FixWetStereoCollide::resolve(bool check_overlap)
       sc.model = models_[static_cast<int>(r[C_MODEL])];
     }
 
-    const auto result = WETLB::Collision::resolve_contacts(bodies, contacts, update->dt, iterations_);
+    WETLB::Collision::SolverOptions options;
+    options.dt = update->dt;
+    options.max_sweeps = iterations_;
+    options.velocity_tolerance = velocity_tolerance_;
+    options.heights = &heights;
+    options.up = up;
+    options.resting_velocity = resting_velocity_;
+    const auto result = WETLB::Collision::resolve_contacts(bodies, contacts, options);
     step_[IMPACTS_STEP] += result.impacts.size();
+    step_[SHOCK_STEP] += result.shock_propagation;
     step_[ENERGY_STEP] += result.energy_dissipated * force->mvv2e;
     step_[SWEEPS_STEP] += result.sweeps;
 
@@ -375,6 +461,8 @@ void FixWetStereoCollide::resolve(bool check_overlap)
   step_[IMPACTS_TOTAL] = impacts_total_;
   step_[ENERGY_TOTAL] = energy_total_;
   step_[UNRESOLVED_TOTAL] = unresolved_total_;
+  shock_total_ += step_[SHOCK_STEP];
+  step_[SHOCK_TOTAL] = shock_total_;
   max_overlap_total_ = std::max(max_overlap_total_, step_[MAX_OVERLAP]);
   step_[MAX_OVERLAP_TOTAL] = max_overlap_total_;
   if (step_[UNRESOLVED_STEP] > 0 && comm->me == 0) {
@@ -396,11 +484,12 @@ double FixWetStereoCollide::compute_vector(int n)
 
 void FixWetStereoCollide::write_restart(FILE *fp)
 {
-  const double list[4] = {impacts_total_, energy_total_, unresolved_total_, max_overlap_total_};
+  const double list[5] = {impacts_total_, energy_total_, unresolved_total_, max_overlap_total_,
+                          shock_total_};
   if (comm->me == 0) {
-    int size = 4 * sizeof(double);
+    int size = 5 * sizeof(double);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 4, fp);
+    fwrite(list, sizeof(double), 5, fp);
   }
 }
 
@@ -411,6 +500,7 @@ void FixWetStereoCollide::restart(char *buf)
   energy_total_ = list[1];
   unresolved_total_ = list[2];
   max_overlap_total_ = list[3];
+  shock_total_ = list[4];
 }
 
 int FixWetStereoCollide::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/,

@@ -44,6 +44,8 @@ class FixWetStereoCollide : public Fix {
     UNRESOLVED_TOTAL,
     MAX_OVERLAP,
     MAX_OVERLAP_TOTAL,
+    SHOCK_STEP,
+    SHOCK_TOTAL,
     NUM_OUTPUTS
   };
 
@@ -75,14 +77,20 @@ class FixWetStereoCollide : public Fix {
   double **vdrift_, **wdrift_;    // drift velocities v + dt/2 F/m and omega + dt/2 T/I
 
   double step_[NUM_OUTPUTS];
-  double impacts_total_, energy_total_, unresolved_total_, max_overlap_total_;
+  double impacts_total_, energy_total_, unresolved_total_, max_overlap_total_, shock_total_;
   bigint warned_unresolved_;
+  double velocity_tolerance_;    // approach speeds at or below it count as resting (this step)
+  double resting_velocity_;      // slower approaches are left to shock propagation (this step)
+  int up_axis_;        // axis and sense of "up" (against the mean acceleration)
+  double up_sign_;
 
   std::vector<ImpactRow> rows_;
 
   void resolve(bool check_overlap);
-  int find_contacts(std::vector<double> &contacts, std::vector<double> &bodies, double &max_overlap);
+  int find_contacts(double near_margin, std::vector<double> &contacts, std::vector<double> &bodies,
+                    double &max_overlap);
   void grow_arrays();
+  void move_to_end_of_fix_list();
 };
 
 }    // namespace LAMMPS_NS

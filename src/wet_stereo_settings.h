@@ -18,9 +18,9 @@ struct WetStereoSettings {
   double exponent = -1.0;          // k of the exponential law
   double gap = -1.0;               // detection gap of Sec. 2.3 (distance units)
   int law = -1;                    // WETLB::Collision::RestitutionLaw::Kind, -1 if not given
-  int iterations = -1;             // cap on Gauss-Seidel sweeps and rounds per step
+  int iterations = -1;             // Gauss-Seidel sweeps before shock propagation; cap on rounds
 
-  static constexpr int kDefaultIterations = 1000;
+  static constexpr int kDefaultIterations = 50;
 
   // Parse one keyword at arg[iarg]; return the number of words used, 0 if the keyword is unknown.
   // allow_fluid: also accept mu and stc (the wall fix's way to set them without a pair style).

@@ -41,12 +41,15 @@ struct ResolvedImpact {
   int contact = -1;          // index into the contact list
   Impact impact;
   double energy_loss = 0.0;  // kinetic energy removed by this impact (>= 0)
+  bool shock = false;        // applied by the shock-propagation pass
 };
 
 struct SolveResult {
   std::vector<ResolvedImpact> impacts;   // in the order applied
-  int sweeps = 0;                        // passes over the contact list
-  int unresolved = 0;                    // contacts still needing correction at the sweep cap
+  int sweeps = 0;                        // Gauss-Seidel passes over the contact list
+  bool shock_propagation = false;        // whether the shock-propagation pass was needed
+  int projections = 0;                   // bodies whose velocity the pass projected (see below)
+  int unresolved = 0;                    // contacts still needing correction at the end
   double energy_dissipated = 0.0;
   bool converged() const { return unresolved == 0; }
 };
@@ -55,9 +58,38 @@ struct SolveResult {
 // Gauss-Seidel sweeps over contacts with e = 0 end in a finite number of passes.
 constexpr double kRestingVelocityTolerance = 1e-10;
 
+// Options of resolve_contacts.
+struct SolverOptions {
+  double dt = 0.0;                  // time step of the drift that follows (Sec. 2.3 prediction)
+  int max_sweeps = 50;              // Gauss-Seidel passes at most
+  double velocity_tolerance = -1;   // approach speeds <= this count as resting contact; < 0:
+                                    // kRestingVelocityTolerance times the largest surface speed
+  // Shock propagation (below) is used when heights is given. Then the passes stop as soon as no
+  // contact approaches faster than resting_velocity (of the order of what the forces add in a few
+  // steps), and the slow approaches left are resolved by the shock-propagation pass.
+  const std::vector<double> *heights = nullptr;    // heights[b] = x_b . up
+  Vec3 up = Vec3::UnitZ();                         // against the load (gravity)
+  double resting_velocity = 0.0;
+  int shock_sweeps = 4;                            // plastic passes per level before projecting
+};
+
 // Resolve all contacts by repeated impacts in the given (deterministic) order, Gauss-Seidel style:
 // each impact uses the velocities left by the ones before it, and passes repeat until no contact
 // needs correction or max_sweeps passes were made. Velocities in bodies are updated in place.
+//
+// Supported stacks (a bed resting on a floor under gravity) make these passes converge slowly: the
+// weight has to travel down the contact network one pass at a time. The shock-propagation pass
+// (Guendelman, Bridson & Fedkiw 2003, SIGGRAPH, Sec. 6) takes the bodies in levels from the lowest
+// up; each level is resolved against the walls and the levels below it, which are held fixed
+// (infinite mass) and so stay resolved, with plastic impacts (e = 0). Bodies side by side (joined by
+// contacts within 60 degrees of horizontal) form one level; a level still approaching after
+// shock_sweeps passes moves as one body, its velocity projected onto the set where no contact
+// approaches (the frictionless plastic limit). It ends with no approaching contact, at the price of
+// momentum given to the walls instead of the lower bodies for the slow approaches it resolves.
+SolveResult resolve_contacts(std::vector<Body> &bodies, const std::vector<SolverContact> &contacts,
+                             const SolverOptions &options);
+
+// Gauss-Seidel passes only (no shock propagation)
 SolveResult resolve_contacts(std::vector<Body> &bodies, const std::vector<SolverContact> &contacts,
                              double dt, int max_sweeps);
 

@@ -194,3 +194,69 @@ TEST(ContactSolver, RestingColumnUnderGravityDoesNotSink)
   EXPECT_GE(min_gap, -bound) << "bound " << bound;
   EXPECT_LT(-min_gap, 1e-11 * r);
 }
+
+TEST(ContactSolver, ShockPropagationHoldsAPyramidUnderGravity)
+{
+  // a square pyramid of 5 spheres on a floor (4 touching at the base, 1 in their hollow), inelastic
+  // with friction, every sphere falling at g dt: after one solve no contact may approach, whatever
+  // the number of Gauss-Seidel passes allowed
+  const double r = 0.5, g = 9.81, dt = 1e-3;
+  std::vector<Vec3> x = {Vec3(0, 0, r), Vec3(2 * r, 0, r), Vec3(0, 2 * r, r), Vec3(2 * r, 2 * r, r),
+                         Vec3(r, r, r + std::sqrt(2.0) * r)};
+  ImpactModel wet;
+  wet.law = RestitutionLaw::linear(10.0);
+  wet.mu = 1.0;
+  for (int passes : {1, 3, 50}) {
+    std::vector<Body> bodies(5, Body::sphere(Vec3(0, 0, -g * dt), Vec3::Zero(), 1.0, r));
+    std::vector<SolverContact> contacts;
+    std::vector<double> heights;
+    for (int i = 0; i < 5; i++) {
+      heights.push_back(x[i].z());
+      if (i < 4) contacts.push_back(floor_contact(i, x[i], r, 0.9, 0.3, wet));
+      for (int j = i + 1; j < 5; j++)
+        if ((x[j] - x[i]).norm() < 2 * r * (1 + 1e-9))
+          contacts.push_back(pair_contact(i, j, x[i], x[j], r, r, 0.9, 0.3, wet));
+    }
+    SolverOptions options;
+    options.dt = dt;
+    options.max_sweeps = passes;
+    options.heights = &heights;
+    options.resting_velocity = 4 * g * dt;
+    const SolveResult res = resolve_contacts(bodies, contacts, options);
+    EXPECT_TRUE(res.converged()) << passes << " passes";
+    EXPECT_TRUE(res.shock_propagation);
+    for (const SolverContact &c : contacts) {
+      const Body &b2 = c.body2 >= 0 ? bodies[c.body2] : c.wall;
+      const double c0 = contact_velocity(bodies[c.body1], b2, c.contact.normal).dot(c.contact.normal);
+      EXPECT_LE(c0, kRestingVelocityTolerance * g * dt)
+          << "contact " << c.body1 << "-" << c.body2 << " after " << passes << " passes";
+    }
+    EXPECT_GE(res.energy_dissipated, 0.0);
+  }
+}
+
+TEST(ContactSolver, FastImpactsAreNotLeftToShockPropagation)
+{
+  // a cradle at speed 1 with resting speed 1e-3: every impact is resolved by Gauss-Seidel passes with
+  // the restitution law (e = 1 here), so momentum goes down the row exactly
+  const double r = 0.5;
+  std::vector<Body> bodies;
+  std::vector<Vec3> x;
+  std::vector<double> heights;
+  for (int i = 0; i < 6; i++) {
+    x.emplace_back(i * 2 * r, 0, 0);
+    heights.push_back(0.0);
+    bodies.push_back(Body::sphere(Vec3(i == 0 ? 1.0 : 0.0, 0, 0), Vec3::Zero(), 1.0, r));
+  }
+  std::vector<SolverContact> contacts;
+  for (int i = 4; i >= 0; --i)
+    contacts.push_back(pair_contact(i, i + 1, x[i], x[i + 1], r, r, 1.0, 0.0, dry_model()));
+  SolverOptions options;
+  options.dt = 0.01;
+  options.heights = &heights;
+  options.resting_velocity = 1e-3;
+  const SolveResult res = resolve_contacts(bodies, contacts, options);
+  EXPECT_FALSE(res.shock_propagation);
+  EXPECT_NEAR(bodies[5].v.x(), 1.0, 1e-15);
+  for (int i = 0; i < 5; i++) EXPECT_NEAR(bodies[i].v.norm(), 0.0, 1e-15);
+}
