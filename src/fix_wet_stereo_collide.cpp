@@ -221,7 +221,11 @@ int FixWetStereoCollide::find_contacts(double near_margin, std::vector<double> &
         const double dist = d.norm();
         const double gap = dist - radsum;    // h0 of Sec. 2.3
         const double rstar = WETLB::Collision::reduced(radius[i], radius[j]);
-        max_overlap = std::max(max_overlap, -gap / rstar);
+        if (-gap / rstar > max_overlap) {
+          max_overlap = -gap / rstar;
+          worst_pair_[0] = tag[i];
+          worst_pair_[1] = tag[j];
+        }
         const Vec3 n = d / dist;
         const Body bj = body_of(j);
         const double c0 = WETLB::Collision::contact_velocity(bi, bj, n).dot(n);
@@ -251,7 +255,11 @@ int FixWetStereoCollide::find_contacts(double near_margin, std::vector<double> &
         Vec3 n = Vec3::Zero();
         n[plane.dim] = plane.side;
         const double gap = plane.side * (plane.position - x[i][plane.dim]) - radius[i];
-        max_overlap = std::max(max_overlap, -gap / radius[i]);
+        if (-gap / radius[i] > max_overlap) {
+          max_overlap = -gap / radius[i];
+          worst_pair_[0] = tag[i];
+          worst_pair_[1] = 0;
+        }
         const double c0 = WETLB::Collision::contact_velocity(bi, bw, n).dot(n);
         const bool needs = WETLB::Collision::needs_correction(gap, c0, dt, model.gap_threshold,
                                                               velocity_tolerance_);
@@ -347,12 +355,21 @@ void FixWetStereoCollide::resolve(bool check_overlap)
     double overlap = -INFINITY;
     const int nfound = find_contacts(near_margin, my_contacts, my_bodies, overlap);
     if (round == 1) {
-      MPI_Allreduce(&overlap, &max_overlap, 1, MPI_DOUBLE, MPI_MAX, world);
+      struct {
+        double value;
+        int rank;
+      } mine = {overlap, comm->me}, worst;
+      MPI_Allreduce(&mine, &worst, 1, MPI_DOUBLE_INT, MPI_MAXLOC, world);
+      max_overlap = worst.value;
       if (check_overlap && max_overlap > kStartOverlapTolerance) {
-        error->all(FLERR, "Wet stereomechanical collisions: spheres overlap by {:.3g} of their "
-                   "reduced radius at the start of the run (or a sphere crosses a wall); the "
-                   "impact law needs separated surfaces: remove the overlap, e.g. with "
-                   "delete_atoms overlap", max_overlap);
+        tagint pair[2] = {worst_pair_[0], worst_pair_[1]};
+        MPI_Bcast(pair, 2, MPI_LMP_TAGINT, worst.rank, world);
+        const std::string what = pair[1] > 0
+            ? fmt::format("atoms {} and {} overlap", pair[0], pair[1])
+            : fmt::format("atom {} crosses a wall of fix wall/wet/stereo", pair[0]);
+        error->all(FLERR, "Wet stereomechanical collisions: {} by {:.3g} of the reduced radius at "
+                   "the start of the run; the impact law needs separated surfaces (remove the "
+                   "overlap, e.g. with delete_atoms overlap, or move the wall)", what, max_overlap);
       }
     }
     int ntotal = 0;

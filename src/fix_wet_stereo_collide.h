@@ -81,6 +81,7 @@ class FixWetStereoCollide : public Fix {
   bigint warned_unresolved_;
   double velocity_tolerance_;    // approach speeds at or below it count as resting (this step)
   double resting_velocity_;      // slower approaches are left to shock propagation (this step)
+  tagint worst_pair_[2];         // atoms of the largest overlap found (0: a wall)
   int up_axis_;        // axis and sense of "up" (against the mean acceleration)
   double up_sign_;
 

@@ -1,0 +1,329 @@
+#!/usr/bin/python3
+"""Log-based regression tests of WETLB through the built lmp.
+
+Each case in regression.json runs a LAMMPS input under mpirun and is judged by
+  - its thermo columns against a checked-in reference log (per-column abs/rel tolerances),
+  - physics checks on columns (for example an error column that must stay below a bound),
+  - for "compare" cases, a dump written on 1 rank against the same dump written on N ranks,
+  - for "restart" cases, a run of 2N steps against N steps, write_restart, read_restart, N steps,
+  - for error cases, the ERROR: message LAMMPS must stop with.
+
+Usage:
+  regress.py --lmp build/lmp --case NAME [--np N]          run one case
+  regress.py --lmp build/lmp --error NAME                   run one bad-input case
+  regress.py --lmp build/lmp --case NAME --np N --update    write the reference log
+"""
+
+import argparse
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+CONFIG = os.path.join(HERE, "regression.json")
+REFERENCE_DIR = os.path.join(HERE, "reference")
+
+
+def mpirun_command(np_):
+    cmd = ["mpirun", "-np", str(np_)]
+    if os.geteuid() == 0:
+        cmd.append("--allow-run-as-root")
+    if np_ > (os.cpu_count() or 1):
+        cmd.append("--oversubscribe")
+    return cmd
+
+
+def run_lammps(lmp, input_path, np_, workdir, extra=(), timeout=1800):
+    """Run lmp -in input in workdir; return (returncode, log text, screen text)."""
+    cmd = mpirun_command(np_) + [os.path.abspath(lmp), "-in", os.path.abspath(input_path),
+                                 "-log", "log.lammps", "-echo", "screen"] + list(extra)
+    env = dict(os.environ)
+    env.setdefault("OMPI_MCA_btl_vader_single_copy_mechanism", "none")
+    proc = subprocess.run(cmd, cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                          timeout=timeout, env=env)
+    screen = proc.stdout.decode(errors="replace")
+    log_path = os.path.join(workdir, "log.lammps")
+    log = open(log_path, errors="replace").read() if os.path.exists(log_path) else ""
+    return proc.returncode, log, screen
+
+
+def parse_thermo(text):
+    """All thermo rows of all runs: a list of (header, [row, ...]) blocks."""
+    blocks = []
+    lines = text.splitlines()
+    i = 0
+    while i < len(lines):
+        words = lines[i].split()
+        if words and words[0] == "Step":
+            header = words
+            rows = []
+            i += 1
+            while i < len(lines):
+                fields = lines[i].split()
+                if len(fields) != len(header):
+                    break
+                try:
+                    rows.append([float(f) for f in fields])
+                except ValueError:
+                    break
+                i += 1
+            blocks.append((header, rows))
+        else:
+            i += 1
+    return blocks
+
+
+def reference_log(case, np_):
+    pattern = re.compile(r"^log\.\d{1,2}[A-Z][a-z]{2}\d{2}\." + re.escape(case) +
+                         r"\.g\+\+\." + str(np_) + "$")
+    found = sorted(f for f in os.listdir(REFERENCE_DIR) if pattern.match(f))
+    return os.path.join(REFERENCE_DIR, found[-1]) if found else None
+
+
+def tolerance_for(spec, column):
+    tol = dict(spec.get("default", {"abs": 0.0, "rel": 0.0}))
+    tol.update(spec.get(column, {}))
+    return tol.get("abs", 0.0), tol.get("rel", 0.0)
+
+
+def compare_thermo(blocks, ref_blocks, tolerances):
+    failures = []
+    worst = {}
+    if len(blocks) != len(ref_blocks):
+        return [f"{len(blocks)} thermo blocks, reference has {len(ref_blocks)}"], worst
+    for b, ((header, rows), (ref_header, ref_rows)) in enumerate(zip(blocks, ref_blocks)):
+        if header != ref_header:
+            failures.append(f"block {b}: columns {header} differ from reference {ref_header}")
+            continue
+        if len(rows) != len(ref_rows):
+            failures.append(f"block {b}: {len(rows)} rows, reference has {len(ref_rows)}")
+            continue
+        for row, ref in zip(rows, ref_rows):
+            for col, value, expected in zip(header, row, ref):
+                atol, rtol = tolerance_for(tolerances, col)
+                diff = abs(value - expected)
+                if not math.isfinite(value):
+                    failures.append(f"step {row[0]:.0f} {col}: {value} is not finite")
+                    continue
+                worst[col] = max(worst.get(col, 0.0), diff)
+                if diff > atol + rtol * abs(expected):
+                    failures.append(f"step {row[0]:.0f} {col}: {value!r} vs reference {expected!r}"
+                                    f" (diff {diff:.3g} > abs {atol:g} + rel {rtol:g})")
+    return failures, worst
+
+
+def run_checks(blocks, checks):
+    failures = []
+    notes = []
+    for check in checks:
+        col = check["column"]
+        values = []
+        for header, rows in blocks:
+            if col in header:
+                k = header.index(col)
+                values += [r[k] for r in rows]
+        if not values:
+            failures.append(f"check: column {col} not found")
+            continue
+        if check.get("row", "all") == "last":
+            values = values[-1:]
+        label = check.get("what", col)
+        if "max" in check:
+            got = max(values)
+            notes.append(f"{label}: max {got:.6g} (bound {check['max']:g})")
+            if not got <= check["max"]:
+                failures.append(f"{label}: {col} reaches {got!r} > {check['max']!r}")
+        if "min" in check:
+            got = min(values)
+            notes.append(f"{label}: min {got:.6g} (bound {check['min']:g})")
+            if not got >= check["min"]:
+                failures.append(f"{label}: {col} falls to {got!r} < {check['min']!r}")
+        if "abs_max" in check:
+            got = max(abs(v) for v in values)
+            notes.append(f"{label}: max |.| {got:.6g} (bound {check['abs_max']:g})")
+            if not got <= check["abs_max"]:
+                failures.append(f"{label}: |{col}| reaches {got!r} > {check['abs_max']!r}")
+    return failures, notes
+
+
+def read_dump(path):
+    """Atom rows of a LAMMPS text dump: {id: [values]}, with the column names."""
+    with open(path) as fh:
+        lines = fh.read().splitlines()
+    k = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
+    names = lines[k].split()[2:]
+    atoms = {}
+    for line in lines[k + 1:]:
+        fields = line.split()
+        atoms[int(fields[0])] = [float(f) for f in fields[1:]]
+    return names[1:], atoms
+
+
+def compare_dumps(a, b):
+    names, atoms_a = read_dump(a)
+    _, atoms_b = read_dump(b)
+    if set(atoms_a) != set(atoms_b):
+        return math.inf, "atom IDs differ"
+    worst, where = 0.0, ""
+    for tag in atoms_a:
+        for name, x, y in zip(names, atoms_a[tag], atoms_b[tag]):
+            d = abs(x - y)
+            if d > worst or not math.isfinite(d):
+                worst, where = d, f"atom {tag} {name}"
+    return worst, where
+
+
+def case_input(case):
+    return os.path.join(HERE, case["input"])
+
+
+def run_case(args, name, case):
+    np_ = args.np
+    workdir = tempfile.mkdtemp(prefix=f"wetlb-{name}-{np_}-")
+    failures, notes = [], []
+    try:
+        extra = case.get("args", [])
+        kind = case.get("kind", "thermo")
+        start = time.time()
+        if kind == "restart":
+            rc1, _, s1 = run_lammps(args.lmp, case_input(case), np_, workdir,
+                                    extra + ["-var", "mode", "full"])
+            shutil.move(os.path.join(workdir, case["dump"]), os.path.join(workdir, "full.dump"))
+            rc2, _, s2 = run_lammps(args.lmp, case_input(case), np_, workdir,
+                                    extra + ["-var", "mode", "first"])
+            rc3, log, s3 = run_lammps(args.lmp, case_input(case), np_, workdir,
+                                      extra + ["-var", "mode", "second"])
+            for rc, screen in ((rc1, s1), (rc2, s2), (rc3, s3)):
+                if rc != 0:
+                    failures.append(f"lmp exited with {rc}:\n{screen[-3000:]}")
+            if not failures:
+                diff, where = compare_dumps(os.path.join(workdir, "full.dump"),
+                                            os.path.join(workdir, case["dump"]))
+                notes.append(f"restart: largest difference {diff:.3g} ({where or 'none'})")
+                if diff > case.get("max_difference", 0.0):
+                    failures.append(f"restart differs by {diff!r} at {where}")
+        else:
+            rc, log, screen = run_lammps(args.lmp, case_input(case), np_, workdir, extra)
+            if rc != 0:
+                failures.append(f"lmp exited with {rc}:\n{screen[-3000:]}")
+            if "nan" in log.lower().split() or re.search(r"\bnan\b", log, re.I):
+                failures.append("the log contains NaN")
+        elapsed = time.time() - start
+        if failures:
+            return failures, notes
+        blocks = parse_thermo(log)
+        if not blocks:
+            failures.append("no thermo output in the log")
+            return failures, notes
+        f, n = run_checks(blocks, case.get("checks", []))
+        failures += f
+        notes += n
+        if kind == "compare":
+            # the same input on one rank, then the dump must agree
+            serial = os.path.join(workdir, "serial")
+            os.makedirs(serial)
+            rc, _, screen = run_lammps(args.lmp, case_input(case), 1, serial, extra)
+            if rc != 0:
+                failures.append(f"lmp on 1 rank exited with {rc}:\n{screen[-3000:]}")
+            else:
+                diff, where = compare_dumps(os.path.join(serial, case["dump"]),
+                                            os.path.join(workdir, case["dump"]))
+                notes.append(f"1 vs {np_} ranks: largest difference {diff:.3g} ({where or 'none'})")
+                if diff > case.get("max_difference", 0.0):
+                    failures.append(f"1 vs {np_} ranks differ by {diff!r} at {where}")
+        ref = reference_log(name, np_)
+        if args.update:
+            stamp = time.strftime("%d%b%y").lstrip("0")
+            target = os.path.join(REFERENCE_DIR, f"log.{stamp}.{name}.g++.{np_}")
+            if ref and ref != target:
+                os.remove(ref)
+            shutil.copy(os.path.join(workdir, "log.lammps"), target)
+            notes.append(f"reference written: {os.path.relpath(target, HERE)}")
+        elif ref is None:
+            failures.append(f"no reference log for {name} on {np_} rank(s) in {REFERENCE_DIR}")
+        else:
+            f, worst = compare_thermo(blocks, parse_thermo(open(ref).read()),
+                                      case.get("tolerance", {}))
+            failures += f[:20]
+            if worst:
+                col = max(worst, key=worst.get)
+                notes.append(f"vs {os.path.basename(ref)}: largest column difference "
+                             f"{worst[col]:.3g} ({col})")
+        notes.append(f"wall time {elapsed:.1f} s")
+        return failures, notes
+    finally:
+        if not args.keep:
+            shutil.rmtree(workdir, ignore_errors=True)
+        else:
+            print(f"kept {workdir}")
+
+
+def run_error(args, name, case):
+    workdir = tempfile.mkdtemp(prefix=f"wetlb-err-{name}-")
+    try:
+        input_path = os.path.join(HERE, "inputs", "errors", f"in.{name}")
+        rc, log, screen = run_lammps(args.lmp, input_path, case.get("np", 1), workdir, timeout=120)
+        failures, notes = [], []
+        text = screen + log
+        if rc == 0:
+            failures.append("lmp finished normally; an ERROR was expected")
+        if "ERROR" not in text:
+            failures.append(f"no ERROR line (exit code {rc}):\n{text[-2000:]}")
+        elif case["expect"] not in text:
+            got = [line for line in text.splitlines() if "ERROR" in line]
+            failures.append(f"expected ERROR containing {case['expect']!r}, got {got[:3]}")
+        if re.search(r"Segmentation|signal \d+|core dumped", text):
+            failures.append("lmp crashed")
+        lines = [line for line in text.splitlines() if "ERROR" in line]
+        notes.append(lines[0] if lines else "")
+        return failures, notes
+    finally:
+        shutil.rmtree(workdir, ignore_errors=True)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--lmp", required=True, help="the lmp executable to test")
+    parser.add_argument("--case", help="a case of regression.json")
+    parser.add_argument("--error", help="a bad-input case of regression.json")
+    parser.add_argument("--np", type=int, default=1, help="MPI ranks")
+    parser.add_argument("--update", action="store_true", help="write the reference log")
+    parser.add_argument("--keep", action="store_true", help="keep the work directory")
+    parser.add_argument("--list", action="store_true", help="list cases as 'case np' lines")
+    args = parser.parse_args()
+    config = json.load(open(CONFIG))
+    if args.list:
+        for name, case in config["cases"].items():
+            for np_ in case["np"]:
+                print(f"case {name} {np_}")
+        for name in config["errors"]:
+            print(f"error {name}")
+        return 0
+    if args.case:
+        failures, notes = run_case(args, args.case, config["cases"][args.case])
+        label = f"{args.case} on {args.np} rank(s)"
+    elif args.error:
+        failures, notes = run_error(args, args.error, config["errors"][args.error])
+        label = f"bad input {args.error}"
+    else:
+        parser.error("give --case or --error")
+    for note in notes:
+        print(f"  {note}")
+    if failures:
+        print(f"FAIL {label}")
+        for f in failures:
+            print(f"  {f}")
+        return 1
+    print(f"PASS {label}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
