@@ -9,6 +9,14 @@ add_executable(test_collision
 target_link_libraries(test_collision PRIVATE wetlb_kernels GTest::gtest_main)
 gtest_discover_tests(test_collision TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
+# the plugin: loaded with dlopen into a LAMMPS instance that does not link the styles
+add_executable(test_plugin plugin/test_plugin.cpp)
+target_link_libraries(test_plugin PRIVATE WETLB::lammps_headers WETLB::lammps_library GTest::gtest
+                      ${CMAKE_DL_LIBS})
+target_compile_definitions(test_plugin PRIVATE WETLB_PLUGIN_PATH="$<TARGET_FILE:wetlbplugin>")
+add_dependencies(test_plugin wetlbplugin)
+add_test(NAME plugin.registers_every_style COMMAND test_plugin)
+
 # LAMMPS through the built lmp: log-based regression cases and bad-input cases (regress.py)
 if(EXISTS /usr/bin/python3)
   set(WETLB_PYTHON /usr/bin/python3)
