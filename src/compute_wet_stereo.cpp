@@ -15,7 +15,8 @@ using namespace LAMMPS_NS;
 ComputeWetStereo::ComputeWetStereo(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), collide_(nullptr), nmax_(0)
 {
-  if (narg != 3) error->all(FLERR, "Illegal compute wet/stereo command: expected compute ID group wet/stereo");
+  if (narg != 3)
+    error->all(FLERR, "Illegal compute wet/stereo command: expected compute ID group wet/stereo");
   vector_flag = 1;
   size_vector = FixWetStereoCollide::NUM_OUTPUTS;
   extvector = 0;
@@ -62,9 +63,14 @@ void ComputeWetStereo::compute_local()
   size_local_rows = static_cast<int>(mine.size());
   for (int r = 0; r < size_local_rows; r++) {
     const auto *row = mine[r];
-    const double values[FixWetStereoCollide::kLocalColumns] = {
-        row->tag1, row->tag2, row->stokes, row->restitution, row->regime,
-        row->normal_impulse, row->tangential_impulse, row->approach_velocity};
+    const double values[FixWetStereoCollide::kLocalColumns] = {row->tag1,
+                                                               row->tag2,
+                                                               row->stokes,
+                                                               row->restitution,
+                                                               row->regime,
+                                                               row->normal_impulse,
+                                                               row->tangential_impulse,
+                                                               row->approach_velocity};
     for (int c = 0; c < size_local_cols; c++) array_local[r][c] = values[c];
   }
 }

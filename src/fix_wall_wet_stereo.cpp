@@ -24,12 +24,14 @@ static const char *const kStyle = "Fix wall/wet/stereo";
 FixWallWetStereo::FixWallWetStereo(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg)
 {
   if (narg < 8)
-    error->all(FLERR, "Illegal fix wall/wet/stereo command: expected e_dry f wallstyle lo hi "
+    error->all(FLERR,
+               "Illegal fix wall/wet/stereo command: expected e_dry f wallstyle lo hi "
                "[wallstyle lo hi ...] [keyword value ...]");
   e_dry_ = utils::numeric(FLERR, arg[3], false, lmp);
   friction_ = utils::numeric(FLERR, arg[4], false, lmp);
   if (e_dry_ < 0.0 || e_dry_ > 1.0)
-    error->all(FLERR, "{}: e_dry (dry restitution) must be between 0 and 1 (got {})", kStyle, e_dry_);
+    error->all(FLERR, "{}: e_dry (dry restitution) must be between 0 and 1 (got {})", kStyle,
+               e_dry_);
   if (friction_ < 0.0)
     error->all(FLERR, "{}: f (friction coefficient) must be >= 0 (got {})", kStyle, friction_);
 
@@ -41,7 +43,8 @@ FixWallWetStereo::FixWallWetStereo(LAMMPS *lmp, int narg, char **arg) : Fix(lmp,
     if (strcmp(word, "yplane") == 0) dim = 1;
     if (strcmp(word, "zplane") == 0) dim = 2;
     if (dim >= 0) {
-      if (iarg + 2 >= narg) error->all(FLERR, "{}: {} needs lo and hi (a position or NULL)", kStyle, word);
+      if (iarg + 2 >= narg)
+        error->all(FLERR, "{}: {} needs lo and hi (a position or NULL)", kStyle, word);
       for (int k = 0; k < 2; k++) {
         const char *value = arg[iarg + 1 + k];
         if (strcmp(value, "NULL") == 0) continue;

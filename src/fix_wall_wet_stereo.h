@@ -21,9 +21,9 @@ namespace LAMMPS_NS {
 class FixWallWetStereo : public Fix {
  public:
   struct Plane {
-    int dim;           // 0, 1, 2 for xplane, yplane, zplane
-    int side;          // -1: the lower wall (particles above it), +1: the upper wall
-    double position;   // coordinate of the plane (distance units)
+    int dim;            // 0, 1, 2 for xplane, yplane, zplane
+    int side;           // -1: the lower wall (particles above it), +1: the upper wall
+    double position;    // coordinate of the plane (distance units)
   };
 
   FixWallWetStereo(class LAMMPS *, int, char **);

@@ -33,7 +33,19 @@ using WETLB::Collision::Vec3;
 
 namespace {
 // records exchanged between ranks (all doubles; atom IDs are exact up to 2^53)
-enum ContactField { C_TAG1, C_KEY2, C_NX, C_NY, C_NZ, C_GAP, C_RSTAR, C_EDRY, C_FRIC, C_MODEL, C_SIZE };
+enum ContactField {
+  C_TAG1,
+  C_KEY2,
+  C_NX,
+  C_NY,
+  C_NZ,
+  C_GAP,
+  C_RSTAR,
+  C_EDRY,
+  C_FRIC,
+  C_MODEL,
+  C_SIZE
+};
 enum BodyField { B_TAG, B_VX, B_VY, B_VZ, B_WX, B_WY, B_WZ, B_INVM, B_RAD, B_HEIGHT, B_SIZE };
 
 // spheres overlapping by more than this fraction of the reduced radius at the start of a run are an
@@ -52,7 +64,8 @@ constexpr double kNearMargin = 4.0;
 constexpr double kRestingSteps = 4.0;
 
 // gather variable-length double buffers from all ranks onto all ranks
-void allgather(MPI_Comm world, int nprocs, const std::vector<double> &mine, std::vector<double> &all)
+void allgather(MPI_Comm world, int nprocs, const std::vector<double> &mine,
+               std::vector<double> &all)
 {
   int n = static_cast<int>(mine.size());
   std::vector<int> counts(nprocs), displs(nprocs);
@@ -70,9 +83,9 @@ void allgather(MPI_Comm world, int nprocs, const std::vector<double> &mine, std:
 
 FixWetStereoCollide::FixWetStereoCollide(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), pair_(nullptr), iterations_(WetStereoSettings::kDefaultIterations),
-    nmax_(0), vdrift_(nullptr), wdrift_(nullptr), impacts_total_(0.0),
-    energy_total_(0.0), unresolved_total_(0.0), max_overlap_total_(0.0),
-    shock_total_(0.0), warned_unresolved_(0), velocity_tolerance_(0.0), resting_velocity_(0.0), up_axis_(2), up_sign_(1.0)
+    nmax_(0), vdrift_(nullptr), wdrift_(nullptr), impacts_total_(0.0), energy_total_(0.0),
+    unresolved_total_(0.0), max_overlap_total_(0.0), shock_total_(0.0), warned_unresolved_(0),
+    velocity_tolerance_(0.0), resting_velocity_(0.0), up_axis_(2), up_sign_(1.0)
 {
   vector_flag = 1;
   size_vector = NUM_OUTPUTS;
@@ -102,7 +115,8 @@ int FixWetStereoCollide::setmask()
 void FixWetStereoCollide::init()
 {
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
-    error->all(FLERR, "Wet stereomechanical collisions require atom attributes radius, rmass, omega "
+    error->all(FLERR,
+               "Wet stereomechanical collisions require atom attributes radius, rmass, omega "
                "and torque (atom style sphere)");
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "Wet stereomechanical collisions do not support run_style respa");
@@ -194,15 +208,22 @@ int FixWetStereoCollide::find_contacts(double near_margin, std::vector<double> &
                         Vec3(wdrift_[i][0], wdrift_[i][1], wdrift_[i][2]), rmass[i], radius[i]);
   };
   auto push_body = [&](int i) {
-    const double rec[B_SIZE] = {static_cast<double>(tag[i]), vdrift_[i][0], vdrift_[i][1],
-                                vdrift_[i][2], wdrift_[i][0], wdrift_[i][1], wdrift_[i][2],
-                                1.0 / rmass[i], radius[i], up_sign_ * x[i][up_axis_]};
+    const double rec[B_SIZE] = {static_cast<double>(tag[i]),
+                                vdrift_[i][0],
+                                vdrift_[i][1],
+                                vdrift_[i][2],
+                                wdrift_[i][0],
+                                wdrift_[i][1],
+                                wdrift_[i][2],
+                                1.0 / rmass[i],
+                                radius[i],
+                                up_sign_ * x[i][up_axis_]};
     bodies.insert(bodies.end(), rec, rec + B_SIZE);
   };
   auto push_contact = [&](double tag1, double key2, const Vec3 &n, double gap, double rstar,
                           double e_dry, double friction, int model) {
-    const double rec[C_SIZE] = {tag1, key2, n.x(), n.y(), n.z(), gap, rstar, e_dry, friction,
-                                static_cast<double>(model)};
+    const double rec[C_SIZE] = {tag1, key2,  n.x(), n.y(),    n.z(),
+                                gap,  rstar, e_dry, friction, static_cast<double>(model)};
     contacts.insert(contacts.end(), rec, rec + C_SIZE);
   };
 
@@ -329,7 +350,8 @@ void FixWetStereoCollide::resolve(bool check_overlap)
   double acc_local[4] = {0.0, 0.0, 0.0, 0.0}, acc[4];
   for (int i = 0; i < nlocal; i++) {
     for (int d = 0; d < 3; d++) acc_local[d] += f[i][d] / rmass[i];
-    acc_local[3] = MAX(acc_local[3], sqrt(f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2]) / rmass[i]);
+    acc_local[3] = MAX(acc_local[3],
+                       sqrt(f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2]) / rmass[i]);
   }
   MPI_Allreduce(acc_local, acc, 3, MPI_DOUBLE, MPI_SUM, world);
   MPI_Allreduce(&acc_local[3], &acc[3], 1, MPI_DOUBLE, MPI_MAX, world);
@@ -367,9 +389,11 @@ void FixWetStereoCollide::resolve(bool check_overlap)
         const std::string what = pair[1] > 0
             ? fmt::format("atoms {} and {} overlap", pair[0], pair[1])
             : fmt::format("atom {} crosses a wall of fix wall/wet/stereo", pair[0]);
-        error->all(FLERR, "Wet stereomechanical collisions: {} by {:.3g} of the reduced radius at "
+        error->all(FLERR,
+                   "Wet stereomechanical collisions: {} by {:.3g} of the reduced radius at "
                    "the start of the run; the impact law needs separated surfaces (remove the "
-                   "overlap, e.g. with delete_atoms overlap, or move the wall)", what, max_overlap);
+                   "overlap, e.g. with delete_atoms overlap, or move the wall)",
+                   what, max_overlap);
       }
     }
     int ntotal = 0;
@@ -485,7 +509,8 @@ void FixWetStereoCollide::resolve(bool check_overlap)
   if (step_[UNRESOLVED_STEP] > 0 && comm->me == 0) {
     const auto total = static_cast<bigint>(unresolved_total_);
     if (total >= 2 * warned_unresolved_ || warned_unresolved_ == 0) {
-      error->warning(FLERR, "Wet stereomechanical collisions: {} contact(s) still approaching after "
+      error->warning(FLERR,
+                     "Wet stereomechanical collisions: {} contact(s) still approaching after "
                      "{} iterations at step {} ({} so far); raise the iterations keyword",
                      static_cast<bigint>(step_[UNRESOLVED_STEP]), iterations_, update->ntimestep,
                      total);

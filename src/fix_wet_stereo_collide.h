@@ -29,7 +29,7 @@ class FixWetStereoCollide : public Fix {
   struct ImpactRow {
     double tag1, tag2;    // atom IDs; tag2 = 0 for a wall
     double stokes, restitution, regime, normal_impulse, tangential_impulse, approach_velocity;
-    int mask1;            // group mask of atom 1 (owned by this rank)
+    int mask1;    // group mask of atom 1 (owned by this rank)
   };
   static constexpr int kLocalColumns = 8;
 
@@ -82,7 +82,7 @@ class FixWetStereoCollide : public Fix {
   double velocity_tolerance_;    // approach speeds at or below it count as resting (this step)
   double resting_velocity_;      // slower approaches are left to shock propagation (this step)
   tagint worst_pair_[2];         // atoms of the largest overlap found (0: a wall)
-  int up_axis_;        // axis and sense of "up" (against the mean acceleration)
+  int up_axis_;                  // axis and sense of "up" (against the mean acceleration)
   double up_sign_;
 
   std::vector<ImpactRow> rows_;

@@ -64,10 +64,13 @@ void PairWetStereo::compute(int eflag, int vflag)
 // pair_style wet/stereo mu St_c [keyword value ...]
 void PairWetStereo::settings(int narg, char **arg)
 {
-  if (narg < 2) error->all(FLERR, "Illegal pair_style wet/stereo command: expected mu St_c [keyword value ...]");
+  if (narg < 2)
+    error->all(FLERR,
+               "Illegal pair_style wet/stereo command: expected mu St_c [keyword value ...]");
   WetStereoSettings s;
   s.mu = utils::numeric(FLERR, arg[0], false, lmp);
-  if (s.mu <= 0.0) error->all(FLERR, "{}: mu (fluid dynamic viscosity) must be > 0 (got {})", kStyle, s.mu);
+  if (s.mu <= 0.0)
+    error->all(FLERR, "{}: mu (fluid dynamic viscosity) must be > 0 (got {})", kStyle, s.mu);
   s.critical_stokes = utils::numeric(FLERR, arg[1], false, lmp);
   if (s.critical_stokes < 0.0)
     error->all(FLERR, "{}: St_c (critical Stokes number) must be >= 0 (got {})", kStyle,
@@ -110,7 +113,8 @@ void PairWetStereo::coeff(int narg, char **arg)
 void PairWetStereo::init_style()
 {
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
-    error->all(FLERR, "{} requires atom attributes radius, rmass, omega and torque (atom style sphere)",
+    error->all(FLERR,
+               "{} requires atom attributes radius, rmass, omega and torque (atom style sphere)",
                kStyle);
 
   model_ = settings_.model(lmp, kStyle);

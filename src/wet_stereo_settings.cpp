@@ -56,7 +56,8 @@ int WetStereoSettings::parse(LAMMPS *lmp, const char *style, int narg, char **ar
   if (strcmp(key, "iterations") == 0) {
     need(1);
     iterations = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-    if (iterations < 1) error->all(FLERR, "{}: iterations must be >= 1 (got {})", style, iterations);
+    if (iterations < 1)
+      error->all(FLERR, "{}: iterations must be >= 1 (got {})", style, iterations);
     return 2;
   }
   if (allow_fluid && strcmp(key, "mu") == 0) {
@@ -91,15 +92,19 @@ ImpactModel WetStereoSettings::model(LAMMPS *lmp, const char *style) const
 {
   ImpactModel m;
   if (mu <= 0.0)
-    lmp->error->all(FLERR, "{}: the fluid viscosity mu is not set: define pair_style wet/stereo "
-                    "or use the keyword mu (must be > 0)", style);
+    lmp->error->all(FLERR,
+                    "{}: the fluid viscosity mu is not set: define pair_style wet/stereo "
+                    "or use the keyword mu (must be > 0)",
+                    style);
   m.mu = mu;
   const auto kind = law < 0 ? RestitutionLaw::Kind::Linear : static_cast<RestitutionLaw::Kind>(law);
   switch (kind) {
     case RestitutionLaw::Kind::Linear:
       if (critical_stokes < 0.0)
-        lmp->error->all(FLERR, "{}: the critical Stokes number is not set: define pair_style "
-                        "wet/stereo or use the keyword stc (must be >= 0)", style);
+        lmp->error->all(FLERR,
+                        "{}: the critical Stokes number is not set: define pair_style "
+                        "wet/stereo or use the keyword stc (must be >= 0)",
+                        style);
       m.law = RestitutionLaw::linear(critical_stokes);
       break;
     case RestitutionLaw::Kind::Exponential:
@@ -116,16 +121,15 @@ ImpactModel WetStereoSettings::model(LAMMPS *lmp, const char *style) const
 
 void WetStereoSettings::write(FILE *fp) const
 {
-  const double values[6] = {mu, critical_stokes, exponent, gap, static_cast<double>(law),
-                            static_cast<double>(iterations)};
+  const double values[6] = {mu,  critical_stokes,          exponent,
+                            gap, static_cast<double>(law), static_cast<double>(iterations)};
   fwrite(values, sizeof(double), 6, fp);
 }
 
 void WetStereoSettings::read(LAMMPS *lmp, FILE *fp)
 {
   double values[6];
-  if (lmp->comm->me == 0)
-    utils::sfread(FLERR, values, sizeof(double), 6, fp, nullptr, lmp->error);
+  if (lmp->comm->me == 0) utils::sfread(FLERR, values, sizeof(double), 6, fp, nullptr, lmp->error);
   MPI_Bcast(values, 6, MPI_DOUBLE, 0, lmp->world);
   mu = values[0];
   critical_stokes = values[1];

@@ -13,12 +13,12 @@ namespace LAMMPS_NS {
 // Settings of the impact model as given in an input script; a field not given is taken from the
 // pair style (for a wall) or from the defaults when the model is resolved.
 struct WetStereoSettings {
-  double mu = -1.0;                // fluid dynamic viscosity (Eq. 3)
-  double critical_stokes = -1.0;   // St_c of Eq. 2
-  double exponent = -1.0;          // k of the exponential law
-  double gap = -1.0;               // detection gap of Sec. 2.3 (distance units)
-  int law = -1;                    // WETLB::Collision::RestitutionLaw::Kind, -1 if not given
-  int iterations = -1;             // Gauss-Seidel sweeps before shock propagation; cap on rounds
+  double mu = -1.0;                 // fluid dynamic viscosity (Eq. 3)
+  double critical_stokes = -1.0;    // St_c of Eq. 2
+  double exponent = -1.0;           // k of the exponential law
+  double gap = -1.0;                // detection gap of Sec. 2.3 (distance units)
+  int law = -1;                     // WETLB::Collision::RestitutionLaw::Kind, -1 if not given
+  int iterations = -1;              // Gauss-Seidel sweeps before shock propagation; cap on rounds
 
   static constexpr int kDefaultIterations = 50;
 

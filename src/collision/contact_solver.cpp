@@ -12,321 +12,327 @@
 namespace WETLB {
 namespace Collision {
 
-bool needs_correction(double gap, double normal_approach_velocity, double dt, double gap_threshold,
-                      double velocity_tolerance)
-{
-  if (!(normal_approach_velocity > velocity_tolerance)) return false;
-  return gap < gap_threshold || gap - normal_approach_velocity * dt < 0.0;
-}
+  bool needs_correction(double gap, double normal_approach_velocity, double dt,
+                        double gap_threshold, double velocity_tolerance)
+  {
+    if (!(normal_approach_velocity > velocity_tolerance)) return false;
+    return gap < gap_threshold || gap - normal_approach_velocity * dt < 0.0;
+  }
 
-namespace {
+  namespace {
 
-// Euclidean projection of p onto {v : a_k . v <= b_k} in 3D. Parallel constraints are merged (the
-// tightest kept); up to kEnumerate of them, the active sets of one, two and three constraints are
-// enumerated (the projection satisfies the KKT conditions of one of them); beyond, Hildreth's dual
-// coordinate ascent is run to convergence. Returns false if no feasible point was found.
-constexpr int kEnumerate = 10;
-constexpr int kHildrethSweeps = 10000;
+    // Euclidean projection of p onto {v : a_k . v <= b_k} in 3D. Parallel constraints are merged (the
+    // tightest kept); up to kEnumerate of them, the active sets of one, two and three constraints are
+    // enumerated (the projection satisfies the KKT conditions of one of them); beyond, Hildreth's dual
+    // coordinate ascent is run to convergence. Returns false if no feasible point was found.
+    constexpr int kEnumerate = 10;
+    constexpr int kHildrethSweeps = 10000;
 
-bool project_onto_polyhedron(const Vec3 &p, const std::vector<Vec3> &a_in,
-                             const std::vector<double> &b_in, Vec3 &out)
-{
-  std::vector<Vec3> a;
-  std::vector<double> b;
-  for (size_t k = 0; k < a_in.size(); k++) {
-    const Vec3 n = a_in[k].normalized();
-    const double bound = b_in[k] / a_in[k].norm();
-    bool merged = false;
-    for (size_t j = 0; j < a.size() && !merged; j++)
-      if (a[j].dot(n) > 1.0 - 1e-12) {
-        b[j] = std::min(b[j], bound);
-        merged = true;
+    bool project_onto_polyhedron(const Vec3 &p, const std::vector<Vec3> &a_in,
+                                 const std::vector<double> &b_in, Vec3 &out)
+    {
+      std::vector<Vec3> a;
+      std::vector<double> b;
+      for (size_t k = 0; k < a_in.size(); k++) {
+        const Vec3 n = a_in[k].normalized();
+        const double bound = b_in[k] / a_in[k].norm();
+        bool merged = false;
+        for (size_t j = 0; j < a.size() && !merged; j++)
+          if (a[j].dot(n) > 1.0 - 1e-12) {
+            b[j] = std::min(b[j], bound);
+            merged = true;
+          }
+        if (!merged) {
+          a.push_back(n);
+          b.push_back(bound);
+        }
       }
-    if (!merged) {
-      a.push_back(n);
-      b.push_back(bound);
-    }
-  }
-  const int m = static_cast<int>(a.size());
-  constexpr double kFeasibility = 1e-12;
-  const double scale = p.norm() + 1e-300;
-  auto feasible = [&](const Vec3 &v) {
-    for (int k = 0; k < m; k++)
-      if (a[k].dot(v) > b[k] + kFeasibility * (std::fabs(b[k]) + scale)) return false;
-    return true;
-  };
-  if (feasible(p)) {
-    out = p;
-    return true;
-  }
-  if (m > kEnumerate) {
-    std::vector<double> lambda(m, 0.0);
-    Vec3 v = p;
-    for (int sweep = 0; sweep < kHildrethSweeps; sweep++) {
-      double change = 0.0;
-      for (int k = 0; k < m; k++) {
-        const double next = std::max(0.0, lambda[k] + a[k].dot(v) - b[k]);
-        v -= (next - lambda[k]) * a[k];
-        change = std::max(change, std::fabs(next - lambda[k]));
-        lambda[k] = next;
+      const int m = static_cast<int>(a.size());
+      constexpr double kFeasibility = 1e-12;
+      const double scale = p.norm() + 1e-300;
+      auto feasible = [&](const Vec3 &v) {
+        for (int k = 0; k < m; k++)
+          if (a[k].dot(v) > b[k] + kFeasibility * (std::fabs(b[k]) + scale)) return false;
+        return true;
+      };
+      if (feasible(p)) {
+        out = p;
+        return true;
       }
-      if (change <= 1e-15 * scale) break;
+      if (m > kEnumerate) {
+        std::vector<double> lambda(m, 0.0);
+        Vec3 v = p;
+        for (int sweep = 0; sweep < kHildrethSweeps; sweep++) {
+          double change = 0.0;
+          for (int k = 0; k < m; k++) {
+            const double next = std::max(0.0, lambda[k] + a[k].dot(v) - b[k]);
+            v -= (next - lambda[k]) * a[k];
+            change = std::max(change, std::fabs(next - lambda[k]));
+            lambda[k] = next;
+          }
+          if (change <= 1e-15 * scale) break;
+        }
+        out = v;
+        return feasible(v);
+      }
+      double best = INFINITY;
+      bool found = false;
+      auto consider = [&](std::initializer_list<int> set) {
+        Eigen::Matrix3d g = Eigen::Matrix3d::Identity();
+        Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+        int i = 0;
+        for (int si : set) {
+          int j = 0;
+          for (int sj : set) g(i, j++) = a[si].dot(a[sj]);
+          rhs[i++] = a[si].dot(p) - b[si];
+        }
+        Eigen::FullPivLU<Eigen::Matrix3d> lu(g);
+        if (lu.rank() < 3)
+          return;    // the identity padding makes a full set of n independent normals rank 3
+        const Eigen::Vector3d lambda = lu.solve(rhs);
+        Vec3 v = p;
+        i = 0;
+        for (int si : set) {
+          if (lambda[i] < 0.0) return;
+          v -= lambda[i++] * a[si];
+        }
+        const double dist = (v - p).squaredNorm();
+        if (dist < best && feasible(v)) {
+          best = dist;
+          out = v;
+          found = true;
+        }
+          };
+      for (int i = 0; i < m; i++) {
+        consider({i});
+        for (int j = i + 1; j < m; j++) {
+          consider({i, j});
+          for (int k = j + 1; k < m; k++) consider({i, j, k});
+        }
+      }
+      return found;
     }
-    out = v;
-    return feasible(v);
-  }
-  double best = INFINITY;
-  bool found = false;
-  auto consider = [&](std::initializer_list<int> set) {
-    const int n = static_cast<int>(set.size());
-    Eigen::Matrix3d g = Eigen::Matrix3d::Identity();
-    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-    int i = 0;
-    for (int si : set) {
-      int j = 0;
-      for (int sj : set) g(i, j++) = a[si].dot(a[sj]);
-      rhs[i++] = a[si].dot(p) - b[si];
-    }
-    Eigen::FullPivLU<Eigen::Matrix3d> lu(g);
-    if (lu.rank() < 3) return;    // the identity padding makes a full set of n independent normals rank 3
-    const Eigen::Vector3d lambda = lu.solve(rhs);
-    Vec3 v = p;
-    i = 0;
-    for (int si : set) {
-      if (lambda[i] < 0.0) return;
-      v -= lambda[i++] * a[si];
-    }
-    const double dist = (v - p).squaredNorm();
-    if (dist < best && feasible(v)) {
-      best = dist;
-      out = v;
-      found = true;
-    }
-    (void) n;
-  };
-  for (int i = 0; i < m; i++) {
-    consider({i});
-    for (int j = i + 1; j < m; j++) {
-      consider({i, j});
-      for (int k = j + 1; k < m; k++) consider({i, j, k});
-    }
-  }
-  return found;
-}
 
-// contacts whose normal is closer to horizontal than this (|n . up| below it) join the bodies they
-// touch into one level of the shock-propagation pass: side-by-side neighbours are resolved together
-constexpr double kLateralContact = 0.5;
+    // contacts whose normal is closer to horizontal than this (|n . up| below it) join the bodies they
+    // touch into one level of the shock-propagation pass: side-by-side neighbours are resolved together
+    constexpr double kLateralContact = 0.5;
 
-int find_root(std::vector<int> &parent, int b)
-{
-  while (parent[b] != b) b = parent[b] = parent[parent[b]];
-  return b;
-}
-
-void shock_propagation(std::vector<Body> &bodies, const std::vector<SolverContact> &contacts,
-                       const SolverOptions &options, double tolerance, SolveResult &result)
-{
-  const double dt = options.dt;
-  const Vec3 &up = options.up;
-  const std::vector<double> &heights = *options.heights;
-  result.shock_propagation = true;
-  const int nbodies = static_cast<int>(bodies.size());
-  const int ncontacts = static_cast<int>(contacts.size());
-
-  // levels: bodies joined by near-horizontal contacts, ordered by their lowest height
-  std::vector<int> parent(nbodies);
-  for (int b = 0; b < nbodies; b++) parent[b] = b;
-  for (const SolverContact &c : contacts)
-    if (c.body2 >= 0 && std::fabs(c.contact.normal.dot(up)) < kLateralContact) {
-      const int r1 = find_root(parent, c.body1), r2 = find_root(parent, c.body2);
-      if (r1 != r2) parent[std::max(r1, r2)] = std::min(r1, r2);
+    int find_root(std::vector<int> &parent, int b)
+    {
+      while (parent[b] != b) b = parent[b] = parent[parent[b]];
+      return b;
     }
-  std::vector<int> level_of(nbodies, -1), level_root;
-  std::vector<double> level_height;
-  for (int b = 0; b < nbodies; b++) {
-    const int r = find_root(parent, b);
-    if (level_of[r] < 0) {
-      level_of[r] = static_cast<int>(level_root.size());
-      level_root.push_back(r);
-      level_height.push_back(heights[b]);
-    }
-    level_of[b] = level_of[r];
-    level_height[level_of[b]] = std::min(level_height[level_of[b]], heights[b]);
-  }
-  const int nlevels = static_cast<int>(level_root.size());
-  std::vector<int> order(nlevels), rank(nlevels);
-  for (int l = 0; l < nlevels; l++) order[l] = l;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return level_height[a] < level_height[b]; });
-  for (int r = 0; r < nlevels; r++) rank[order[r]] = r;
 
-  // each contact belongs to the later of the levels of its bodies (walls come first)
-  std::vector<std::vector<int>> level_contacts(nlevels), level_bodies(nlevels);
-  for (int b = 0; b < nbodies; b++) level_bodies[level_of[b]].push_back(b);
-  for (int k = 0; k < ncontacts; k++) {
-    const SolverContact &c = contacts[k];
-    int l = level_of[c.body1];
-    if (c.body2 >= 0 && rank[level_of[c.body2]] > rank[l]) l = level_of[c.body2];
-    level_contacts[l].push_back(k);
-  }
+    void shock_propagation(std::vector<Body> &bodies, const std::vector<SolverContact> &contacts,
+                           const SolverOptions &options, double tolerance, SolveResult &result)
+    {
+      const double dt = options.dt;
+      const Vec3 &up = options.up;
+      const std::vector<double> &heights = *options.heights;
+      result.shock_propagation = true;
+      const int nbodies = static_cast<int>(bodies.size());
+      const int ncontacts = static_cast<int>(contacts.size());
 
-  for (int r = 0; r < nlevels; r++) {
-    const int level = order[r];
-    auto movable = [&](int b) { return b >= 0 && level_of[b] == level; };
-    auto approaching = [&](const SolverContact &c, double &c0) {
-      Body b1 = bodies[c.body1];
-      Body b2 = c.body2 >= 0 ? bodies[c.body2] : c.wall;
-      c0 = contact_velocity(b1, b2, c.contact.normal).dot(c.contact.normal);
-      return needs_correction(c.gap, c0, dt, c.model.gap_threshold, tolerance);
-    };
-    // 1. plastic impacts within the level, the levels below held fixed (infinite mass)
-    bool any = true;
-    for (int sweep = 0; sweep < options.shock_sweeps && any; sweep++) {
-      any = false;
-      for (int k : level_contacts[level]) {
+      // levels: bodies joined by near-horizontal contacts, ordered by their lowest height
+      std::vector<int> parent(nbodies);
+      for (int b = 0; b < nbodies; b++) parent[b] = b;
+      for (const SolverContact &c : contacts)
+        if (c.body2 >= 0 && std::fabs(c.contact.normal.dot(up)) < kLateralContact) {
+          const int r1 = find_root(parent, c.body1), r2 = find_root(parent, c.body2);
+          if (r1 != r2) parent[std::max(r1, r2)] = std::min(r1, r2);
+        }
+      std::vector<int> level_of(nbodies, -1), level_root;
+      std::vector<double> level_height;
+      for (int b = 0; b < nbodies; b++) {
+        const int r = find_root(parent, b);
+        if (level_of[r] < 0) {
+          level_of[r] = static_cast<int>(level_root.size());
+          level_root.push_back(r);
+          level_height.push_back(heights[b]);
+        }
+        level_of[b] = level_of[r];
+        level_height[level_of[b]] = std::min(level_height[level_of[b]], heights[b]);
+      }
+      const int nlevels = static_cast<int>(level_root.size());
+      std::vector<int> order(nlevels), rank(nlevels);
+      for (int l = 0; l < nlevels; l++) order[l] = l;
+      std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+        return level_height[a] < level_height[b];
+      });
+      for (int r = 0; r < nlevels; r++) rank[order[r]] = r;
+
+      // each contact belongs to the later of the levels of its bodies (walls come first)
+      std::vector<std::vector<int>> level_contacts(nlevels), level_bodies(nlevels);
+      for (int b = 0; b < nbodies; b++) level_bodies[level_of[b]].push_back(b);
+      for (int k = 0; k < ncontacts; k++) {
         const SolverContact &c = contacts[k];
-        double c0;
-        if (!approaching(c, c0)) continue;
-        Body b1 = bodies[c.body1];
-        Body b2 = c.body2 >= 0 ? bodies[c.body2] : c.wall;
-        if (!movable(c.body1)) b1.inv_mass = 0.0;
-        if (!movable(c.body2)) b2.inv_mass = 0.0;
-        Contact plastic = c.contact;
-        plastic.e_dry = 0.0;
-        const double energy_before = b1.kinetic_energy() + b2.kinetic_energy();
-        ResolvedImpact ri;
-        ri.contact = k;
-        ri.shock = true;
-        ri.impact = stereomechanical_impact(b1, b2, plastic, RestitutionLaw::dry(), c.model.mu);
-        apply_impulse(b1, b2, c.contact.normal, ri.impact.impulse);
-        ri.energy_loss = energy_before - (b1.kinetic_energy() + b2.kinetic_energy());
-        if (movable(c.body1)) bodies[c.body1] = b1;
-        if (movable(c.body2)) bodies[c.body2] = b2;
-        result.energy_dissipated += ri.energy_loss;
-        result.impacts.push_back(ri);
-        any = true;
+        int l = level_of[c.body1];
+        if (c.body2 >= 0 && rank[level_of[c.body2]] > rank[l]) l = level_of[c.body2];
+        level_contacts[l].push_back(k);
+      }
+
+      for (int r = 0; r < nlevels; r++) {
+        const int level = order[r];
+        auto movable = [&](int b) {
+          return b >= 0 && level_of[b] == level;
+        };
+        auto approaching = [&](const SolverContact &c, double &c0) {
+          Body b1 = bodies[c.body1];
+          Body b2 = c.body2 >= 0 ? bodies[c.body2] : c.wall;
+          c0 = contact_velocity(b1, b2, c.contact.normal).dot(c.contact.normal);
+          return needs_correction(c.gap, c0, dt, c.model.gap_threshold, tolerance);
+        };
+        // 1. plastic impacts within the level, the levels below held fixed (infinite mass)
+        bool any = true;
+        for (int sweep = 0; sweep < options.shock_sweeps && any; sweep++) {
+          any = false;
+          for (int k : level_contacts[level]) {
+            const SolverContact &c = contacts[k];
+            double c0;
+            if (!approaching(c, c0)) continue;
+            Body b1 = bodies[c.body1];
+            Body b2 = c.body2 >= 0 ? bodies[c.body2] : c.wall;
+            if (!movable(c.body1)) b1.inv_mass = 0.0;
+            if (!movable(c.body2)) b2.inv_mass = 0.0;
+            Contact plastic = c.contact;
+            plastic.e_dry = 0.0;
+            const double energy_before = b1.kinetic_energy() + b2.kinetic_energy();
+            ResolvedImpact ri;
+            ri.contact = k;
+            ri.shock = true;
+            ri.impact = stereomechanical_impact(b1, b2, plastic, RestitutionLaw::dry(), c.model.mu);
+            apply_impulse(b1, b2, c.contact.normal, ri.impact.impulse);
+            ri.energy_loss = energy_before - (b1.kinetic_energy() + b2.kinetic_energy());
+            if (movable(c.body1)) bodies[c.body1] = b1;
+            if (movable(c.body2)) bodies[c.body2] = b2;
+            result.energy_dissipated += ri.energy_loss;
+            result.impacts.push_back(ri);
+            any = true;
+          }
+        }
+        if (!any) continue;
+
+        // 2. still approaching: the level moves as one body (its momentum-weighted mean velocity, so
+        // that no contact inside it approaches), projected onto the velocities at which no contact with
+        // the walls or the levels below approaches. The normal approach velocity depends on the
+        // translational velocities alone, since ((R1 w1 + R2 w2) x n) . n = 0; spins are kept.
+        double mass = 0.0;
+        Vec3 momentum = Vec3::Zero();
+        double energy_before = 0.0;
+        for (int b : level_bodies[level]) {
+          mass += 1.0 / bodies[b].inv_mass;
+          momentum += bodies[b].v / bodies[b].inv_mass;
+          energy_before += bodies[b].kinetic_energy();
+        }
+        const Vec3 mean = momentum / mass;
+        std::vector<Vec3> normals;
+        std::vector<double> bounds;
+        for (int k : level_contacts[level]) {
+          const SolverContact &c = contacts[k];
+          if (movable(c.body1) && movable(c.body2)) continue;    // inside the level: moves with it
+          const int moving = movable(c.body1) ? c.body1 : c.body2;
+          // C0 = n . (v1 - v2) <= bound, as a . v_level <= b
+          const double sign = moving == c.body1 ? 1.0 : -1.0;
+          const Vec3 a = sign * c.contact.normal;
+          const Vec3 other = c.body2 < 0 ? c.wall.v
+                                         : bodies[moving == c.body1 ? c.body2 : c.body1].v;
+          const double bound = c.gap >= c.model.gap_threshold ? std::max(0.0, c.gap / dt) : 0.0;
+          normals.push_back(a);
+          // half a tolerance inside, so that round-off cannot leave the contact approaching
+          bounds.push_back(bound + a.dot(other) - 0.5 * tolerance);
+        }
+        Vec3 projected = Vec3::Zero();
+        if (!project_onto_polyhedron(mean, normals, bounds, projected)) continue;
+        double energy_after = 0.0;
+        for (int b : level_bodies[level]) {
+          bodies[b].v = projected;
+          energy_after += bodies[b].kinetic_energy();
+        }
+        result.energy_dissipated += energy_before - energy_after;
+        result.projections++;
       }
     }
-    if (!any) continue;
 
-    // 2. still approaching: the level moves as one body (its momentum-weighted mean velocity, so
-    // that no contact inside it approaches), projected onto the velocities at which no contact with
-    // the walls or the levels below approaches. The normal approach velocity depends on the
-    // translational velocities alone, since ((R1 w1 + R2 w2) x n) . n = 0; spins are kept.
-    double mass = 0.0;
-    Vec3 momentum = Vec3::Zero();
-    double energy_before = 0.0;
-    for (int b : level_bodies[level]) {
-      mass += 1.0 / bodies[b].inv_mass;
-      momentum += bodies[b].v / bodies[b].inv_mass;
-      energy_before += bodies[b].kinetic_energy();
+    double velocity_scale(const std::vector<Body> &bodies,
+                          const std::vector<SolverContact> &contacts)
+    {
+      double scale = 0.0;
+      for (const Body &b : bodies) scale = std::max(scale, b.v.norm() + b.radius * b.omega.norm());
+      for (const SolverContact &c : contacts)
+        if (c.body2 < 0) scale = std::max(scale, c.wall.v.norm());
+      return scale;
     }
-    const Vec3 mean = momentum / mass;
-    std::vector<Vec3> normals;
-    std::vector<double> bounds;
-    for (int k : level_contacts[level]) {
-      const SolverContact &c = contacts[k];
-      if (movable(c.body1) && movable(c.body2)) continue;    // inside the level: moves with it
-      const int moving = movable(c.body1) ? c.body1 : c.body2;
-      // C0 = n . (v1 - v2) <= bound, as a . v_level <= b
-      const double sign = moving == c.body1 ? 1.0 : -1.0;
-      const Vec3 a = sign * c.contact.normal;
-      const Vec3 other = c.body2 < 0 ? c.wall.v : bodies[moving == c.body1 ? c.body2 : c.body1].v;
-      const double bound = c.gap >= c.model.gap_threshold ? std::max(0.0, c.gap / dt) : 0.0;
-      normals.push_back(a);
-      // half a tolerance inside, so that round-off cannot leave the contact approaching
-      bounds.push_back(bound + a.dot(other) - 0.5 * tolerance);
+  }    // namespace
+
+  SolveResult resolve_contacts(std::vector<Body> &bodies,
+                               const std::vector<SolverContact> &contacts,
+                               const SolverOptions &options)
+  {
+    SolveResult result;
+    const double dt = options.dt;
+    const double tolerance = options.velocity_tolerance >= 0.0
+        ? options.velocity_tolerance
+        : kRestingVelocityTolerance * velocity_scale(bodies, contacts);
+    const bool shock = options.heights != nullptr;
+    Body wall;
+
+    auto approach = [&](const SolverContact &c, const Body &b1, const Body &b2) {
+      return contact_velocity(b1, b2, c.contact.normal).dot(c.contact.normal);
+    };
+    auto active = [&](const SolverContact &c, const Body &b1, const Body &b2) {
+      return needs_correction(c.gap, approach(c, b1, b2), dt, c.model.gap_threshold, tolerance);
+    };
+
+    // Gauss-Seidel passes; with shock propagation, only while some contact approaches fast
+    bool fast = true;
+    while (fast && result.sweeps < options.max_sweeps) {
+      fast = false;
+      ++result.sweeps;
+      for (int k = 0; k < static_cast<int>(contacts.size()); ++k) {
+        const SolverContact &c = contacts[k];
+        Body &b1 = bodies[c.body1];
+        Body &b2 = c.body2 >= 0 ? bodies[c.body2] : (wall = c.wall);
+        if (!active(c, b1, b2)) continue;
+        const double energy_before = b1.kinetic_energy() + b2.kinetic_energy();
+        ResolvedImpact r;
+        r.contact = k;
+        r.impact = stereomechanical_impact(b1, b2, c.contact, c.model.law, c.model.mu);
+        apply_impulse(b1, b2, c.contact.normal, r.impact.impulse);
+        r.energy_loss = energy_before - (b1.kinetic_energy() + b2.kinetic_energy());
+        result.energy_dissipated += r.energy_loss;
+        result.impacts.push_back(r);
+        if (!shock || r.impact.normal_approach_velocity > options.resting_velocity) fast = true;
+      }
     }
-    Vec3 projected;
-    if (!project_onto_polyhedron(mean, normals, bounds, projected)) continue;
-    double energy_after = 0.0;
-    for (int b : level_bodies[level]) {
-      bodies[b].v = projected;
-      energy_after += bodies[b].kinetic_energy();
+
+    auto count_active = [&]() {
+      int n = 0;
+      for (const SolverContact &c : contacts) {
+        const Body &b2 = c.body2 >= 0 ? bodies[c.body2] : c.wall;
+        if (active(c, bodies[c.body1], b2)) ++n;
+      }
+      return n;
+    };
+    if (fast && !shock) {
+      result.unresolved = count_active();
+      return result;
     }
-    result.energy_dissipated += energy_before - energy_after;
-    result.projections++;
-  }
-}
-
-double velocity_scale(const std::vector<Body> &bodies, const std::vector<SolverContact> &contacts)
-{
-  double scale = 0.0;
-  for (const Body &b : bodies) scale = std::max(scale, b.v.norm() + b.radius * b.omega.norm());
-  for (const SolverContact &c : contacts)
-    if (c.body2 < 0) scale = std::max(scale, c.wall.v.norm());
-  return scale;
-}
-}    // namespace
-
-SolveResult resolve_contacts(std::vector<Body> &bodies, const std::vector<SolverContact> &contacts,
-                             const SolverOptions &options)
-{
-  SolveResult result;
-  const double dt = options.dt;
-  const double tolerance = options.velocity_tolerance >= 0.0
-      ? options.velocity_tolerance
-      : kRestingVelocityTolerance * velocity_scale(bodies, contacts);
-  const bool shock = options.heights != nullptr;
-  Body wall;
-
-  auto approach = [&](const SolverContact &c, const Body &b1, const Body &b2) {
-    return contact_velocity(b1, b2, c.contact.normal).dot(c.contact.normal);
-  };
-  auto active = [&](const SolverContact &c, const Body &b1, const Body &b2) {
-    return needs_correction(c.gap, approach(c, b1, b2), dt, c.model.gap_threshold, tolerance);
-  };
-
-  // Gauss-Seidel passes; with shock propagation, only while some contact approaches fast
-  bool fast = true;
-  while (fast && result.sweeps < options.max_sweeps) {
-    fast = false;
-    ++result.sweeps;
-    for (int k = 0; k < static_cast<int>(contacts.size()); ++k) {
-      const SolverContact &c = contacts[k];
-      Body &b1 = bodies[c.body1];
-      Body &b2 = c.body2 >= 0 ? bodies[c.body2] : (wall = c.wall);
-      if (!active(c, b1, b2)) continue;
-      const double energy_before = b1.kinetic_energy() + b2.kinetic_energy();
-      ResolvedImpact r;
-      r.contact = k;
-      r.impact = stereomechanical_impact(b1, b2, c.contact, c.model.law, c.model.mu);
-      apply_impulse(b1, b2, c.contact.normal, r.impact.impulse);
-      r.energy_loss = energy_before - (b1.kinetic_energy() + b2.kinetic_energy());
-      result.energy_dissipated += r.energy_loss;
-      result.impacts.push_back(r);
-      if (!shock || r.impact.normal_approach_velocity > options.resting_velocity) fast = true;
+    if (shock && count_active() > 0) {
+      shock_propagation(bodies, contacts, options, tolerance, result);
+      result.unresolved = count_active();
     }
-  }
-
-  auto count_active = [&]() {
-    int n = 0;
-    for (const SolverContact &c : contacts) {
-      const Body &b2 = c.body2 >= 0 ? bodies[c.body2] : c.wall;
-      if (active(c, bodies[c.body1], b2)) ++n;
-    }
-    return n;
-  };
-  if (fast && !shock) {
-    result.unresolved = count_active();
     return result;
   }
-  if (shock && count_active() > 0) {
-    shock_propagation(bodies, contacts, options, tolerance, result);
-    result.unresolved = count_active();
-  }
-  return result;
-}
 
-SolveResult resolve_contacts(std::vector<Body> &bodies, const std::vector<SolverContact> &contacts,
-                             double dt, int max_sweeps)
-{
-  SolverOptions options;
-  options.dt = dt;
-  options.max_sweeps = max_sweeps;
-  return resolve_contacts(bodies, contacts, options);
-}
+  SolveResult resolve_contacts(std::vector<Body> &bodies,
+                               const std::vector<SolverContact> &contacts, double dt,
+                               int max_sweeps)
+  {
+    SolverOptions options;
+    options.dt = dt;
+    options.max_sweeps = max_sweeps;
+    return resolve_contacts(bodies, contacts, options);
+  }
 
 }    // namespace Collision
 }    // namespace WETLB

@@ -13,85 +13,87 @@
 namespace WETLB {
 namespace Collision {
 
-// How the impulse and the detection of one contact are computed.
-struct ImpactModel {
-  RestitutionLaw law;           // e(St)
-  double mu = 1.0;              // fluid dynamic viscosity in St (Eq. 3)
-  double gap_threshold = 0.0;   // detection gap of Sec. 2.3 (one lattice spacing in a fluid)
-};
+  // How the impulse and the detection of one contact are computed.
+  struct ImpactModel {
+    RestitutionLaw law;            // e(St)
+    double mu = 1.0;               // fluid dynamic viscosity in St (Eq. 3)
+    double gap_threshold = 0.0;    // detection gap of Sec. 2.3 (one lattice spacing in a fluid)
+  };
 
-// A contact between bodies[body1] and bodies[body2], or bodies[body1] and a wall (body2 < 0).
-struct SolverContact {
-  int body1 = -1;
-  int body2 = -1;            // < 0: the wall below
-  Body wall;                 // the wall, when body2 < 0
-  Contact contact;           // normal from body 1 to body 2 (towards the wall), R*, e_dry, f
-  double gap = 0.0;          // surface separation h0 of Sec. 2.3, negative when overlapping
-  ImpactModel model;
-};
+  // A contact between bodies[body1] and bodies[body2], or bodies[body1] and a wall (body2 < 0).
+  struct SolverContact {
+    int body1 = -1;
+    int body2 = -1;      // < 0: the wall below
+    Body wall;           // the wall, when body2 < 0
+    Contact contact;     // normal from body 1 to body 2 (towards the wall), R*, e_dry, f
+    double gap = 0.0;    // surface separation h0 of Sec. 2.3, negative when overlapping
+    ImpactModel model;
+  };
 
-// Sec. 2.3: a pair is corrected when it approaches (C0 > tolerance) and either its gap is below the
-// detection threshold or the first-order prediction of the gap at the next step, h0 - C0 dt, is
-// negative. Since |x1 - x2 + t (v1 - v2)| is convex in t, the true gap after a straight drift over dt is
-// never below that prediction, so a pair that passes this test cannot overlap at the next step.
-bool needs_correction(double gap, double normal_approach_velocity, double dt, double gap_threshold,
-                      double velocity_tolerance = 0.0);
+  // Sec. 2.3: a pair is corrected when it approaches (C0 > tolerance) and either its gap is below the
+  // detection threshold or the first-order prediction of the gap at the next step, h0 - C0 dt, is
+  // negative. Since |x1 - x2 + t (v1 - v2)| is convex in t, the true gap after a straight drift over dt is
+  // never below that prediction, so a pair that passes this test cannot overlap at the next step.
+  bool needs_correction(double gap, double normal_approach_velocity, double dt,
+                        double gap_threshold, double velocity_tolerance = 0.0);
 
-struct ResolvedImpact {
-  int contact = -1;          // index into the contact list
-  Impact impact;
-  double energy_loss = 0.0;  // kinetic energy removed by this impact (>= 0)
-  bool shock = false;        // applied by the shock-propagation pass
-};
+  struct ResolvedImpact {
+    int contact = -1;    // index into the contact list
+    Impact impact;
+    double energy_loss = 0.0;    // kinetic energy removed by this impact (>= 0)
+    bool shock = false;          // applied by the shock-propagation pass
+  };
 
-struct SolveResult {
-  std::vector<ResolvedImpact> impacts;   // in the order applied
-  int sweeps = 0;                        // Gauss-Seidel passes over the contact list
-  bool shock_propagation = false;        // whether the shock-propagation pass was needed
-  int projections = 0;                   // bodies whose velocity the pass projected (see below)
-  int unresolved = 0;                    // contacts still needing correction at the end
-  double energy_dissipated = 0.0;
-  bool converged() const { return unresolved == 0; }
-};
+  struct SolveResult {
+    std::vector<ResolvedImpact> impacts;    // in the order applied
+    int sweeps = 0;                         // Gauss-Seidel passes over the contact list
+    bool shock_propagation = false;         // whether the shock-propagation pass was needed
+    int projections = 0;                    // bodies whose velocity the pass projected (see below)
+    int unresolved = 0;                     // contacts still needing correction at the end
+    double energy_dissipated = 0.0;
+    bool converged() const { return unresolved == 0; }
+  };
 
-// Relative tolerance on the normal approach velocity below which a contact counts as resting, so that
-// Gauss-Seidel sweeps over contacts with e = 0 end in a finite number of passes.
-constexpr double kRestingVelocityTolerance = 1e-10;
+  // Relative tolerance on the normal approach velocity below which a contact counts as resting, so that
+  // Gauss-Seidel sweeps over contacts with e = 0 end in a finite number of passes.
+  constexpr double kRestingVelocityTolerance = 1e-10;
 
-// Options of resolve_contacts.
-struct SolverOptions {
-  double dt = 0.0;                  // time step of the drift that follows (Sec. 2.3 prediction)
-  int max_sweeps = 50;              // Gauss-Seidel passes at most
-  double velocity_tolerance = -1;   // approach speeds <= this count as resting contact; < 0:
-                                    // kRestingVelocityTolerance times the largest surface speed
-  // Shock propagation (below) is used when heights is given. Then the passes stop as soon as no
-  // contact approaches faster than resting_velocity (of the order of what the forces add in a few
-  // steps), and the slow approaches left are resolved by the shock-propagation pass.
-  const std::vector<double> *heights = nullptr;    // heights[b] = x_b . up
-  Vec3 up = Vec3::UnitZ();                         // against the load (gravity)
-  double resting_velocity = 0.0;
-  int shock_sweeps = 4;                            // plastic passes per level before projecting
-};
+  // Options of resolve_contacts.
+  struct SolverOptions {
+    double dt = 0.0;                   // time step of the drift that follows (Sec. 2.3 prediction)
+    int max_sweeps = 50;               // Gauss-Seidel passes at most
+    double velocity_tolerance = -1;    // approach speeds <= this count as resting contact; < 0:
+                                       // kRestingVelocityTolerance times the largest surface speed
+    // Shock propagation (below) is used when heights is given. Then the passes stop as soon as no
+    // contact approaches faster than resting_velocity (of the order of what the forces add in a few
+    // steps), and the slow approaches left are resolved by the shock-propagation pass.
+    const std::vector<double> *heights = nullptr;    // heights[b] = x_b . up
+    Vec3 up = Vec3::UnitZ();                         // against the load (gravity)
+    double resting_velocity = 0.0;
+    int shock_sweeps = 4;    // plastic passes per level before projecting
+  };
 
-// Resolve all contacts by repeated impacts in the given (deterministic) order, Gauss-Seidel style:
-// each impact uses the velocities left by the ones before it, and passes repeat until no contact
-// needs correction or max_sweeps passes were made. Velocities in bodies are updated in place.
-//
-// Supported stacks (a bed resting on a floor under gravity) make these passes converge slowly: the
-// weight has to travel down the contact network one pass at a time. The shock-propagation pass
-// (Guendelman, Bridson & Fedkiw 2003, SIGGRAPH, Sec. 6) takes the bodies in levels from the lowest
-// up; each level is resolved against the walls and the levels below it, which are held fixed
-// (infinite mass) and so stay resolved, with plastic impacts (e = 0). Bodies side by side (joined by
-// contacts within 60 degrees of horizontal) form one level; a level still approaching after
-// shock_sweeps passes moves as one body, its velocity projected onto the set where no contact
-// approaches (the frictionless plastic limit). It ends with no approaching contact, at the price of
-// momentum given to the walls instead of the lower bodies for the slow approaches it resolves.
-SolveResult resolve_contacts(std::vector<Body> &bodies, const std::vector<SolverContact> &contacts,
-                             const SolverOptions &options);
+  // Resolve all contacts by repeated impacts in the given (deterministic) order, Gauss-Seidel style:
+  // each impact uses the velocities left by the ones before it, and passes repeat until no contact
+  // needs correction or max_sweeps passes were made. Velocities in bodies are updated in place.
+  //
+  // Supported stacks (a bed resting on a floor under gravity) make these passes converge slowly: the
+  // weight has to travel down the contact network one pass at a time. The shock-propagation pass
+  // (Guendelman, Bridson & Fedkiw 2003, SIGGRAPH, Sec. 6) takes the bodies in levels from the lowest
+  // up; each level is resolved against the walls and the levels below it, which are held fixed
+  // (infinite mass) and so stay resolved, with plastic impacts (e = 0). Bodies side by side (joined by
+  // contacts within 60 degrees of horizontal) form one level; a level still approaching after
+  // shock_sweeps passes moves as one body, its velocity projected onto the set where no contact
+  // approaches (the frictionless plastic limit). It ends with no approaching contact, at the price of
+  // momentum given to the walls instead of the lower bodies for the slow approaches it resolves.
+  SolveResult resolve_contacts(std::vector<Body> &bodies,
+                               const std::vector<SolverContact> &contacts,
+                               const SolverOptions &options);
 
-// Gauss-Seidel passes only (no shock propagation)
-SolveResult resolve_contacts(std::vector<Body> &bodies, const std::vector<SolverContact> &contacts,
-                             double dt, int max_sweeps);
+  // Gauss-Seidel passes only (no shock propagation)
+  SolveResult resolve_contacts(std::vector<Body> &bodies,
+                               const std::vector<SolverContact> &contacts, double dt,
+                               int max_sweeps);
 
 }    // namespace Collision
 }    // namespace WETLB

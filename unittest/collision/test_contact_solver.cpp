@@ -112,9 +112,9 @@ TEST(ContactSolver, SphereOnWallUnderTwoOthersEndsWithNoApproachingContact)
   ImpactModel wet;
   wet.law = RestitutionLaw::linear(10.0);
   wet.mu = 1.0;    // St << St_c: every impact is perfectly inelastic
-  std::vector<SolverContact> contacts = {
-      floor_contact(0, x0, r, 0.9, 0.0, wet), pair_contact(0, 1, x0, x1c, r, r, 0.9, 0.3, wet),
-      pair_contact(0, 2, x0, x2c, r, r, 0.9, 0.3, wet)};
+  std::vector<SolverContact> contacts = {floor_contact(0, x0, r, 0.9, 0.0, wet),
+                                         pair_contact(0, 1, x0, x1c, r, r, 0.9, 0.3, wet),
+                                         pair_contact(0, 2, x0, x2c, r, r, 0.9, 0.3, wet)};
   const SolveResult res = resolve_contacts(bodies, contacts, dt, 1000);
   ASSERT_TRUE(res.converged()) << "sweeps " << res.sweeps;
   for (const SolverContact &c : contacts) {
@@ -227,7 +227,8 @@ TEST(ContactSolver, ShockPropagationHoldsAPyramidUnderGravity)
     EXPECT_TRUE(res.shock_propagation);
     for (const SolverContact &c : contacts) {
       const Body &b2 = c.body2 >= 0 ? bodies[c.body2] : c.wall;
-      const double c0 = contact_velocity(bodies[c.body1], b2, c.contact.normal).dot(c.contact.normal);
+      const double c0 =
+          contact_velocity(bodies[c.body1], b2, c.contact.normal).dot(c.contact.normal);
       EXPECT_LE(c0, kRestingVelocityTolerance * g * dt)
           << "contact " << c.body1 << "-" << c.body2 << " after " << passes << " passes";
     }

@@ -80,9 +80,10 @@ TEST(StokesNumber, WallLimitReproducesTable1)
   struct Row {
     double rho_p, re, st;
   };
-  const Row rows[] = {
-      {1410.0, 31.4648, 4.0811}, {2160.0, 91.7935, 18.2388}, {7830.0, 311.1846, 224.1352},
-      {8530.0, 330.5544, 259.3714}};
+  const Row rows[] = {{1410.0, 31.4648, 4.0811},
+                      {2160.0, 91.7935, 18.2388},
+                      {7830.0, 311.1846, 224.1352},
+                      {8530.0, 330.5544, 259.3714}};
   const double mu = 0.05748, rho_f = 1208.0, d = 1.27e-2;
   for (const Row &row : rows) {
     const double st4 = stokes_number_dimensionless(row.re, 1.0, row.rho_p / rho_f, 0.0, 0.0);

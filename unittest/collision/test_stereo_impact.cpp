@@ -23,10 +23,7 @@ class Random {
  public:
   explicit Random(unsigned seed) : gen_(seed) {}
   double uniform(double lo, double hi) { return std::uniform_real_distribution<>(lo, hi)(gen_); }
-  double log_uniform(double lo, double hi)
-  {
-    return std::exp(uniform(std::log(lo), std::log(hi)));
-  }
+  double log_uniform(double lo, double hi) { return std::exp(uniform(std::log(lo), std::log(hi))); }
   Vec3 vector(double scale) { return scale * Vec3(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1)); }
   Vec3 unit()
   {
@@ -37,9 +34,9 @@ class Random {
   }
   Eigen::Matrix3d rotation()
   {
-    return Eigen::Quaterniond(Eigen::Vector4d(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1),
-                                              uniform(-1, 1))
-                                  .normalized())
+    return Eigen::Quaterniond(
+               Eigen::Vector4d(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1), uniform(-1, 1))
+                   .normalized())
         .toRotationMatrix();
   }
 
@@ -69,8 +66,14 @@ Pair random_pair(Random &rng, double mass_ratio = -1.0, double e_dry = -1.0, dou
   return p;
 }
 
-double mass(const Body &b) { return 1.0 / b.inv_mass; }
-double inertia(const Body &b) { return kSphereInertiaFactor * mass(b) * b.radius * b.radius; }
+double mass(const Body &b)
+{
+  return 1.0 / b.inv_mass;
+}
+double inertia(const Body &b)
+{
+  return kSphereInertiaFactor * mass(b) * b.radius * b.radius;
+}
 
 Vec3 angular_momentum_about(const Vec3 &point, const Body &b, const Vec3 &x)
 {
@@ -96,8 +99,12 @@ std::pair<Body, Body> paper_closed_form(const Body &b1, const Body &b2, const Co
   if (t.norm() < 1e-12 * b1.v.norm()) t = z.unitOrthogonal();
   const Vec3 x = t.normalized();
   const Vec3 y = z.cross(x);
-  auto local = [&](const Vec3 &w) { return Vec3(w.dot(x), w.dot(y), w.dot(z)); };
-  auto global = [&](const Vec3 &w) { return Vec3(w[0] * x + w[1] * y + w[2] * z); };
+  auto local = [&](const Vec3 &w) {
+    return Vec3(w.dot(x), w.dot(y), w.dot(z));
+  };
+  auto global = [&](const Vec3 &w) {
+    return Vec3(w[0] * x + w[1] * y + w[2] * z);
+  };
   const Vec3 u1 = local(b1.v), u2 = local(b2.v), w1 = local(b1.omega), w2 = local(b2.omega);
   const double r1 = b1.radius, r2 = b2.radius;
   // Eq. 17
@@ -162,10 +169,10 @@ TEST(StereoImpact, MatchesPaperClosedForms)
     const auto expected = paper_closed_form(p.b1, p.b2, p.contact, p.contact.e_dry);
     const double scale = velocity_scale(p);
     collide(p);
-    const double dev = std::max({(p.b1.v - expected.first.v).norm(),
-                                 (p.b2.v - expected.second.v).norm(),
-                                 p.b1.radius * (p.b1.omega - expected.first.omega).norm(),
-                                 p.b2.radius * (p.b2.omega - expected.second.omega).norm()}) /
+    const double dev =
+        std::max({(p.b1.v - expected.first.v).norm(), (p.b2.v - expected.second.v).norm(),
+                  p.b1.radius * (p.b1.omega - expected.first.omega).norm(),
+                  p.b2.radius * (p.b2.omega - expected.second.omega).norm()}) /
         scale;
     worst = std::max(worst, dev);
   }
@@ -255,8 +262,8 @@ TEST(StereoImpact, NormalRestitutionIsExactlyE)
     const Vec3 &n = p.contact.normal;
     const double c0 = contact_velocity(p.b1, p.b2, n).dot(n);
     const Impact imp = collide(p, law, mu);
-    const double expected_st = stokes_number(reduced(mass(p.b1), mass(p.b2)), c0,
-                                             p.contact.reduced_radius, mu);
+    const double expected_st =
+        stokes_number(reduced(mass(p.b1), mass(p.b2)), c0, p.contact.reduced_radius, mu);
     ASSERT_NEAR(imp.stokes, expected_st, 1e-14 * expected_st);
     ASSERT_EQ(imp.restitution, law(p.contact.e_dry, expected_st));
     const double c1 = contact_velocity(p.b1, p.b2, n).dot(n);

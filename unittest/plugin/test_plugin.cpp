@@ -65,11 +65,10 @@ TEST(Plugin, RegistersEveryStyleAndTheyRun)
   for (const char *line :
        {"units si", "atom_style sphere", "boundary p p f", "region box block 0 0.1 0 0.1 0 0.1",
         "create_box 1 box", "create_atoms 1 single 0.05 0.05 0.01",
-        "set atom 1 diameter 0.0127 density 7830 vz -0.5",
-        "pair_style wet/stereo 0.05748 10.0", "pair_coeff 1 1 0.97 0.1",
-        "fix wall all wall/wet/stereo 0.97 0.1 zplane 0.0 NULL", "fix integ all nve/sphere",
-        "compute wet all wet/stereo", "thermo_style custom step c_wet[2]", "timestep 1e-5",
-        "run 2000"})
+        "set atom 1 diameter 0.0127 density 7830 vz -0.5", "pair_style wet/stereo 0.05748 10.0",
+        "pair_coeff 1 1 0.97 0.1", "fix wall all wall/wet/stereo 0.97 0.1 zplane 0.0 NULL",
+        "fix integ all nve/sphere", "compute wet all wet/stereo",
+        "thermo_style custom step c_wet[2]", "timestep 1e-5", "run 2000"})
     lmp->input->one(line);
   Compute *wet = lmp->modify->compute[lmp->modify->find_compute("wet")];
   wet->compute_vector();
