@@ -3,7 +3,7 @@
 
 Each case in regression.json runs a LAMMPS input under mpirun and is judged by
   - its thermo columns against a checked-in reference log (per-column abs/rel tolerances),
-  - physics checks on columns (for example an error column that must stay below a bound),
+  - physics checks on columns: bounds (max, min, abs_max) or the exact largest value (peak),
   - for "compare" cases, a dump written on 1 rank against the same dump written on N ranks,
   - for "restart" cases, a run of 2N steps against N steps, write_restart, read_restart, N steps,
   - for error cases, the ERROR: message LAMMPS must stop with.
@@ -144,6 +144,11 @@ def run_checks(blocks, checks):
             notes.append(f"{label}: min {got:.6g} (bound {check['min']:g})")
             if not got >= check["min"]:
                 failures.append(f"{label}: {col} falls to {got!r} < {check['min']!r}")
+        if "peak" in check:
+            got = max(values)
+            notes.append(f"{label}: largest {got:.6g} (expected {check['peak']:g})")
+            if got != check["peak"]:
+                failures.append(f"{label}: largest {col} is {got!r}, expected {check['peak']!r}")
         if "abs_max" in check:
             got = max(abs(v) for v in values)
             notes.append(f"{label}: max |.| {got:.6g} (bound {check['abs_max']:g})")
