@@ -26,6 +26,13 @@ target_include_directories(wetlb_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/
 target_link_libraries(wetlb_kernels PUBLIC Eigen3::Eigen)
 target_compile_options(wetlb_kernels PRIVATE -Wall -Wextra)
 
+# Pure lattice-Boltzmann kernels: no LAMMPS, no MPI
+add_library(wetlb_lb STATIC
+  lb_coupling/lattice/collision.cpp
+  lb_coupling/lattice/fluid_grid.cpp)
+target_include_directories(wetlb_lb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling/lattice)
+target_compile_options(wetlb_lb PRIVATE -Wall -Wextra -O3)
+
 # LAMMPS styles (thin glue over the kernels)
 set(WETLB_STYLE_SOURCES
   src/pair_wet_stereo.cpp

@@ -9,6 +9,10 @@ add_executable(test_collision
 target_link_libraries(test_collision PRIVATE wetlb_kernels GTest::gtest_main)
 gtest_discover_tests(test_collision TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
+add_executable(test_lb lb/test_d3q19.cpp lb/test_fluid_grid.cpp)
+target_link_libraries(test_lb PRIVATE wetlb_lb GTest::gtest_main)
+gtest_discover_tests(test_lb TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
+
 # the plugin: loaded with dlopen into a LAMMPS instance that does not link the styles
 add_executable(test_plugin plugin/test_plugin.cpp)
 target_link_libraries(test_plugin PRIVATE WETLB::lammps_headers WETLB::lammps_library GTest::gtest

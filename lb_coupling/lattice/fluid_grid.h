@@ -1,0 +1,75 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   WETLB - a block of D3Q19 lattice nodes with one halo layer, two population grids (A/B), fused
+   pull stream-collide. Pure physics: no LAMMPS or MPI header may be included here.
+------------------------------------------------------------------------- */
+
+#ifndef WETLB_LB_FLUID_GRID_H
+#define WETLB_LB_FLUID_GRID_H
+
+#include "collision.h"
+
+#include <cstddef>
+#include <vector>
+
+namespace WETLB {
+namespace LB {
+
+// Storage: structure of arrays, population q of node n at f[q * nodes() + n], nodes in x-fastest
+// order over the block including its halo (indices -1 .. n for each dimension). Two grids: the
+// kernel pulls post-collision populations from the current grid (f_q(x, t+1) = f*_q(x - c_q, t)),
+// collides, and writes the next grid; then they swap. 2 x 19 doubles per node.
+class FluidGrid {
+ public:
+  FluidGrid(int nx, int ny, int nz);
+
+  int size(int dim) const { return n_[dim]; }
+  std::size_t nodes() const { return nodes_; }
+  std::size_t interior_nodes() const { return static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]; }
+  // node index of (i, j, k), each from -1 (lower halo) to n (upper halo)
+  std::size_t index(int i, int j, int k) const
+  {
+    return (static_cast<std::size_t>(k + 1) * (n_[1] + 2) + (j + 1)) * (n_[0] + 2) + (i + 1);
+  }
+  double *populations() { return f_.data(); }
+  const double *populations() const { return f_.data(); }
+  double &f(int q, std::size_t node) { return f_[q * nodes_ + node]; }
+  double f(int q, std::size_t node) const { return f_[q * nodes_ + node]; }
+
+  // every interior node at equilibrium with density rho and velocity u
+  void set_equilibrium(double rho, const double u[3]);
+  void set_equilibrium(int i, int j, int k, double rho, const double u[3]);
+
+  // one lattice step: pull-stream from the current grid (halo filled) and collide into the next,
+  // then swap. force: a uniform body force density (lattice units), per node.
+  void stream_collide(const CollisionParameters &p, const double force[3]);
+
+  // density and velocity of an interior node at the last step (the current grid holds post-collision
+  // populations; force is the body force of that step)
+  void node_moments(int i, int j, int k, const double force[3], double &rho, double u[3]) const;
+
+  // Halo of the current grid. Faces are exchanged in the order x, y, z; a face of dimension d spans
+  // the halos of the dimensions before d and the interior of those after it, so that edges are
+  // filled by the later exchanges.
+  std::size_t face_values(int dim) const;    // doubles in one face (19 per node)
+  void pack_face(int dim, int side, double *buffer) const;    // interior layer next to the face
+  void unpack_halo(int dim, int side, const double *buffer);  // into the halo layer
+  void copy_periodic(int dim);                                // one block periodic in dim
+  // Halfway bounce-back on the face (dim, side = -1 lower / +1 upper), wall moving with u_wall:
+  // the halo node g gets f_q(g) = f*_{-q}(g + c_q) + 6 w_q rho_w c_q . u_wall for the directions
+  // that point into the block. Call after all exchanges: it covers the whole face with halos.
+  void fill_wall(int dim, int side, const double u_wall[3], double rho_wall = 1.0);
+
+ private:
+  int n_[3];
+  std::size_t nodes_;
+  std::vector<double> f_, next_;
+  long offset_[D3Q19::Q];    // index offset of the source node x - c_q
+
+  void face_range(int dim, int lo[3], int hi[3]) const;
+  template <CollisionOperator OP> void kernel(const CollisionParameters &p, const double force[3]);
+};
+
+}    // namespace LB
+}    // namespace WETLB
+
+#endif
