@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(WETLB_ENABLE_TESTS "Build the unit and regression tests" ON)
+option(WETLB_NATIVE "Compile the lattice-Boltzmann kernels for this machine's CPU (-march=native)" ON)
 set(LAMMPS_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/.deps/lammps-src" CACHE PATH
     "LAMMPS source tree whose src/ provides the headers (scripts/setup-debian.sh fetches Debian's)")
 
@@ -32,6 +33,9 @@ add_library(wetlb_lb STATIC
   lb_coupling/lattice/fluid_grid.cpp)
 target_include_directories(wetlb_lb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling/lattice)
 target_compile_options(wetlb_lb PRIVATE -Wall -Wextra -O3)
+if(WETLB_NATIVE)
+  target_compile_options(wetlb_lb PRIVATE -march=native)
+endif()
 
 # LAMMPS styles (thin glue over the kernels)
 set(WETLB_STYLE_SOURCES
@@ -60,3 +64,8 @@ if(WETLB_ENABLE_TESTS)
   enable_testing()
   add_subdirectory(unittest)
 endif()
+
+# benchmarks (their figures are printed, never asserted)
+add_executable(lb_kernel_bench bench/lb_kernel_bench.cpp)
+target_link_libraries(lb_kernel_bench PRIVATE wetlb_lb)
+target_compile_options(lb_kernel_bench PRIVATE -O3)

@@ -32,23 +32,179 @@ void FluidGrid::set_equilibrium(int i, int j, int k, double rho, const double u[
   for (int q = 0; q < D3Q19::Q; q++) f_[q * nodes_ + n] = equilibrium(q, rho, u);
 }
 
+namespace {
+// moments of one row of nodes
+struct Row {
+  const double *rho, *ux, *uy, *uz, *usq, *uf;
+  const double *pxx, *pyy, *pzz, *pxy, *pxz, *pyz, *trace;    // Pi_neq (regularized only)
+};
+
+// density, momentum and (if wanted) second moment of the pulled populations along a row, in one
+// pass with every direction in registers (the velocities are compile-time constants)
+template <bool kSecondMoment>
+inline void row_moments(int nx, const double *const src[D3Q19::Q], double *__restrict rho,
+                        double *__restrict jx, double *__restrict jy, double *__restrict jz,
+                        double *__restrict pxx, double *__restrict pyy, double *__restrict pzz,
+                        double *__restrict pxy, double *__restrict pxz, double *__restrict pyz)
+{
+  const double *__restrict s[D3Q19::Q];
+  for (int q = 0; q < D3Q19::Q; q++) s[q] = src[q];
+  for (int i = 0; i < nx; i++) {
+    double r = 0.0, x = 0.0, y = 0.0, z = 0.0;
+    double xx = 0.0, yy = 0.0, zz = 0.0, xy = 0.0, xz = 0.0, yz = 0.0;
+#pragma GCC unroll 19
+    for (int q = 0; q < D3Q19::Q; q++) {
+      const double g = s[q][i];
+      const int cx = D3Q19::c[q][0], cy = D3Q19::c[q][1], cz = D3Q19::c[q][2];
+      r += g;
+      x += cx * g;
+      y += cy * g;
+      z += cz * g;
+      if constexpr (kSecondMoment) {
+        xx += cx * cx * g;
+        yy += cy * cy * g;
+        zz += cz * cz * g;
+        xy += cx * cy * g;
+        xz += cx * cz * g;
+        yz += cy * cz * g;
+      }
+    }
+    rho[i] = r;
+    jx[i] = x;
+    jy[i] = y;
+    jz[i] = z;
+    if constexpr (kSecondMoment) {
+      pxx[i] = xx;
+      pyy[i] = yy;
+      pzz[i] = zz;
+      pxy[i] = xy;
+      pxz[i] = xz;
+      pyz[i] = yz;
+    }
+  }
+}
+
+// post-collision populations of the directions q and q + 1 (opposite) along a row
+template <CollisionOperator OP>
+inline void collide_pair(int nx, int q, const double *__restrict sq, const double *__restrict sr,
+                         double *__restrict dq, double *__restrict dr, const Row &m,
+                         const double force[3], double wp, double wm)
+{
+  const double cx = D3Q19::c[q][0], cy = D3Q19::c[q][1], cz = D3Q19::c[q][2];
+  const double w = D3Q19::w[q];
+  const double cf = cx * force[0] + cy * force[1] + cz * force[2];
+  const double sp = 1.0 - 0.5 * wp, sm = 1.0 - 0.5 * wm;
+  const double c2[6] = {cx * cx, cy * cy, cz * cz, 2 * cx * cy, 2 * cx * cz, 2 * cy * cz};
+  const double *__restrict rho = m.rho;
+  const double *__restrict ux = m.ux;
+  const double *__restrict uy = m.uy;
+  const double *__restrict uz = m.uz;
+  const double *__restrict usq = m.usq;
+  const double *__restrict uf = m.uf;
+  for (int i = 0; i < nx; i++) {
+    const double cu = cx * ux[i] + cy * uy[i] + cz * uz[i];
+    // equilibrium and source split into even and odd parts in c
+    const double even_eq = w * rho[i] * (1.0 + 4.5 * cu * cu - 1.5 * usq[i]);
+    const double odd_eq = w * rho[i] * 3.0 * cu;
+    const double even_src = w * (-3.0 * uf[i] + 9.0 * cu * cf);
+    const double odd_src = w * 3.0 * cf;
+    if constexpr (OP == CollisionOperator::Regularized) {
+      const double qpi = c2[0] * m.pxx[i] + c2[1] * m.pyy[i] + c2[2] * m.pzz[i] + c2[3] * m.pxy[i] +
+          c2[4] * m.pxz[i] + c2[5] * m.pyz[i] - D3Q19::cs2 * m.trace[i];
+      const double even_neq = (1.0 - wp) * w * 4.5 * qpi;
+      const double odd_neq = (1.0 - wp) * w * (-1.5 * cf);
+      dq[i] = even_eq + odd_eq + even_neq + odd_neq + sp * (even_src + odd_src);
+      dr[i] = even_eq - odd_eq + even_neq - odd_neq + sp * (even_src - odd_src);
+    } else {
+      const double fp = 0.5 * (sq[i] + sr[i]), fm = 0.5 * (sq[i] - sr[i]);
+      const double dp = -wp * (fp - even_eq) + sp * even_src;
+      const double dm = -wm * (fm - odd_eq) + sm * odd_src;
+      dq[i] = sq[i] + dp + dm;
+      dr[i] = sr[i] + dp - dm;
+    }
+  }
+}
+}    // namespace
+
+// The fused kernel works on one row of nodes (along x) at a time, with the loop over the row
+// innermost so that the compiler vectorizes it: first the moments of the pulled populations
+// (density, momentum and, for the regularized operator, the second moment), then the collision of
+// each pair of opposite directions. The arithmetic is that of collide<OP> (collision.h), which the
+// tests compare it with.
 template <CollisionOperator OP>
 void FluidGrid::kernel(const CollisionParameters &p, const double force[3])
 {
   constexpr int Q = D3Q19::Q;
-  const double *__restrict src = f_.data();
-  double *__restrict dst = next_.data();
+  constexpr bool kSecondMoment = OP == CollisionOperator::Regularized;
   const std::size_t stride = nodes_;
+  const int nx = n_[0];
+  work_.resize(13 * static_cast<std::size_t>(nx));
+  double *__restrict rho = work_.data();
+  double *__restrict ux = rho + nx;
+  double *__restrict uy = ux + nx;
+  double *__restrict uz = uy + nx;
+  double *__restrict pxx = uz + nx;
+  double *__restrict pyy = uz + 2 * nx;
+  double *__restrict pzz = uz + 3 * nx;
+  double *__restrict pxy = uz + 4 * nx;
+  double *__restrict pxz = uz + 5 * nx;
+  double *__restrict pyz = uz + 6 * nx;
+  double *__restrict usq = uz + 7 * nx;
+  double *__restrict uf = uz + 8 * nx;
+  double *__restrict trace = uz + 9 * nx;
+  const double fx = force[0], fy = force[1], fz = force[2];
+  const double wp = p.omega_plus;
+  const double wm = OP == CollisionOperator::TRT ? p.omega_minus : p.omega_plus;
+  const double sp = 1.0 - 0.5 * wp;
+
   for (int k = 0; k < n_[2]; k++)
     for (int j = 0; j < n_[1]; j++) {
       const std::size_t row = index(0, j, k);
-      for (int i = 0; i < n_[0]; i++) {
-        const std::size_t node = row + i;
-        double fl[Q];
-        for (int q = 0; q < Q; q++) fl[q] = src[q * stride + node + offset_[q]];
-        double rho, u[3];
-        collide<OP>(fl, force, p, rho, u);
-        for (int q = 0; q < Q; q++) dst[q * stride + node] = fl[q];
+      const double *__restrict s0 = f_.data() + row + offset_[0];
+      const double *src[Q];
+      for (int q = 0; q < Q; q++) src[q] = f_.data() + q * stride + row + offset_[q];
+      row_moments<kSecondMoment>(nx, src, rho, ux, uy, uz, pxx, pyy, pzz, pxy, pxz, pyz);
+      for (int i = 0; i < nx; i++) {
+        const double inv = 1.0 / rho[i];
+        ux[i] = (ux[i] + 0.5 * fx) * inv;
+        uy[i] = (uy[i] + 0.5 * fy) * inv;
+        uz[i] = (uz[i] + 0.5 * fz) * inv;
+        usq[i] = ux[i] * ux[i] + uy[i] * uy[i] + uz[i] * uz[i];
+        uf[i] = ux[i] * fx + uy[i] * fy + uz[i] * fz;
+      }
+      if constexpr (kSecondMoment)
+        for (int i = 0; i < nx; i++) {
+          // Pi_neq = Pi - rho cs2 I - rho u u
+          const double r = rho[i];
+          pxx[i] -= r * (D3Q19::cs2 + ux[i] * ux[i]);
+          pyy[i] -= r * (D3Q19::cs2 + uy[i] * uy[i]);
+          pzz[i] -= r * (D3Q19::cs2 + uz[i] * uz[i]);
+          pxy[i] -= r * ux[i] * uy[i];
+          pxz[i] -= r * ux[i] * uz[i];
+          pyz[i] -= r * uy[i] * uz[i];
+          trace[i] = pxx[i] + pyy[i] + pzz[i];
+        }
+
+      // rest population
+      {
+        double *__restrict d0 = next_.data() + row;
+        const double w0 = D3Q19::w[0];
+        for (int i = 0; i < nx; i++) {
+          const double feq = w0 * rho[i] * (1.0 - 1.5 * usq[i]);
+          const double src = w0 * (-3.0 * uf[i]);
+          if constexpr (OP == CollisionOperator::Regularized)
+            d0[i] = feq + (1.0 - wp) * w0 * (-4.5 * D3Q19::cs2 * trace[i]) + sp * src;
+          else
+            d0[i] = s0[i] - wp * (s0[i] - feq) + sp * src;
+        }
+      }
+      // pairs of opposite directions q, q + 1
+      for (int q = 1; q < Q; q += 2) {
+        const int r = q + 1;
+        Row row_data{rho, ux, uy, uz, usq, uf, pxx, pyy, pzz, pxy, pxz, pyz, trace};
+        collide_pair<OP>(nx, q, f_.data() + q * stride + row + offset_[q],
+                         f_.data() + r * stride + row + offset_[r], next_.data() + q * stride + row,
+                         next_.data() + r * stride + row, row_data, force, wp, wm);
       }
     }
 }

@@ -63,6 +63,7 @@ class FluidGrid {
   int n_[3];
   std::size_t nodes_;
   std::vector<double> f_, next_;
+  std::vector<double> work_;    // moments of one row
   long offset_[D3Q19::Q];    // index offset of the source node x - c_q
 
   void face_range(int dim, int lo[3], int hi[3]) const;

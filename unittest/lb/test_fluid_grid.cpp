@@ -120,7 +120,8 @@ TEST(FluidGrid, PeriodicBoxConservesMassAndMomentum)
     momentum(j1);
     EXPECT_NEAR(total_mass(h), m0, 1e-12 * m0) << operator_name(op);
     for (int d = 0; d < 3; d++)
-      EXPECT_NEAR(j1[d] - j0[d], steps * 240 * force[d], 1e-13) << operator_name(op) << " " << d;
+      EXPECT_NEAR(j1[d] - j0[d], steps * 240 * force[d], 1e-12)    // round-off of 1e6 sums
+          << operator_name(op) << " " << d;
   }
 }
 
