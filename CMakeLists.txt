@@ -44,10 +44,12 @@ set(WETLB_STYLE_SOURCES
   src/fix_wet_stereo_collide.cpp
   src/compute_wet_stereo.cpp
   src/wetlb_styles.cpp
-  src/wet_stereo_settings.cpp)
+  src/wet_stereo_settings.cpp
+  lb_coupling/fix_lb_ibm.cpp)
 add_library(wetlb_styles STATIC ${WETLB_STYLE_SOURCES})
-target_include_directories(wetlb_styles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(wetlb_styles PUBLIC wetlb_kernels WETLB::lammps_headers MPI::MPI_CXX)
+target_include_directories(wetlb_styles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
+                           ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling)
+target_link_libraries(wetlb_styles PUBLIC wetlb_kernels wetlb_lb WETLB::lammps_headers MPI::MPI_CXX)
 target_compile_options(wetlb_styles PRIVATE -Wall)
 
 # Product 1: lmp, Debian's LAMMPS library with every WETLB style registered
@@ -56,8 +58,9 @@ target_link_libraries(lmp PRIVATE wetlb_styles WETLB::lammps_library)
 
 # Product 2: a plugin for LAMMPS builds with the PLUGIN package ("plugin load wetlbplugin.so")
 add_library(wetlbplugin MODULE src/plugin.cpp ${WETLB_STYLE_SOURCES})
-target_include_directories(wetlbplugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(wetlbplugin PRIVATE wetlb_kernels WETLB::lammps_headers MPI::MPI_CXX)
+target_include_directories(wetlbplugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
+                           ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling)
+target_link_libraries(wetlbplugin PRIVATE wetlb_kernels wetlb_lb WETLB::lammps_headers MPI::MPI_CXX)
 set_target_properties(wetlbplugin PROPERTIES PREFIX "" SUFFIX ".so")
 
 if(WETLB_ENABLE_TESTS)

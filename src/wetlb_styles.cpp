@@ -5,6 +5,7 @@
 #include "wetlb_styles.h"
 
 #include "compute_wet_stereo.h"
+#include "fix_lb_ibm.h"
 #include "fix_wall_wet_stereo.h"
 #include "fix_wet_stereo_collide.h"
 #include "force.h"
@@ -36,6 +37,8 @@ const std::vector<StyleEntry> &styles()
        &make_other<FixWallWetStereo>},
       {StyleKind::Fix, FixWetStereoCollide::kId, "internal: resolves wet stereomechanical impacts",
        nullptr, &make_other<FixWetStereoCollide>},
+      {StyleKind::Fix, "lb/ibm", "D3Q19 lattice-Boltzmann fluid", nullptr,
+       &make_other<FixLbIbm>},
       {StyleKind::Compute, "wet/stereo", "statistics of wet stereomechanical impacts", nullptr,
        &make_other<ComputeWetStereo>},
   };

@@ -51,3 +51,7 @@ foreach(i RANGE ${_last})
   add_test(NAME error.${_err} COMMAND ${WETLB_PYTHON} ${_regress} --lmp $<TARGET_FILE:lmp> --error ${_err})
   set_tests_properties(error.${_err} PROPERTIES TIMEOUT 120)
 endforeach()
+
+add_test(NAME lammps.lb_poiseuille_convergence
+         COMMAND ${WETLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/lb_convergence.py --lmp $<TARGET_FILE:lmp>)
+set_tests_properties(lammps.lb_poiseuille_convergence PROPERTIES TIMEOUT 600)

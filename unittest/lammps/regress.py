@@ -196,7 +196,35 @@ def run_case(args, name, case):
         extra = case.get("args", [])
         kind = case.get("kind", "thermo")
         start = time.time()
-        if kind == "restart":
+        if kind == "restart_thermo":
+            rc1, full_log, s1 = run_lammps(args.lmp, case_input(case), np_, workdir,
+                                           extra + ["-var", "mode", "full"])
+            rc2, _, s2 = run_lammps(args.lmp, case_input(case), np_, workdir,
+                                    extra + ["-var", "mode", "first"])
+            rc3, log, s3 = run_lammps(args.lmp, case_input(case), np_, workdir,
+                                      extra + ["-var", "mode", "second"])
+            for rc, screen in ((rc1, s1), (rc2, s2), (rc3, s3)):
+                if rc != 0:
+                    failures.append(f"lmp exited with {rc}:\n{screen[-3000:]}")
+            if not failures:
+                full = {}
+                for header, rows in parse_thermo(full_log):
+                    for row in rows:
+                        full[row[0]] = (header, row)
+                worst, compared = 0.0, 0
+                for header, rows in parse_thermo(log):
+                    for row in rows:
+                        if row[0] not in full or full[row[0]][0] != header:
+                            continue
+                        compared += 1
+                        for a, b in zip(row, full[row[0]][1]):
+                            worst = max(worst, abs(a - b))
+                notes.append(f"restart: {compared} thermo rows, largest difference {worst:.3g}")
+                if compared == 0:
+                    failures.append("restart: no common thermo rows")
+                elif worst > case.get("max_difference", 0.0):
+                    failures.append(f"restart differs from the straight run by {worst!r}")
+        elif kind == "restart":
             rc1, _, s1 = run_lammps(args.lmp, case_input(case), np_, workdir,
                                     extra + ["-var", "mode", "full"])
             shutil.move(os.path.join(workdir, case["dump"]), os.path.join(workdir, "full.dump"))
@@ -242,17 +270,20 @@ def run_case(args, name, case):
                 notes.append(f"1 vs {np_} ranks: largest difference {diff:.3g} ({where or 'none'})")
                 if diff > case.get("max_difference", 0.0):
                     failures.append(f"1 vs {np_} ranks differ by {diff!r} at {where}")
-        ref = reference_log(name, np_)
-        if args.update:
+        ref_np = case.get("reference_np", np_)
+        ref = reference_log(name, ref_np)
+        if args.update and ref_np != np_:
+            notes.append(f"compared with the {ref_np}-rank reference, not written")
+        elif args.update:
             stamp = time.strftime("%d%b%y").lstrip("0")
             target = os.path.join(REFERENCE_DIR, f"log.{stamp}.{name}.g++.{np_}")
             if ref and ref != target:
                 os.remove(ref)
             shutil.copy(os.path.join(workdir, "log.lammps"), target)
             notes.append(f"reference written: {os.path.relpath(target, HERE)}")
-        elif ref is None:
-            failures.append(f"no reference log for {name} on {np_} rank(s) in {REFERENCE_DIR}")
-        else:
+        if ref is None and not (args.update and ref_np == np_):
+            failures.append(f"no reference log for {name} on {ref_np} rank(s) in {REFERENCE_DIR}")
+        elif ref is not None and not (args.update and ref_np == np_):
             f, worst = compare_thermo(blocks, parse_thermo(open(ref).read()),
                                       case.get("tolerance", {}))
             failures += f[:20]

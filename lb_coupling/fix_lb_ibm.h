@@ -1,0 +1,76 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   WETLB - lattice-Boltzmann fluid for LAMMPS
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(lb/ibm,FixLbIbm);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_LB_IBM_H
+#define LMP_FIX_LB_IBM_H
+
+#include "fix.h"
+#include "fluid_grid.h"
+
+#include <memory>
+#include <string>
+
+namespace LAMMPS_NS {
+
+// D3Q19 lattice-Boltzmann fluid on LAMMPS's domain decomposition: each rank owns the nodes whose
+// centres lie in its subdomain, with one halo layer exchanged by MPI. Periodic where the box is
+// periodic, halfway bounce-back walls (optionally moving) on the other faces, a uniform body force.
+// This issue's fluid runs on its own; the spheres of the group are coupled in a later issue.
+class FixLbIbm : public Fix {
+ public:
+  FixLbIbm(class LAMMPS *, int, char **);
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void post_force(int) override;
+  double compute_vector(int) override;
+  void write_restart_file(const char *) override;
+  double memory_usage() override;
+
+  double lattice_spacing() const { return dx_; }
+  double viscosity() const { return mu_; }
+
+ private:
+  double rho_f_, mu_, dx_;
+  int nevery_;
+  WETLB::LB::CollisionOperator op_;
+  double magic_;
+  double body_force_[3];          // force per volume (LAMMPS units)
+  double wall_velocity_[3][2][3];  // [dim][lo/hi][component] (LAMMPS velocity units)
+  double umax_;                   // expected largest velocity, for the Mach number report
+  int check_every_;               // lattice steps between NaN / Mach checks
+  int vtk_every_;
+  std::string vtk_prefix_, read_fluid_;
+
+  // lattice
+  int global_n_[3], offset_[3], local_n_[3];
+  double dt_lb_, tau_, velocity_scale_, force_scale_;
+  WETLB::LB::CollisionParameters params_;
+  double force_lb_[3], wall_lb_[3][2][3];
+  std::unique_ptr<WETLB::LB::FluidGrid> grid_;
+  bigint lattice_steps_;
+  double mass0_;
+  bigint diagnostics_step_;
+  double diagnostics_[7];
+
+  void build_lattice();
+  void exchange_halos();
+  void lattice_step();
+  void check_state();
+  void compute_diagnostics();
+  void write_vtk();
+  void read_fluid_state();
+  double local_mass() const;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif
