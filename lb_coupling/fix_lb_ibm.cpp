@@ -361,16 +361,16 @@ double FixLbIbm::compute_vector(int n)
   return diagnostics_[n];
 }
 
-// VTK XML image data: one piece per rank (.vti) and a .pvti that ParaView opens; node values at the
-// node positions (cell centres of the lattice), velocity and density in LAMMPS units
+// VTK XML image data: one piece per rank (.vti) and a .pvti that ParaView opens. A lattice node is a
+// VTK cell (the nodes sit at cell centres), so the values are cell data and the image's points are
+// the cell corners, from boxlo with spacing dx; velocity and density in LAMMPS units.
 void FixLbIbm::write_vtk()
 {
   const std::string base = fmt::format("{}.{}", vtk_prefix_, update->ntimestep);
-  const double origin[3] = {domain->boxlo[0] + 0.5 * dx_, domain->boxlo[1] + 0.5 * dx_,
-                            domain->boxlo[2] + 0.5 * dx_};
-  auto extent = [&](const int lo[3], const int n[3]) {
-    return fmt::format("{} {} {} {} {} {}", lo[0], lo[0] + n[0] - 1, lo[1], lo[1] + n[1] - 1, lo[2],
-                       lo[2] + n[2] - 1);
+  const double *origin = domain->boxlo;
+  auto extent = [&](const int lo[3], const int n[3]) {    // in points: n cells need n + 1
+    return fmt::format("{} {} {} {} {} {}", lo[0], lo[0] + n[0], lo[1], lo[1] + n[1], lo[2],
+                       lo[2] + n[2]);
   };
   const std::string piece = fmt::format("{}.{}.vti", base, comm->me);
   FILE *fp = fopen(piece.c_str(), "w");
@@ -379,7 +379,7 @@ void FixLbIbm::write_vtk()
   fmt::print(fp,
              "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"0.1\" "
              "byte_order=\"LittleEndian\">\n<ImageData WholeExtent=\"{}\" Origin=\"{} {} {}\" "
-             "Spacing=\"{} {} {}\">\n<Piece Extent=\"{}\">\n<PointData Scalars=\"density\" "
+             "Spacing=\"{} {} {}\">\n<Piece Extent=\"{}\">\n<CellData Scalars=\"density\" "
              "Vectors=\"velocity\">\n",
              ext, origin[0], origin[1], origin[2], dx_, dx_, dx_, ext);
   std::vector<double> rho_v, vel;
@@ -397,7 +397,7 @@ void FixLbIbm::write_vtk()
                  "NumberOfComponents=\"3\" format=\"ascii\">\n");
   for (std::size_t m = 0; m < vel.size(); m += 3)
     fmt::print(fp, "{:.17g} {:.17g} {:.17g}\n", vel[m], vel[m + 1], vel[m + 2]);
-  fmt::print(fp, "</DataArray>\n</PointData>\n</Piece>\n</ImageData>\n</VTKFile>\n");
+  fmt::print(fp, "</DataArray>\n</CellData>\n</Piece>\n</ImageData>\n</VTKFile>\n");
   fclose(fp);
 
   // the .pvti lists every piece with its extent
@@ -415,10 +415,10 @@ void FixLbIbm::write_vtk()
     fmt::print(fp,
                "<?xml version=\"1.0\"?>\n<VTKFile type=\"PImageData\" version=\"0.1\" "
                "byte_order=\"LittleEndian\">\n<PImageData WholeExtent=\"{}\" GhostLevel=\"0\" "
-               "Origin=\"{} {} {}\" Spacing=\"{} {} {}\">\n<PPointData Scalars=\"density\" "
+               "Origin=\"{} {} {}\" Spacing=\"{} {} {}\">\n<PCellData Scalars=\"density\" "
                "Vectors=\"velocity\">\n<PDataArray type=\"Float64\" Name=\"density\"/>\n"
                "<PDataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\"/>\n"
-               "</PPointData>\n",
+               "</PCellData>\n",
                extent(zero, global_n_), origin[0], origin[1], origin[2], dx_, dx_, dx_);
     for (int p = 0; p < comm->nprocs; p++) {
       const std::string file = fmt::format("{}.{}.vti", base, p);
