@@ -1,6 +1,7 @@
 // Fluid-only throughput of the D3Q19 kernel (million lattice updates per second) on one core, beside
 // the STREAM-triad bandwidth measured in the same run and the fraction of the bandwidth limit.
 //   lb_kernel_bench [nx ny nz steps operator]      operator: bgk | trt | regularized
+//   lb_kernel_bench --stream                       STREAM triad only (GB/s)
 
 #include "fluid_grid.h"
 
@@ -61,6 +62,10 @@ double mlups(int nx, int ny, int nz, int steps, CollisionOperator op)
 
 int main(int argc, char **argv)
 {
+  if (argc == 2 && std::string(argv[1]) == "--stream") {
+    std::printf("%.3f\n", stream_triad_gbs());
+    return 0;
+  }
   const double bandwidth = stream_triad_gbs();
   // a cell update reads and writes 19 doubles: 304 bytes (456 with write-allocate)
   const double bytes = 2.0 * 19 * 8;

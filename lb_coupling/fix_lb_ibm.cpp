@@ -252,7 +252,9 @@ void FixLbIbm::exchange_halos()
     const int lower = lower_edge ? MPI_PROC_NULL : comm->procneigh[d][0];
     const int upper = upper_edge ? MPI_PROC_NULL : comm->procneigh[d][1];
     const std::size_t n = grid_->face_values(d);
-    std::vector<double> send(n), recv(n);
+    send_.resize(n);
+    recv_.resize(n);
+    std::vector<double> &send = send_, &recv = recv_;
     // upward: my upper layer to the upper neighbour's lower halo
     grid_->pack_face(d, +1, send.data());
     MPI_Sendrecv(send.data(), static_cast<int>(n), MPI_DOUBLE, upper, 0, recv.data(),

@@ -16,6 +16,7 @@ FixStyle(lb/ibm,FixLbIbm);
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace LAMMPS_NS {
 
@@ -55,6 +56,7 @@ class FixLbIbm : public Fix {
   WETLB::LB::CollisionParameters params_;
   double force_lb_[3], wall_lb_[3][2][3];
   std::unique_ptr<WETLB::LB::FluidGrid> grid_;
+  std::vector<double> send_, recv_;    // halo exchange buffers
   bigint lattice_steps_;
   double mass0_;
   bigint diagnostics_step_;

@@ -126,6 +126,64 @@ inline void collide_pair(int nx, int q, const double *__restrict sq, const doubl
 }
 }    // namespace
 
+// One pass over a row for BGK and TRT: the 19 pulled populations of a node in registers, the loops
+// over directions unrolled at compile time, the loop over the row vectorized.
+template <CollisionOperator OP>
+inline void collide_row_fused(int nx, const double *const src[D3Q19::Q],
+                              double *const dst[D3Q19::Q], const double force[3], double wp,
+                              double wm)
+{
+  constexpr int Q = D3Q19::Q;
+  const double fx = force[0], fy = force[1], fz = force[2];
+  const double sp = 1.0 - 0.5 * wp, sm = 1.0 - 0.5 * wm;
+  const double *__restrict s[Q];
+  double *__restrict d[Q];
+#pragma GCC unroll 19
+  for (int q = 0; q < Q; q++) {
+    s[q] = src[q];
+    d[q] = dst[q];
+  }
+#pragma GCC ivdep
+  for (int i = 0; i < nx; i++) {
+    double f[Q];
+#pragma GCC unroll 19
+    for (int q = 0; q < Q; q++) f[q] = s[q][i];
+    double rho = 0.0, jx = 0.0, jy = 0.0, jz = 0.0;
+#pragma GCC unroll 19
+    for (int q = 0; q < Q; q++) {
+      rho += f[q];
+      jx += D3Q19::c[q][0] * f[q];
+      jy += D3Q19::c[q][1] * f[q];
+      jz += D3Q19::c[q][2] * f[q];
+    }
+    const double inv = 1.0 / rho;
+    const double ux = (jx + 0.5 * fx) * inv, uy = (jy + 0.5 * fy) * inv, uz = (jz + 0.5 * fz) * inv;
+    const double usq = ux * ux + uy * uy + uz * uz;
+    const double uf = ux * fx + uy * fy + uz * fz;
+    {
+      const double w0 = D3Q19::w[0];
+      const double feq = w0 * rho * (1.0 - 1.5 * usq);
+      d[0][i] = f[0] - wp * (f[0] - feq) + sp * w0 * (-3.0 * uf);
+    }
+#pragma GCC unroll 9
+    for (int q = 1; q < Q; q += 2) {
+      const double cx = D3Q19::c[q][0], cy = D3Q19::c[q][1], cz = D3Q19::c[q][2];
+      const double w = D3Q19::w[q];
+      const double cf = cx * fx + cy * fy + cz * fz;
+      const double cu = cx * ux + cy * uy + cz * uz;
+      const double even_eq = w * rho * (1.0 + 4.5 * cu * cu - 1.5 * usq);
+      const double odd_eq = w * rho * 3.0 * cu;
+      const double even_src = w * (-3.0 * uf + 9.0 * cu * cf);
+      const double odd_src = w * 3.0 * cf;
+      const double fp = 0.5 * (f[q] + f[q + 1]), fm = 0.5 * (f[q] - f[q + 1]);
+      const double dp = -wp * (fp - even_eq) + sp * even_src;
+      const double dm = -wm * (fm - odd_eq) + sm * odd_src;
+      d[q][i] = f[q] + dp + dm;
+      d[q + 1][i] = f[q + 1] + dp - dm;
+    }
+  }
+}
+
 // The fused kernel works on one row of nodes (along x) at a time, with the loop over the row
 // innermost so that the compiler vectorizes it: first the moments of the pulled populations
 // (density, momentum and, for the regularized operator, the second moment), then the collision of
@@ -156,6 +214,21 @@ void FluidGrid::kernel(const CollisionParameters &p, const double force[3])
   const double wp = p.omega_plus;
   const double wm = OP == CollisionOperator::TRT ? p.omega_minus : p.omega_plus;
   const double sp = 1.0 - 0.5 * wp;
+
+  if constexpr (OP != CollisionOperator::Regularized) {
+    for (int k = 0; k < n_[2]; k++)
+      for (int j = 0; j < n_[1]; j++) {
+        const std::size_t row = index(0, j, k);
+        const double *src[Q];
+        double *dst[Q];
+        for (int q = 0; q < Q; q++) {
+          src[q] = f_.data() + q * stride + row + offset_[q];
+          dst[q] = next_.data() + q * stride + row;
+        }
+        collide_row_fused<OP>(nx, src, dst, force, wp, wm);
+      }
+    return;
+  }
 
   for (int k = 0; k < n_[2]; k++)
     for (int j = 0; j < n_[1]; j++) {
@@ -245,49 +318,74 @@ void FluidGrid::face_range(int dim, int lo[3], int hi[3]) const
   }
 }
 
+// the 5 directions that cross a face of dimension dim towards side (c[q][dim] == side)
+namespace {
+int crossing(int dim, int side, int q[5])
+{
+  int n = 0;
+  for (int k = 0; k < D3Q19::Q; k++)
+    if (D3Q19::c[k][dim] == side) q[n++] = k;
+  return n;
+}
+}    // namespace
+
 std::size_t FluidGrid::face_values(int dim) const
 {
   int lo[3], hi[3];
   face_range(dim, lo, hi);
-  std::size_t count = D3Q19::Q;
+  std::size_t count = 5;
   for (int d = 0; d < 3; d++)
     if (d != dim) count *= hi[d] - lo[d];
   return count;
 }
 
+// the layer next to the face (dim, side), populations leaving through it
 void FluidGrid::pack_face(int dim, int side, double *buffer) const
 {
-  int lo[3], hi[3];
+  int lo[3], hi[3], qs[5];
   face_range(dim, lo, hi);
   lo[dim] = side < 0 ? 0 : n_[dim] - 1;
   hi[dim] = lo[dim] + 1;
+  const int nq = crossing(dim, side, qs);
+  const int len = hi[0] - lo[0];
   std::size_t m = 0;
-  for (int q = 0; q < D3Q19::Q; q++)
+  for (int a = 0; a < nq; a++) {
+    const double *f = f_.data() + qs[a] * nodes_;
     for (int k = lo[2]; k < hi[2]; k++)
-      for (int j = lo[1]; j < hi[1]; j++)
-        for (int i = lo[0]; i < hi[0]; i++) buffer[m++] = f_[q * nodes_ + index(i, j, k)];
+      for (int j = lo[1]; j < hi[1]; j++) {
+        const double *row = f + index(lo[0], j, k);
+        for (int i = 0; i < len; i++) buffer[m++] = row[i];
+      }
+  }
 }
 
+// the halo layer at (dim, side), populations entering through that face
 void FluidGrid::unpack_halo(int dim, int side, const double *buffer)
 {
-  int lo[3], hi[3];
+  int lo[3], hi[3], qs[5];
   face_range(dim, lo, hi);
   lo[dim] = side < 0 ? -1 : n_[dim];
   hi[dim] = lo[dim] + 1;
+  const int nq = crossing(dim, -side, qs);
+  const int len = hi[0] - lo[0];
   std::size_t m = 0;
-  for (int q = 0; q < D3Q19::Q; q++)
+  for (int a = 0; a < nq; a++) {
+    double *f = f_.data() + qs[a] * nodes_;
     for (int k = lo[2]; k < hi[2]; k++)
-      for (int j = lo[1]; j < hi[1]; j++)
-        for (int i = lo[0]; i < hi[0]; i++) f_[q * nodes_ + index(i, j, k)] = buffer[m++];
+      for (int j = lo[1]; j < hi[1]; j++) {
+        double *row = f + index(lo[0], j, k);
+        for (int i = 0; i < len; i++) row[i] = buffer[m++];
+      }
+  }
 }
 
 void FluidGrid::copy_periodic(int dim)
 {
-  std::vector<double> buffer(face_values(dim));
-  pack_face(dim, +1, buffer.data());    // the upper interior layer is the lower halo's image
-  unpack_halo(dim, -1, buffer.data());
-  pack_face(dim, -1, buffer.data());
-  unpack_halo(dim, +1, buffer.data());
+  halo_buffer_.resize(face_values(dim));
+  pack_face(dim, +1, halo_buffer_.data());    // leaving the top enters at the bottom
+  unpack_halo(dim, -1, halo_buffer_.data());
+  pack_face(dim, -1, halo_buffer_.data());
+  unpack_halo(dim, +1, halo_buffer_.data());
 }
 
 void FluidGrid::fill_wall(int dim, int side, const double u_wall[3], double rho_wall)

@@ -50,9 +50,12 @@ class FluidGrid {
   // Halo of the current grid. Faces are exchanged in the order x, y, z; a face of dimension d spans
   // the halos of the dimensions before d and the interior of those after it, so that edges are
   // filled by the later exchanges.
-  std::size_t face_values(int dim) const;    // doubles in one face (19 per node)
-  void pack_face(int dim, int side, double *buffer) const;    // interior layer next to the face
-  void unpack_halo(int dim, int side, const double *buffer);  // into the halo layer
+  // Only the 5 populations that cross a face travel: pack_face packs the interior layer at (dim,
+  // side) with the directions leaving through it (c[dim] == side), unpack_halo fills the halo at
+  // (dim, side) with those entering through it (c[dim] == -side).
+  std::size_t face_values(int dim) const;    // doubles in one face (5 per node)
+  void pack_face(int dim, int side, double *buffer) const;
+  void unpack_halo(int dim, int side, const double *buffer);
   void copy_periodic(int dim);                                // one block periodic in dim
   // Halfway bounce-back on the face (dim, side = -1 lower / +1 upper), wall moving with u_wall:
   // the halo node g gets f_q(g) = f*_{-q}(g + c_q) + 6 w_q rho_w c_q . u_wall for the directions
@@ -63,7 +66,8 @@ class FluidGrid {
   int n_[3];
   std::size_t nodes_;
   std::vector<double> f_, next_;
-  std::vector<double> work_;    // moments of one row
+  std::vector<double> work_;           // moments of one row
+  std::vector<double> halo_buffer_;    // one face, for copy_periodic
   long offset_[D3Q19::Q];    // index offset of the source node x - c_q
 
   void face_range(int dim, int lo[3], int hi[3]) const;

@@ -1,0 +1,81 @@
+#!/usr/bin/python3
+"""Fluid-only throughput of fix lb/ibm through the built lmp, on 1 and 2 ranks, for 64^3,
+128x64x64 and 256x128x128 nodes, beside the STREAM-triad bandwidth measured in the same run (one
+process, and two at once for two cores) and the fraction of the D3Q19 bandwidth limit (a cell update
+reads and writes 19 doubles: 304 bytes).
+  bench/lb_benchmark.py [--build build] [--steps N] [--operator trt|bgk|regularized]
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+BYTES_PER_UPDATE = 2 * 19 * 8
+GRIDS = [(64, 64, 64), (128, 64, 64), (256, 128, 128)]
+
+
+def mpirun(np_):
+    cmd = ["mpirun", "-np", str(np_)]
+    if os.geteuid() == 0:
+        cmd.append("--allow-run-as-root")
+    return cmd
+
+
+def stream(build, copies):
+    exe = os.path.join(build, "lb_kernel_bench")
+    procs = [subprocess.Popen([exe, "--stream"], stdout=subprocess.PIPE) for _ in range(copies)]
+    return sum(float(p.communicate()[0]) for p in procs)
+
+
+def mlups(build, grid, np_, steps, operator):
+    nx, ny, nz = grid
+    script = f"""units lj
+boundary p p p
+atom_style sphere
+region box block 0 {nx} 0 {ny} 0 {nz}
+create_box 1 box
+timestep 1.0
+fix fluid all lb/ibm 1.0 0.03333333333 1.0 operator {operator} check 1000000
+run 2
+run {steps}
+"""
+    with tempfile.TemporaryDirectory() as work:
+        path = os.path.join(work, "in.bench")
+        with open(path, "w") as fh:
+            fh.write(script)
+        out = subprocess.run(mpirun(np_) + [os.path.join(build, "lmp"), "-in", path, "-screen", "none",
+                                            "-log", "log.bench"],
+                             cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, check=True)
+        log = open(os.path.join(work, "log.bench")).read()
+    times = re.findall(r"Loop time of ([0-9.eE+-]+) on", log)
+    return nx * ny * nz * steps / float(times[-1]) / 1e6
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--build", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "build"))
+    parser.add_argument("--steps", type=int, default=0, help="lattice steps (default by grid size)")
+    parser.add_argument("--operator", default="trt")
+    args = parser.parse_args()
+    args.build = os.path.abspath(args.build)
+    bw = {1: stream(args.build, 1), 2: stream(args.build, 2)}
+    print(f"STREAM triad: {bw[1]:.1f} GB/s on 1 core, {bw[2]:.1f} GB/s on 2 cores")
+    print(f"D3Q19 double precision: {BYTES_PER_UPDATE} bytes per cell update, storage 38 doubles "
+          f"per node; limit {bw[1] * 1e3 / BYTES_PER_UPDATE:.0f} MLUPS (1 core), "
+          f"{bw[2] * 1e3 / BYTES_PER_UPDATE:.0f} MLUPS (2 cores)")
+    print(f"{'grid':>16} {'ranks':>5} {'MLUPS':>8} {'of limit':>9}   (fix lb/ibm, {args.operator})")
+    for grid in GRIDS:
+        nodes = grid[0] * grid[1] * grid[2]
+        steps = args.steps or max(5, int(3e7 / nodes))
+        for np_ in (1, 2):
+            m = mlups(args.build, grid, np_, steps, args.operator)
+            frac = m * BYTES_PER_UPDATE / (bw[np_] * 1e3)
+            print(f"{grid[0]:>5}x{grid[1]}x{grid[2]:<5} {np_:>5} {m:8.1f} {100 * frac:8.1f} %")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
