@@ -58,3 +58,6 @@ set_tests_properties(lammps.lb_poiseuille_convergence PROPERTIES TIMEOUT 600)
 add_test(NAME lammps.lb_vtk
          COMMAND ${WETLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/lb_vtk.py --lmp $<TARGET_FILE:lmp>)
 set_tests_properties(lammps.lb_vtk PROPERTIES PROCESSORS 2 TIMEOUT 300)
+add_test(NAME lammps.lb_ranks
+         COMMAND ${WETLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/lb_ranks.py --lmp $<TARGET_FILE:lmp>)
+set_tests_properties(lammps.lb_ranks PROPERTIES PROCESSORS 2 TIMEOUT 300)

@@ -1,0 +1,61 @@
+#!/usr/bin/python3
+"""fix lb/ibm gives the same fluid on any processor grid: a flow with a body force, a moving wall and
+an uneven lattice (7 x 5 x 9 nodes) run on 1 rank and on 2 and 4 ranks (processors 2 1 1, 1 2 1,
+2 2 1, 1 1 2), its nodes read back from the VTK output and compared value by value.
+  lb_ranks.py --lmp build/lmp
+"""
+import argparse
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import regress  # noqa: E402
+
+from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
+from vtkmodules.vtkIOXML import vtkXMLPImageDataReader  # noqa: E402
+
+parser = argparse.ArgumentParser()
+parser.add_argument("--lmp", required=True)
+args = parser.parse_args()
+
+SCRIPT = """
+units lj
+boundary p f f
+atom_style sphere
+processors {grid}
+region box block 0 7 0 5 0 9
+create_box 1 box
+timestep 1.0
+fix fluid all lb/ibm 1.0 0.05 1.0 bodyforce 2e-5 -1e-5 0 wall_velocity zhi 0.01 0.005 0 wall_velocity ylo 0.003 0 -0.002 vtk 400 flow
+run 400
+"""
+
+
+def run(np_, grid):
+    work = regress.tempfile.mkdtemp(prefix="wetlb-lbranks-")
+    path = os.path.join(work, "in.ranks")
+    with open(path, "w") as fh:
+        fh.write(SCRIPT.format(grid=grid))
+    rc, log, screen = regress.run_lammps(args.lmp, path, np_, work)
+    if rc != 0:
+        print(screen[-2000:])
+        sys.exit(f"FAIL lb_ranks: lmp failed on {np_} ranks ({grid})")
+    reader = vtkXMLPImageDataReader()
+    reader.SetFileName(os.path.join(work, "flow.400.pvti"))
+    reader.Update()
+    data = reader.GetOutput().GetCellData()
+    values = (vtk_to_numpy(data.GetArray("velocity")).copy(), vtk_to_numpy(data.GetArray("density")).copy())
+    regress.shutil.rmtree(work, ignore_errors=True)
+    return values
+
+
+reference = run(1, "1 1 1")
+failed = False
+for np_, grid in ((2, "2 1 1"), (2, "1 2 1"), (4, "2 2 1"), (2, "1 1 2")):
+    vel, rho = run(np_, grid)
+    dv = float(abs(vel - reference[0]).max())
+    dr = float(abs(rho - reference[1]).max())
+    print(f"  {np_} ranks, processors {grid}: largest difference velocity {dv:.3g}, density {dr:.3g}")
+    failed = failed or dv != 0.0 or dr != 0.0
+print("FAIL lb_ranks: not bitwise identical" if failed else "PASS lb_ranks (bitwise)")
+sys.exit(1 if failed else 0)
