@@ -218,3 +218,47 @@ TEST(FluidGrid, CouetteFlowIsLinear)
       EXPECT_NEAR(ux[k], u_top[0] * (k + 0.5) / nz, 1e-9) << operator_name(op) << " k " << k;
   }
 }
+
+TEST(FluidGrid, RegularizedStaysStableWhereBGKAndTRTFail)
+{
+  // Taylor-Green vortex at a grid Reynolds number u0 L / nu ~ 2.4e4 (u0 = 0.1, L = 24, tau = 0.5003):
+  // BGK and TRT blow up within the run, the regularized operator keeps a finite, decaying energy
+  const int n = 24;
+  const double u0 = 0.1, k = 2 * kPi / n, tau = 0.5003;
+  auto energy_after = [&](CollisionOperator op, int steps) {
+    FluidGrid g(n, n, n);
+    for (int z = 0; z < n; z++)
+      for (int y = 0; y < n; y++)
+        for (int x = 0; x < n; x++) {
+          const double X = k * (x + 0.5), Y = k * (y + 0.5), Z = k * (z + 0.5);
+          const double u[3] = {u0 * std::sin(X) * std::cos(Y) * std::cos(Z),
+                               -u0 * std::cos(X) * std::sin(Y) * std::cos(Z), 0.0};
+          g.set_equilibrium(x, y, z, 1.0, u);
+        }
+    const auto p = CollisionParameters::make(op, tau);
+    for (int s = 0; s < steps; s++) {
+      periodic_halos(g);
+      g.stream_collide(p, kZero);
+    }
+    double e = 0.0;
+    for (int z = 0; z < n; z++)
+      for (int y = 0; y < n; y++)
+        for (int x = 0; x < n; x++) {
+          double rho, u[3];
+          g.node_moments(x, y, z, kZero, rho, u);
+          e += 0.5 * rho * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        }
+    return e;
+  };
+  const double e0 = energy_after(CollisionOperator::Regularized, 0);
+  const int steps = 1500;
+  const double e_reg = energy_after(CollisionOperator::Regularized, steps);
+  const double e_bgk = energy_after(CollisionOperator::BGK, steps);
+  const double e_trt = energy_after(CollisionOperator::TRT, steps);
+  std::printf("  Taylor-Green, tau %.4f, %d steps: E/E0 regularized %.4g, bgk %.4g, trt %.4g\n", tau,
+              steps, e_reg / e0, e_bgk / e0, e_trt / e0);
+  EXPECT_TRUE(std::isfinite(e_reg));
+  EXPECT_LT(e_reg, e0);
+  EXPECT_FALSE(std::isfinite(e_bgk) && e_bgk < e0) << "BGK did not fail here";
+  EXPECT_FALSE(std::isfinite(e_trt) && e_trt < e0) << "TRT did not fail here";
+}
