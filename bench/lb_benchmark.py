@@ -12,7 +12,7 @@ import subprocess
 import sys
 import tempfile
 
-BYTES_PER_UPDATE = 2 * 19 * 8
+BYTES = {"double": 2 * 19 * 8, "single": 2 * 19 * 4}
 GRIDS = [(64, 64, 64), (128, 64, 64), (256, 128, 128)]
 
 
@@ -29,7 +29,7 @@ def stream(build, copies):
     return sum(float(p.communicate()[0]) for p in procs)
 
 
-def mlups(build, grid, np_, steps, operator):
+def mlups(build, grid, np_, steps, operator, precision):
     nx, ny, nz = grid
     script = f"""units lj
 boundary p p p
@@ -37,7 +37,7 @@ atom_style sphere
 region box block 0 {nx} 0 {ny} 0 {nz}
 create_box 1 box
 timestep 1.0
-fix fluid all lb/ibm 1.0 0.03333333333 1.0 operator {operator} check 1000000
+fix fluid all lb/ibm 1.0 0.03333333333 1.0 operator {operator} precision {precision} check 1000000
 run 2
 run {steps}
 """
@@ -59,20 +59,22 @@ def main():
     parser.add_argument("--build", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "build"))
     parser.add_argument("--steps", type=int, default=0, help="lattice steps (default by grid size)")
     parser.add_argument("--operator", default="trt")
+    parser.add_argument("--precision", default="double", choices=["double", "single"])
     args = parser.parse_args()
     args.build = os.path.abspath(args.build)
     bw = {1: stream(args.build, 1), 2: stream(args.build, 2)}
     print(f"STREAM triad: {bw[1]:.1f} GB/s on 1 core, {bw[2]:.1f} GB/s on 2 cores")
-    print(f"D3Q19 double precision: {BYTES_PER_UPDATE} bytes per cell update, storage 38 doubles "
-          f"per node; limit {bw[1] * 1e3 / BYTES_PER_UPDATE:.0f} MLUPS (1 core), "
-          f"{bw[2] * 1e3 / BYTES_PER_UPDATE:.0f} MLUPS (2 cores)")
+    per_update = BYTES[args.precision]
+    print(f"D3Q19 {args.precision} precision: {per_update} bytes per cell update, storage 38 values "
+          f"per node; limit {bw[1] * 1e3 / per_update:.0f} MLUPS (1 core), "
+          f"{bw[2] * 1e3 / per_update:.0f} MLUPS (2 cores)")
     print(f"{'grid':>16} {'ranks':>5} {'MLUPS':>8} {'of limit':>9}   (fix lb/ibm, {args.operator})")
     for grid in GRIDS:
         nodes = grid[0] * grid[1] * grid[2]
         steps = args.steps or max(5, int(3e7 / nodes))
         for np_ in (1, 2):
-            m = mlups(args.build, grid, np_, steps, args.operator)
-            frac = m * BYTES_PER_UPDATE / (bw[np_] * 1e3)
+            m = mlups(args.build, grid, np_, steps, args.operator, args.precision)
+            frac = m * per_update / (bw[np_] * 1e3)
             print(f"{grid[0]:>5}x{grid[1]}x{grid[2]:<5} {np_:>5} {m:8.1f} {100 * frac:8.1f} %")
     return 0
 

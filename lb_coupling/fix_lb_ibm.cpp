@@ -39,7 +39,7 @@ const char *const kFaces[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
 // fix ID group lb/ibm rho_f mu dx [keyword value ...]
 FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nevery_(1), op_(CollisionOperator::TRT), magic_(WETLB::LB::kMagicTRT),
-    umax_(0.0), check_every_(10), vtk_every_(0), lattice_steps_(0), mass0_(0.0),
+    umax_(0.0), check_every_(10), vtk_every_(0), single_precision_(false), lattice_steps_(0), mass0_(0.0),
     diagnostics_step_(-1)
 {
   if (narg < 6) error->all(FLERR, "Illegal fix lb/ibm command: expected rho_f mu dx [keyword value ...]");
@@ -116,6 +116,15 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
       vtk_prefix_ = arg[iarg + 2];
       if (vtk_every_ < 1) error->all(FLERR, "{}: vtk N must be >= 1 (got {})", kStyle, vtk_every_);
       iarg += 3;
+    } else if (strcmp(key, "precision") == 0) {
+      need(1);
+      if (strcmp(arg[iarg + 1], "double") == 0)
+        single_precision_ = false;
+      else if (strcmp(arg[iarg + 1], "single") == 0)
+        single_precision_ = true;
+      else
+        error->all(FLERR, "{}: precision must be double or single (got {})", kStyle, arg[iarg + 1]);
+      iarg += 2;
     } else if (strcmp(key, "read_fluid") == 0) {
       need(1);
       read_fluid_ = arg[iarg + 1];
@@ -213,7 +222,10 @@ void FixLbIbm::build_lattice()
     error->all(FLERR, "{}: a processor owns no lattice node: the lattice ({} x {} x {}) is too "
                "coarse for the processor grid ({} x {} x {})", kStyle, global_n_[0], global_n_[1],
                global_n_[2], comm->procgrid[0], comm->procgrid[1], comm->procgrid[2]);
-  grid_ = std::make_unique<FluidGrid>(local_n_[0], local_n_[1], local_n_[2]);
+  if (single_precision_)
+    grid_ = std::make_unique<WETLB::LB::FluidGridSingle>(local_n_[0], local_n_[1], local_n_[2]);
+  else
+    grid_ = std::make_unique<FluidGrid>(local_n_[0], local_n_[1], local_n_[2]);
   // fluid at rest: the grid holds post-collision populations, whose momentum includes half of the
   // step's force (see FluidGrid::node_moments)
   const double rest[3] = {0.5 * force_lb_[0], 0.5 * force_lb_[1], 0.5 * force_lb_[2]};
@@ -251,19 +263,19 @@ void FixLbIbm::exchange_halos()
     const bool upper_edge = !periodic && comm->myloc[d] == comm->procgrid[d] - 1;
     const int lower = lower_edge ? MPI_PROC_NULL : comm->procneigh[d][0];
     const int upper = upper_edge ? MPI_PROC_NULL : comm->procneigh[d][1];
-    const std::size_t n = grid_->face_values(d);
+    const std::size_t n = grid_->face_values(d) * grid_->bytes_per_value();
     send_.resize(n);
     recv_.resize(n);
-    std::vector<double> &send = send_, &recv = recv_;
+    std::vector<char> &send = send_, &recv = recv_;
     // upward: my upper layer to the upper neighbour's lower halo
     grid_->pack_face(d, +1, send.data());
-    MPI_Sendrecv(send.data(), static_cast<int>(n), MPI_DOUBLE, upper, 0, recv.data(),
-                 static_cast<int>(n), MPI_DOUBLE, lower, 0, world, MPI_STATUS_IGNORE);
+    MPI_Sendrecv(send.data(), static_cast<int>(n), MPI_BYTE, upper, 0, recv.data(),
+                 static_cast<int>(n), MPI_BYTE, lower, 0, world, MPI_STATUS_IGNORE);
     if (!lower_edge) grid_->unpack_halo(d, -1, recv.data());
     // downward
     grid_->pack_face(d, -1, send.data());
-    MPI_Sendrecv(send.data(), static_cast<int>(n), MPI_DOUBLE, lower, 1, recv.data(),
-                 static_cast<int>(n), MPI_DOUBLE, upper, 1, world, MPI_STATUS_IGNORE);
+    MPI_Sendrecv(send.data(), static_cast<int>(n), MPI_BYTE, lower, 1, recv.data(),
+                 static_cast<int>(n), MPI_BYTE, upper, 1, world, MPI_STATUS_IGNORE);
     if (!upper_edge) grid_->unpack_halo(d, +1, recv.data());
   }
   for (int d = 0; d < 3; d++) {
@@ -285,10 +297,7 @@ double FixLbIbm::local_mass() const
   double m = 0.0;
   for (int k = 0; k < local_n_[2]; k++)
     for (int j = 0; j < local_n_[1]; j++)
-      for (int i = 0; i < local_n_[0]; i++) {
-        const std::size_t n = grid_->index(i, j, k);
-        for (int q = 0; q < D3Q19::Q; q++) m += grid_->f(q, n);
-      }
+      for (int i = 0; i < local_n_[0]; i++) m += grid_->node_density(i, j, k);
   return m;
 }
 
@@ -440,12 +449,12 @@ void FixLbIbm::write_restart_file(const char *file)
   const std::string name = fmt::format("{}.lb.{}.{}", file, id, comm->me);
   FILE *fp = fopen(name.c_str(), "wb");
   if (!fp) error->one(FLERR, "{}: cannot open {} for writing", kStyle, name);
-  const int header[7] = {comm->nprocs, global_n_[0], global_n_[1], global_n_[2], local_n_[0],
-                         local_n_[1], local_n_[2]};
-  fwrite(header, sizeof(int), 7, fp);
+  const int header[8] = {comm->nprocs, global_n_[0], global_n_[1], global_n_[2], local_n_[0],
+                         local_n_[1], local_n_[2], static_cast<int>(grid_->bytes_per_value())};
+  fwrite(header, sizeof(int), 8, fp);
   fwrite(&lattice_steps_, sizeof(bigint), 1, fp);
   fwrite(&mass0_, sizeof(double), 1, fp);
-  fwrite(grid_->populations(), sizeof(double), D3Q19::Q * grid_->nodes(), fp);
+  fwrite(grid_->state(), grid_->bytes_per_value(), D3Q19::Q * grid_->nodes(), fp);
   fclose(fp);
 }
 
@@ -460,22 +469,22 @@ void FixLbIbm::read_fluid_state()
     error->all(FLERR, "{}: cannot read the fluid state {}.lb.{}.<rank> (written by write_restart "
                "with the same fix ID and number of ranks)", kStyle, read_fluid_, id);
   }
-  int header[7];
-  utils::sfread(FLERR, header, sizeof(int), 7, fp, name.c_str(), error);
-  const int expected[7] = {comm->nprocs, global_n_[0], global_n_[1], global_n_[2], local_n_[0],
-                           local_n_[1], local_n_[2]};
-  int match = std::equal(header, header + 7, expected) ? 1 : 0, all_match = 0;
+  int header[8];
+  utils::sfread(FLERR, header, sizeof(int), 8, fp, name.c_str(), error);
+  const int expected[8] = {comm->nprocs, global_n_[0], global_n_[1], global_n_[2], local_n_[0],
+                           local_n_[1], local_n_[2], static_cast<int>(grid_->bytes_per_value())};
+  int match = std::equal(header, header + 8, expected) ? 1 : 0, all_match = 0;
   MPI_Allreduce(&match, &all_match, 1, MPI_INT, MPI_MIN, world);
   if (!all_match) {
     fclose(fp);
     error->all(FLERR, "{}: the fluid state in {} was written for another lattice or processor "
-               "grid", kStyle, name);
+               "grid, or precision", kStyle, name);
   }
   bigint steps;
   double mass0;
   utils::sfread(FLERR, &steps, sizeof(bigint), 1, fp, name.c_str(), error);
   utils::sfread(FLERR, &mass0, sizeof(double), 1, fp, name.c_str(), error);
-  utils::sfread(FLERR, grid_->populations(), sizeof(double), D3Q19::Q * grid_->nodes(), fp,
+  utils::sfread(FLERR, grid_->state(), grid_->bytes_per_value(), D3Q19::Q * grid_->nodes(), fp,
                 name.c_str(), error);
   fclose(fp);
   lattice_steps_ = steps;
@@ -484,5 +493,5 @@ void FixLbIbm::read_fluid_state()
 
 double FixLbIbm::memory_usage()
 {
-  return grid_ ? 2.0 * D3Q19::Q * grid_->nodes() * sizeof(double) : 0.0;
+  return grid_ ? 2.0 * D3Q19::Q * grid_->nodes() * grid_->bytes_per_value() : 0.0;
 }

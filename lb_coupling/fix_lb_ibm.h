@@ -55,8 +55,9 @@ class FixLbIbm : public Fix {
   double dt_lb_, tau_, velocity_scale_, force_scale_;
   WETLB::LB::CollisionParameters params_;
   double force_lb_[3], wall_lb_[3][2][3];
-  std::unique_ptr<WETLB::LB::FluidGrid> grid_;
-  std::vector<double> send_, recv_;    // halo exchange buffers
+  std::unique_ptr<WETLB::LB::FluidBlock> grid_;
+  bool single_precision_;
+  std::vector<char> send_, recv_;    // halo exchange buffers
   bigint lattice_steps_;
   double mass0_;
   bigint diagnostics_step_;

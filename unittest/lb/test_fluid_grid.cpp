@@ -66,13 +66,12 @@ TEST(FluidGrid, StreamingMovesPopulationsAlongTheirVelocity)
 {
   FluidGrid g(5, 4, 3);
   for (int q = 0; q < D3Q19::Q; q++)
-    for (std::size_t n = 0; n < g.nodes(); n++) g.f(q, n) = 0.0;
+    for (std::size_t n = 0; n < g.nodes(); n++) g.set_f(q, n, 0.0);
   // a marker in every direction at one node; with tau = 1 BGK and zero velocity the collision is
   // not the identity, so stream a pure equilibrium marker instead: check the pull offsets alone
   const int i0 = 2, j0 = 1, k0 = 1;
-  for (int q = 0; q < D3Q19::Q; q++) g.f(q, g.index(i0, j0, k0)) = 1.0 + q;
+  for (int q = 0; q < D3Q19::Q; q++) g.set_f(q, g.index(i0, j0, k0), 1.0 + q);
   periodic_halos(g);
-  std::vector<double> before(g.populations(), g.populations() + D3Q19::Q * g.nodes());
   // BGK with tau -> infinity leaves the populations alone apart from streaming
   CollisionParameters p;
   p.op = CollisionOperator::BGK;
