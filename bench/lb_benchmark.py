@@ -4,6 +4,9 @@
 process, and two at once for two cores) and the fraction of the D3Q19 bandwidth limit (a cell update
 reads and writes 19 doubles: 304 bytes).
   bench/lb_benchmark.py [--build build] [--steps N] [--operator trt|bgk|regularized]
+                        [--precision double|single] [--peer]
+--peer also builds LAMMPS's own fix lb/fluid (LATBOLTZ) from the Debian source package (about 5
+minutes, bench/build_lammps_peer.sh) and prints its figure on the same grids (D3Q19, fluid only).
 """
 import argparse
 import os
@@ -53,6 +56,31 @@ run {steps}
     return nx * ny * nz * steps / float(times[-1]) / 1e6
 
 
+def peer_mlups(lmp, grid, np_, steps):
+    nx, ny, nz = grid
+    script = f"""units lj
+boundary p p p
+atom_style atomic
+region box block 0 {nx} 0 {ny} 0 {nz}
+create_box 1 box
+create_atoms 1 single 1.5 1.5 1.5
+mass 1 1.0
+timestep 1.0
+fix fluid all lb/fluid 1 1 0.03333333333 1.0 D3Q19 dx 1.0 dm 1.0
+run 2
+run {steps}
+"""
+    with tempfile.TemporaryDirectory() as work:
+        path = os.path.join(work, "in.peer")
+        with open(path, "w") as fh:
+            fh.write(script)
+        subprocess.run(mpirun(np_) + [lmp, "-in", path, "-screen", "none", "-log", "log.peer"],
+                       cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, check=True)
+        log = open(os.path.join(work, "log.peer")).read()
+    times = re.findall(r"Loop time of ([0-9.eE+-]+) on", log)
+    return nx * ny * nz * steps / float(times[-1]) / 1e6
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -60,6 +88,7 @@ def main():
     parser.add_argument("--steps", type=int, default=0, help="lattice steps (default by grid size)")
     parser.add_argument("--operator", default="trt")
     parser.add_argument("--precision", default="double", choices=["double", "single"])
+    parser.add_argument("--peer", action="store_true", help="also LAMMPS's fix lb/fluid")
     args = parser.parse_args()
     args.build = os.path.abspath(args.build)
     bw = {1: stream(args.build, 1), 2: stream(args.build, 2)}
@@ -76,6 +105,17 @@ def main():
             m = mlups(args.build, grid, np_, steps, args.operator, args.precision)
             frac = m * per_update / (bw[np_] * 1e3)
             print(f"{grid[0]:>5}x{grid[1]}x{grid[2]:<5} {np_:>5} {m:8.1f} {100 * frac:8.1f} %")
+    if args.peer:
+        here = os.path.dirname(os.path.abspath(__file__))
+        lmp = subprocess.run([os.path.join(here, "build_lammps_peer.sh")], check=True,
+                             stdout=subprocess.PIPE).stdout.decode().strip().splitlines()[-1]
+        print(f"peer: LAMMPS fix lb/fluid (D3Q19, fluid only), {lmp}")
+        for grid in GRIDS[:2]:
+            nodes = grid[0] * grid[1] * grid[2]
+            steps = max(3, int(2e6 / nodes))
+            for np_ in (1, 2):
+                m = peer_mlups(lmp, grid, np_, steps)
+                print(f"{grid[0]:>5}x{grid[1]}x{grid[2]:<5} {np_:>5} {m:8.2f}   (fix lb/fluid)")
     return 0
 
 
