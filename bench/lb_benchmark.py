@@ -32,6 +32,19 @@ def stream(build, copies):
     return sum(float(p.communicate()[0]) for p in procs)
 
 
+def loop_mlups(lmp, script, np_, updates):
+    """run the script with lmp on np_ ranks; million updates per second of its last run"""
+    with tempfile.TemporaryDirectory() as work:
+        path = os.path.join(work, "in.bench")
+        with open(path, "w") as fh:
+            fh.write(script)
+        subprocess.run(mpirun(np_) + [lmp, "-in", path, "-screen", "none", "-log", "log.bench"],
+                       cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, check=True)
+        log = open(os.path.join(work, "log.bench")).read()
+    times = re.findall(r"Loop time of ([0-9.eE+-]+) on", log)
+    return updates / float(times[-1]) / 1e6
+
+
 def mlups(build, grid, np_, steps, operator, precision):
     nx, ny, nz = grid
     script = f"""units lj
@@ -44,16 +57,7 @@ fix fluid all lb/ibm 1.0 0.03333333333 1.0 operator {operator} precision {precis
 run 2
 run {steps}
 """
-    with tempfile.TemporaryDirectory() as work:
-        path = os.path.join(work, "in.bench")
-        with open(path, "w") as fh:
-            fh.write(script)
-        out = subprocess.run(mpirun(np_) + [os.path.join(build, "lmp"), "-in", path, "-screen", "none",
-                                            "-log", "log.bench"],
-                             cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, check=True)
-        log = open(os.path.join(work, "log.bench")).read()
-    times = re.findall(r"Loop time of ([0-9.eE+-]+) on", log)
-    return nx * ny * nz * steps / float(times[-1]) / 1e6
+    return loop_mlups(os.path.join(build, "lmp"), script, np_, nx * ny * nz * steps)
 
 
 def peer_mlups(lmp, grid, np_, steps):
@@ -70,15 +74,7 @@ fix fluid all lb/fluid 1 1 0.03333333333 1.0 D3Q19 dx 1.0 dm 1.0
 run 2
 run {steps}
 """
-    with tempfile.TemporaryDirectory() as work:
-        path = os.path.join(work, "in.peer")
-        with open(path, "w") as fh:
-            fh.write(script)
-        subprocess.run(mpirun(np_) + [lmp, "-in", path, "-screen", "none", "-log", "log.peer"],
-                       cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, check=True)
-        log = open(os.path.join(work, "log.peer")).read()
-    times = re.findall(r"Loop time of ([0-9.eE+-]+) on", log)
-    return nx * ny * nz * steps / float(times[-1]) / 1e6
+    return loop_mlups(lmp, script, np_, nx * ny * nz * steps)
 
 
 def main():

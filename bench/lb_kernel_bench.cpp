@@ -78,15 +78,16 @@ int main(int argc, char **argv)
   if (argc == 6) {
     grids = {{std::atoi(argv[1]), std::atoi(argv[2]), std::atoi(argv[3]), std::atoi(argv[4])}};
     const std::string name = argv[5];
-    ops = {name == "bgk" ? CollisionOperator::BGK
-                         : name == "regularized" ? CollisionOperator::Regularized
-                                                 : CollisionOperator::TRT};
+    ops = {name == "bgk"               ? CollisionOperator::BGK
+               : name == "regularized" ? CollisionOperator::Regularized
+                                       : CollisionOperator::TRT};
   }
   for (const auto &gsz : grids)
     for (CollisionOperator op : ops) {
       const double m = mlups(gsz[0], gsz[1], gsz[2], gsz[3], op);
       std::printf("%4d x %4d x %4d  %-12s %7.1f MLUPS  %5.1f %% of the bandwidth limit\n", gsz[0],
-                  gsz[1], gsz[2], operator_name(op).c_str(), m, 100.0 * m * bytes / (bandwidth * 1e3));
+                  gsz[1], gsz[2], operator_name(op).c_str(), m,
+                  100.0 * m * bytes / (bandwidth * 1e3));
     }
   return 0;
 }

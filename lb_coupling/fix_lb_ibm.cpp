@@ -11,9 +11,9 @@
 #include "update.h"
 #include "utils.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -39,14 +39,16 @@ const char *const kFaces[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
 // fix ID group lb/ibm rho_f mu dx [keyword value ...]
 FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nevery_(1), op_(CollisionOperator::TRT), magic_(WETLB::LB::kMagicTRT),
-    umax_(0.0), check_every_(10), vtk_every_(0), single_precision_(false), lattice_steps_(0), mass0_(0.0),
-    diagnostics_step_(-1)
+    umax_(0.0), check_every_(10), vtk_every_(0), single_precision_(false), lattice_steps_(0),
+    mass0_(0.0), diagnostics_step_(-1)
 {
-  if (narg < 6) error->all(FLERR, "Illegal fix lb/ibm command: expected rho_f mu dx [keyword value ...]");
+  if (narg < 6)
+    error->all(FLERR, "Illegal fix lb/ibm command: expected rho_f mu dx [keyword value ...]");
   rho_f_ = utils::numeric(FLERR, arg[3], false, lmp);
   mu_ = utils::numeric(FLERR, arg[4], false, lmp);
   dx_ = utils::numeric(FLERR, arg[5], false, lmp);
-  if (rho_f_ <= 0.0) error->all(FLERR, "{}: rho_f (fluid density) must be > 0 (got {})", kStyle, rho_f_);
+  if (rho_f_ <= 0.0)
+    error->all(FLERR, "{}: rho_f (fluid density) must be > 0 (got {})", kStyle, rho_f_);
   if (mu_ <= 0.0) error->all(FLERR, "{}: mu (dynamic viscosity) must be > 0 (got {})", kStyle, mu_);
   if (dx_ <= 0.0) error->all(FLERR, "{}: dx (lattice spacing) must be > 0 (got {})", kStyle, dx_);
   for (double &b : body_force_) b = 0.0;
@@ -56,7 +58,8 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
 
   int iarg = 6;
   auto need = [&](int n) {
-    if (iarg + n >= narg) error->all(FLERR, "{}: keyword {} needs {} value(s)", kStyle, arg[iarg], n);
+    if (iarg + n >= narg)
+      error->all(FLERR, "{}: keyword {} needs {} value(s)", kStyle, arg[iarg], n);
   };
   while (iarg < narg) {
     const char *key = arg[iarg];
@@ -84,7 +87,8 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
       iarg += 2;
     } else if (strcmp(key, "bodyforce") == 0) {
       need(3);
-      for (int d = 0; d < 3; d++) body_force_[d] = utils::numeric(FLERR, arg[iarg + 1 + d], false, lmp);
+      for (int d = 0; d < 3; d++)
+        body_force_[d] = utils::numeric(FLERR, arg[iarg + 1 + d], false, lmp);
       iarg += 4;
     } else if (strcmp(key, "wall_velocity") == 0) {
       need(4);
@@ -95,7 +99,8 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, "{}: wall_velocity face must be xlo, xhi, ylo, yhi, zlo or zhi (got {})",
                    kStyle, arg[iarg + 1]);
       for (int d = 0; d < 3; d++)
-        wall_velocity_[face / 2][face % 2][d] = utils::numeric(FLERR, arg[iarg + 2 + d], false, lmp);
+        wall_velocity_[face / 2][face % 2][d] =
+            utils::numeric(FLERR, arg[iarg + 2 + d], false, lmp);
       if (wall_velocity_[face / 2][face % 2][face / 2] != 0.0)
         error->all(FLERR, "{}: a wall can only move in its own plane ({} has a normal velocity)",
                    kStyle, kFaces[face]);
@@ -108,7 +113,8 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
     } else if (strcmp(key, "check") == 0) {
       need(1);
       check_every_ = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      if (check_every_ < 1) error->all(FLERR, "{}: check must be >= 1 (got {})", kStyle, check_every_);
+      if (check_every_ < 1)
+        error->all(FLERR, "{}: check must be >= 1 (got {})", kStyle, check_every_);
       iarg += 2;
     } else if (strcmp(key, "vtk") == 0) {
       need(2);
@@ -151,7 +157,8 @@ void FixLbIbm::init()
 {
   if (domain->triclinic) error->all(FLERR, "{} requires an orthogonal (not triclinic) box", kStyle);
   if (comm->style != 0) error->all(FLERR, "{} requires comm_style brick", kStyle);
-  if (comm->layout == Comm::LAYOUT_TILED) error->all(FLERR, "{} requires a brick decomposition", kStyle);
+  if (comm->layout == Comm::LAYOUT_TILED)
+    error->all(FLERR, "{} requires a brick decomposition", kStyle);
 
   // a whole number of nodes along each box length
   for (int d = 0; d < 3; d++) {
@@ -160,8 +167,10 @@ void FixLbIbm::init()
     const double whole = std::round(n);
     if (whole < 1.0 || std::fabs(n - whole) > kWholeTolerance * n) {
       const double below = std::max(1.0, std::floor(n)) * dx_, above = std::ceil(n) * dx_;
-      error->all(FLERR, "{}: the box length along {} ({}) is not a whole number of dx = {}; the "
-                 "nearest valid lengths are {} and {}", kStyle, "xyz"[d], length, dx_, below, above);
+      error->all(FLERR,
+                 "{}: the box length along {} ({}) is not a whole number of dx = {}; the "
+                 "nearest valid lengths are {} and {}",
+                 kStyle, "xyz"[d], length, dx_, below, above);
     }
     global_n_[d] = static_cast<int>(whole);
   }
@@ -172,10 +181,12 @@ void FixLbIbm::init()
   const double nu_lb = nu * dt_lb_ / (dx_ * dx_);
   tau_ = nu_lb / D3Q19::cs2 + 0.5;
   if (!(tau_ > 0.5) || !std::isfinite(tau_))
-    error->all(FLERR, "{}: relaxation time tau = {} must be > 1/2 (nu_lb = {}); increase the time "
-               "step or nevery, or decrease dx", kStyle, tau_, nu_lb);
+    error->all(FLERR,
+               "{}: relaxation time tau = {} must be > 1/2 (nu_lb = {}); increase the time "
+               "step or nevery, or decrease dx",
+               kStyle, tau_, nu_lb);
   params_ = CollisionParameters::make(op_, tau_, magic_);
-  velocity_scale_ = dx_ / dt_lb_;                               // LAMMPS velocity per lattice velocity
+  velocity_scale_ = dx_ / dt_lb_;    // LAMMPS velocity per lattice velocity
   force_scale_ = dt_lb_ * dt_lb_ / (rho_f_ * dx_) * force->ftm2v;    // force/volume -> lattice
   for (int d = 0; d < 3; d++) force_lb_[d] = body_force_[d] * force_scale_;
   for (int d = 0; d < 3; d++)
@@ -185,8 +196,9 @@ void FixLbIbm::init()
   if (comm->me == 0) {
     std::string msg = fmt::format(
         "{}: D3Q19 lattice {} x {} x {} nodes, dx = {}, dt_lb = {} ({} MD step(s)), operator {}\n"
-        "  tau = {:.6g}, lattice viscosity nu_lb = {:.6g}", kStyle, global_n_[0], global_n_[1],
-        global_n_[2], dx_, dt_lb_, nevery_, WETLB::LB::operator_name(op_), tau_, nu_lb);
+        "  tau = {:.6g}, lattice viscosity nu_lb = {:.6g}",
+        kStyle, global_n_[0], global_n_[1], global_n_[2], dx_, dt_lb_, nevery_,
+        WETLB::LB::operator_name(op_), tau_, nu_lb);
     if (op_ == CollisionOperator::TRT)
       msg += fmt::format(", tau_minus = {:.6g} (magic {})", 1.0 / params_.omega_minus, magic_);
     if (umax_ > 0.0)
@@ -194,12 +206,16 @@ void FixLbIbm::init()
                          umax_ / velocity_scale_ / std::sqrt(D3Q19::cs2));
     utils::logmesg(lmp, msg + "\n");
     if (tau_ < kRiskyTau)
-      error->warning(FLERR, "{}: tau = {:.4g} is close to 1/2: stable only for smooth flows; "
-                     "consider operator regularized or a finer lattice", kStyle, tau_);
+      error->warning(FLERR,
+                     "{}: tau = {:.4g} is close to 1/2: stable only for smooth flows; "
+                     "consider operator regularized or a finer lattice",
+                     kStyle, tau_);
     if (umax_ > 0.0 && umax_ / velocity_scale_ / std::sqrt(D3Q19::cs2) > 0.1)
-      error->warning(FLERR, "{}: lattice Mach number of umax above 0.1: compressibility errors "
+      error->warning(FLERR,
+                     "{}: lattice Mach number of umax above 0.1: compressibility errors "
                      "~Ma^2; use a smaller time step or larger nevery is not the remedy, a smaller "
-                     "dt_lb is", kStyle);
+                     "dt_lb is",
+                     kStyle);
   }
   if (!grid_) build_lattice();
 }
@@ -219,9 +235,11 @@ void FixLbIbm::build_lattice()
   int empty = (local_n_[0] < 1 || local_n_[1] < 1 || local_n_[2] < 1) ? 1 : 0, any = 0;
   MPI_Allreduce(&empty, &any, 1, MPI_INT, MPI_MAX, world);
   if (any)
-    error->all(FLERR, "{}: a processor owns no lattice node: the lattice ({} x {} x {}) is too "
-               "coarse for the processor grid ({} x {} x {})", kStyle, global_n_[0], global_n_[1],
-               global_n_[2], comm->procgrid[0], comm->procgrid[1], comm->procgrid[2]);
+    error->all(FLERR,
+               "{}: a processor owns no lattice node: the lattice ({} x {} x {}) is too "
+               "coarse for the processor grid ({} x {} x {})",
+               kStyle, global_n_[0], global_n_[1], global_n_[2], comm->procgrid[0],
+               comm->procgrid[1], comm->procgrid[2]);
   if (single_precision_)
     grid_ = std::make_unique<WETLB::LB::FluidGridSingle>(local_n_[0], local_n_[1], local_n_[2]);
   else
@@ -329,11 +347,13 @@ void FixLbIbm::check_state()
     const double x[3] = {domain->boxlo[0] + (where[0] + 0.5) * dx_,
                          domain->boxlo[1] + (where[1] + 0.5) * dx_,
                          domain->boxlo[2] + (where[2] + 0.5) * dx_};
-    error->all(FLERR, "{}: {} at step {} in node ({}, {}, {}) at ({}, {}, {}); reduce the "
-               "velocities, the time step or the body force", kStyle,
-               std::isfinite(worst.value) ? fmt::format("lattice Mach number {:.3g} above {}",
-                                                        worst.value, kMachLimit)
-                                          : std::string("NaN in the fluid"),
+    error->all(FLERR,
+               "{}: {} at step {} in node ({}, {}, {}) at ({}, {}, {}); reduce the "
+               "velocities, the time step or the body force",
+               kStyle,
+               std::isfinite(worst.value)
+                   ? fmt::format("lattice Mach number {:.3g} above {}", worst.value, kMachLimit)
+                   : std::string("NaN in the fluid"),
                update->ntimestep, where[0], where[1], where[2], x[0], x[1], x[2]);
   }
 }
@@ -404,8 +424,9 @@ void FixLbIbm::write_vtk()
       }
   fmt::print(fp, "<DataArray type=\"Float64\" Name=\"density\" format=\"ascii\">\n");
   for (double r : rho_v) fmt::print(fp, "{:.17g}\n", r);
-  fmt::print(fp, "</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" "
-                 "NumberOfComponents=\"3\" format=\"ascii\">\n");
+  fmt::print(fp,
+             "</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" "
+             "NumberOfComponents=\"3\" format=\"ascii\">\n");
   for (std::size_t m = 0; m < vel.size(); m += 3)
     fmt::print(fp, "{:.17g} {:.17g} {:.17g}\n", vel[m], vel[m + 1], vel[m + 2]);
   fmt::print(fp, "</DataArray>\n</CellData>\n</Piece>\n</ImageData>\n</VTKFile>\n");
@@ -449,8 +470,9 @@ void FixLbIbm::write_restart_file(const char *file)
   const std::string name = fmt::format("{}.lb.{}.{}", file, id, comm->me);
   FILE *fp = fopen(name.c_str(), "wb");
   if (!fp) error->one(FLERR, "{}: cannot open {} for writing", kStyle, name);
-  const int header[8] = {comm->nprocs, global_n_[0], global_n_[1], global_n_[2], local_n_[0],
-                         local_n_[1], local_n_[2], static_cast<int>(grid_->bytes_per_value())};
+  const int header[8] = {
+      comm->nprocs, global_n_[0], global_n_[1], global_n_[2],
+      local_n_[0],  local_n_[1],  local_n_[2],  static_cast<int>(grid_->bytes_per_value())};
   fwrite(header, sizeof(int), 8, fp);
   fwrite(&lattice_steps_, sizeof(bigint), 1, fp);
   fwrite(&mass0_, sizeof(double), 1, fp);
@@ -466,19 +488,24 @@ void FixLbIbm::read_fluid_state()
   MPI_Allreduce(&ok, &all_ok, 1, MPI_INT, MPI_MIN, world);
   if (!all_ok) {
     if (fp) fclose(fp);
-    error->all(FLERR, "{}: cannot read the fluid state {}.lb.{}.<rank> (written by write_restart "
-               "with the same fix ID and number of ranks)", kStyle, read_fluid_, id);
+    error->all(FLERR,
+               "{}: cannot read the fluid state {}.lb.{}.<rank> (written by write_restart "
+               "with the same fix ID and number of ranks)",
+               kStyle, read_fluid_, id);
   }
   int header[8];
   utils::sfread(FLERR, header, sizeof(int), 8, fp, name.c_str(), error);
-  const int expected[8] = {comm->nprocs, global_n_[0], global_n_[1], global_n_[2], local_n_[0],
-                           local_n_[1], local_n_[2], static_cast<int>(grid_->bytes_per_value())};
+  const int expected[8] = {
+      comm->nprocs, global_n_[0], global_n_[1], global_n_[2],
+      local_n_[0],  local_n_[1],  local_n_[2],  static_cast<int>(grid_->bytes_per_value())};
   int match = std::equal(header, header + 8, expected) ? 1 : 0, all_match = 0;
   MPI_Allreduce(&match, &all_match, 1, MPI_INT, MPI_MIN, world);
   if (!all_match) {
     fclose(fp);
-    error->all(FLERR, "{}: the fluid state in {} was written for another lattice or processor "
-               "grid, or precision", kStyle, name);
+    error->all(FLERR,
+               "{}: the fluid state in {} was written for another lattice or processor "
+               "grid, or precision",
+               kStyle, name);
   }
   bigint steps;
   double mass0;

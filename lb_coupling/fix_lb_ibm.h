@@ -43,10 +43,10 @@ class FixLbIbm : public Fix {
   int nevery_;
   WETLB::LB::CollisionOperator op_;
   double magic_;
-  double body_force_[3];          // force per volume (LAMMPS units)
-  double wall_velocity_[3][2][3];  // [dim][lo/hi][component] (LAMMPS velocity units)
-  double umax_;                   // expected largest velocity, for the Mach number report
-  int check_every_;               // lattice steps between NaN / Mach checks
+  double body_force_[3];             // force per volume (LAMMPS units)
+  double wall_velocity_[3][2][3];    // [dim][lo/hi][component] (LAMMPS velocity units)
+  double umax_;                      // expected largest velocity, for the Mach number report
+  int check_every_;                  // lattice steps between NaN / Mach checks
   int vtk_every_;
   std::string vtk_prefix_, read_fluid_;
 

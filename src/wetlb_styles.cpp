@@ -37,8 +37,7 @@ const std::vector<StyleEntry> &styles()
        &make_other<FixWallWetStereo>},
       {StyleKind::Fix, FixWetStereoCollide::kId, "internal: resolves wet stereomechanical impacts",
        nullptr, &make_other<FixWetStereoCollide>},
-      {StyleKind::Fix, "lb/ibm", "D3Q19 lattice-Boltzmann fluid", nullptr,
-       &make_other<FixLbIbm>},
+      {StyleKind::Fix, "lb/ibm", "D3Q19 lattice-Boltzmann fluid", nullptr, &make_other<FixLbIbm>},
       {StyleKind::Compute, "wet/stereo", "statistics of wet stereomechanical impacts", nullptr,
        &make_other<ComputeWetStereo>},
   };

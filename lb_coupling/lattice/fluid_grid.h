@@ -15,99 +15,100 @@
 namespace WETLB {
 namespace LB {
 
-// What the LAMMPS fix needs of a block, whatever the storage precision: calls per step, per face or
-// per node of a diagnostic, never in the inner loop.
-class FluidBlock {
- public:
-  virtual ~FluidBlock() = default;
-  virtual int size(int dim) const = 0;
-  virtual std::size_t nodes() const = 0;                 // including the halo
-  virtual std::size_t bytes_per_value() const = 0;       // 8 (double) or 4 (single)
-  virtual void set_equilibrium(double rho, const double u[3]) = 0;
-  virtual void stream_collide(const CollisionParameters &p, const double force[3]) = 0;
-  virtual void node_moments(int i, int j, int k, const double force[3], double &rho,
-                            double u[3]) const = 0;
-  virtual double node_density(int i, int j, int k) const = 0;
-  virtual std::size_t face_values(int dim) const = 0;
-  virtual void pack_face(int dim, int side, void *buffer) const = 0;
-  virtual void unpack_halo(int dim, int side, const void *buffer) = 0;
-  virtual void copy_periodic(int dim) = 0;
-  virtual void fill_wall(int dim, int side, const double u_wall[3], double rho_wall = 1.0) = 0;
-  virtual void *state() = 0;    // the current grid, 19 x nodes() values, for restart files
-};
+  // What the LAMMPS fix needs of a block, whatever the storage precision: calls per step, per face or
+  // per node of a diagnostic, never in the inner loop.
+  class FluidBlock {
+   public:
+    virtual ~FluidBlock() = default;
+    virtual int size(int dim) const = 0;
+    virtual std::size_t nodes() const = 0;              // including the halo
+    virtual std::size_t bytes_per_value() const = 0;    // 8 (double) or 4 (single)
+    virtual void set_equilibrium(double rho, const double u[3]) = 0;
+    virtual void stream_collide(const CollisionParameters &p, const double force[3]) = 0;
+    virtual void node_moments(int i, int j, int k, const double force[3], double &rho,
+                              double u[3]) const = 0;
+    virtual double node_density(int i, int j, int k) const = 0;
+    virtual std::size_t face_values(int dim) const = 0;
+    virtual void pack_face(int dim, int side, void *buffer) const = 0;
+    virtual void unpack_halo(int dim, int side, const void *buffer) = 0;
+    virtual void copy_periodic(int dim) = 0;
+    virtual void fill_wall(int dim, int side, const double u_wall[3], double rho_wall = 1.0) = 0;
+    virtual void *state() = 0;    // the current grid, 19 x nodes() values, for restart files
+  };
 
-// Storage: structure of arrays, population q of node n at f[q * nodes() + n], nodes in x-fastest
-// order over the block including its halo (indices -1 .. n for each dimension). Two grids: the
-// kernel pulls post-collision populations from the current grid (f_q(x, t+1) = f*_q(x - c_q, t)),
-// collides, and writes the next grid; then they swap. 2 x 19 values per node. In single precision
-// the populations are stored relative to their weights, f_q - w_q (values of the order of the
-// deviations from rest), which keeps about three more significant digits; the arithmetic is always
-// in double precision.
-template <typename Real> class FluidGridT : public FluidBlock {
- public:
-  static constexpr double kShift = std::is_same<Real, float>::value ? 1.0 : 0.0;
+  // Storage: structure of arrays, population q of node n at f[q * nodes() + n], nodes in x-fastest
+  // order over the block including its halo (indices -1 .. n for each dimension). Two grids: the
+  // kernel pulls post-collision populations from the current grid (f_q(x, t+1) = f*_q(x - c_q, t)),
+  // collides, and writes the next grid; then they swap. 2 x 19 values per node. In single precision
+  // the populations are stored relative to their weights, f_q - w_q (values of the order of the
+  // deviations from rest), which keeps about three more significant digits; the arithmetic is always
+  // in double precision.
+  template <typename Real> class FluidGridT : public FluidBlock {
+   public:
+    static constexpr double kShift = std::is_same<Real, float>::value ? 1.0 : 0.0;
 
-  FluidGridT(int nx, int ny, int nz);
+    FluidGridT(int nx, int ny, int nz);
 
-  int size(int dim) const override { return n_[dim]; }
-  std::size_t nodes() const override { return nodes_; }
-  std::size_t bytes_per_value() const override { return sizeof(Real); }
-  std::size_t interior_nodes() const { return static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]; }
-  // node index of (i, j, k), each from -1 (lower halo) to n (upper halo)
-  std::size_t index(int i, int j, int k) const
-  {
-    return (static_cast<std::size_t>(k + 1) * (n_[1] + 2) + (j + 1)) * (n_[0] + 2) + (i + 1);
-  }
-  // population q of a node (current grid)
-  double f(int q, std::size_t node) const { return f_[q * nodes_ + node] + kShift * D3Q19::w[q]; }
-  void set_f(int q, std::size_t node, double value)
-  {
-    f_[q * nodes_ + node] = static_cast<Real>(value - kShift * D3Q19::w[q]);
-  }
-  void *state() override { return f_.data(); }
+    int size(int dim) const override { return n_[dim]; }
+    std::size_t nodes() const override { return nodes_; }
+    std::size_t bytes_per_value() const override { return sizeof(Real); }
+    std::size_t interior_nodes() const { return static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]; }
+    // node index of (i, j, k), each from -1 (lower halo) to n (upper halo)
+    std::size_t index(int i, int j, int k) const
+    {
+      return (static_cast<std::size_t>(k + 1) * (n_[1] + 2) + (j + 1)) * (n_[0] + 2) + (i + 1);
+    }
+    // population q of a node (current grid)
+    double f(int q, std::size_t node) const { return f_[q * nodes_ + node] + kShift * D3Q19::w[q]; }
+    void set_f(int q, std::size_t node, double value)
+    {
+      f_[q * nodes_ + node] = static_cast<Real>(value - kShift * D3Q19::w[q]);
+    }
+    void *state() override { return f_.data(); }
 
-  // every interior node at equilibrium with density rho and velocity u
-  void set_equilibrium(double rho, const double u[3]) override;
-  void set_equilibrium(int i, int j, int k, double rho, const double u[3]);
+    // every interior node at equilibrium with density rho and velocity u
+    void set_equilibrium(double rho, const double u[3]) override;
+    void set_equilibrium(int i, int j, int k, double rho, const double u[3]);
 
-  // one lattice step: pull-stream from the current grid (halo filled) and collide into the next,
-  // then swap. force: a uniform body force density (lattice units), per node.
-  void stream_collide(const CollisionParameters &p, const double force[3]) override;
+    // one lattice step: pull-stream from the current grid (halo filled) and collide into the next,
+    // then swap. force: a uniform body force density (lattice units), per node.
+    void stream_collide(const CollisionParameters &p, const double force[3]) override;
 
-  // density and velocity of an interior node at the last step (the current grid holds post-collision
-  // populations; force is the body force of that step)
-  void node_moments(int i, int j, int k, const double force[3], double &rho,
-                    double u[3]) const override;
-  double node_density(int i, int j, int k) const override;
+    // density and velocity of an interior node at the last step (the current grid holds post-collision
+    // populations; force is the body force of that step)
+    void node_moments(int i, int j, int k, const double force[3], double &rho,
+                      double u[3]) const override;
+    double node_density(int i, int j, int k) const override;
 
-  // Halo of the current grid. Faces are exchanged in the order x, y, z; a face of dimension d spans
-  // the halos of the dimensions before d and the interior of those after it, so that edges are
-  // filled by the later exchanges. Only the 5 populations that cross a face travel: pack_face packs
-  // the interior layer at (dim, side) with the directions leaving through it (c[dim] == side),
-  // unpack_halo fills the halo at (dim, side) with those entering through it (c[dim] == -side).
-  std::size_t face_values(int dim) const override;    // values in one face (5 per node)
-  void pack_face(int dim, int side, void *buffer) const override;
-  void unpack_halo(int dim, int side, const void *buffer) override;
-  void copy_periodic(int dim) override;    // one block periodic in dim
-  // Halfway bounce-back on the face (dim, side = -1 lower / +1 upper), wall moving with u_wall:
-  // the halo node g gets f_q(g) = f*_{-q}(g + c_q) + 6 w_q rho_w c_q . u_wall for the directions
-  // that point into the block. Call after all exchanges: it covers the whole face with halos.
-  void fill_wall(int dim, int side, const double u_wall[3], double rho_wall = 1.0) override;
+    // Halo of the current grid. Faces are exchanged in the order x, y, z; a face of dimension d spans
+    // the halos of the dimensions before d and the interior of those after it, so that edges are
+    // filled by the later exchanges. Only the 5 populations that cross a face travel: pack_face packs
+    // the interior layer at (dim, side) with the directions leaving through it (c[dim] == side),
+    // unpack_halo fills the halo at (dim, side) with those entering through it (c[dim] == -side).
+    std::size_t face_values(int dim) const override;    // values in one face (5 per node)
+    void pack_face(int dim, int side, void *buffer) const override;
+    void unpack_halo(int dim, int side, const void *buffer) override;
+    void copy_periodic(int dim) override;    // one block periodic in dim
+    // Halfway bounce-back on the face (dim, side = -1 lower / +1 upper), wall moving with u_wall:
+    // the halo node g gets f_q(g) = f*_{-q}(g + c_q) + 6 w_q rho_w c_q . u_wall for the directions
+    // that point into the block. Call after all exchanges: it covers the whole face with halos.
+    void fill_wall(int dim, int side, const double u_wall[3], double rho_wall = 1.0) override;
 
- private:
-  int n_[3];
-  std::size_t nodes_;
-  std::vector<Real> f_, next_;
-  std::vector<double> work_;         // moments of one row
-  std::vector<Real> halo_buffer_;    // one face, for copy_periodic
-  long offset_[D3Q19::Q];            // index offset of the source node x - c_q
+   private:
+    int n_[3];
+    std::size_t nodes_;
+    std::vector<Real> f_, next_;
+    std::vector<double> work_;         // moments of one row
+    std::vector<Real> halo_buffer_;    // one face, for copy_periodic
+    long offset_[D3Q19::Q];            // index offset of the source node x - c_q
 
-  void face_range(int dim, int lo[3], int hi[3]) const;
-  template <CollisionOperator OP> void kernel(const CollisionParameters &p, const double force[3]);
-};
+    void face_range(int dim, int lo[3], int hi[3]) const;
+    template <CollisionOperator OP>
+    void kernel(const CollisionParameters &p, const double force[3]);
+  };
 
-using FluidGrid = FluidGridT<double>;
-using FluidGridSingle = FluidGridT<float>;
+  using FluidGrid = FluidGridT<double>;
+  using FluidGridSingle = FluidGridT<float>;
 
 }    // namespace LB
 }    // namespace WETLB

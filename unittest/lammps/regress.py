@@ -196,16 +196,21 @@ def run_case(args, name, case):
         extra = case.get("args", [])
         kind = case.get("kind", "thermo")
         start = time.time()
-        if kind == "restart_thermo":
-            rc1, full_log, s1 = run_lammps(args.lmp, case_input(case), np_, workdir,
-                                           extra + ["-var", "mode", "full"])
-            rc2, _, s2 = run_lammps(args.lmp, case_input(case), np_, workdir,
-                                    extra + ["-var", "mode", "first"])
-            rc3, log, s3 = run_lammps(args.lmp, case_input(case), np_, workdir,
-                                      extra + ["-var", "mode", "second"])
-            for rc, screen in ((rc1, s1), (rc2, s2), (rc3, s3)):
+        def run_restart_modes(after_full=None):
+            """the input with mode full, first and second; returns the full and second logs"""
+            logs = {}
+            for mode in ("full", "first", "second"):
+                rc, text, screen = run_lammps(args.lmp, case_input(case), np_, workdir,
+                                              extra + ["-var", "mode", mode])
                 if rc != 0:
-                    failures.append(f"lmp exited with {rc}:\n{screen[-3000:]}")
+                    failures.append(f"lmp ({mode}) exited with {rc}:\n{screen[-3000:]}")
+                logs[mode] = text
+                if mode == "full" and after_full:
+                    after_full()
+            return logs["full"], logs["second"]
+
+        if kind == "restart_thermo":
+            full_log, log = run_restart_modes()
             if not failures:
                 full = {}
                 for header, rows in parse_thermo(full_log):
@@ -225,16 +230,12 @@ def run_case(args, name, case):
                 elif worst > case.get("max_difference", 0.0):
                     failures.append(f"restart differs from the straight run by {worst!r}")
         elif kind == "restart":
-            rc1, _, s1 = run_lammps(args.lmp, case_input(case), np_, workdir,
-                                    extra + ["-var", "mode", "full"])
-            shutil.move(os.path.join(workdir, case["dump"]), os.path.join(workdir, "full.dump"))
-            rc2, _, s2 = run_lammps(args.lmp, case_input(case), np_, workdir,
-                                    extra + ["-var", "mode", "first"])
-            rc3, log, s3 = run_lammps(args.lmp, case_input(case), np_, workdir,
-                                      extra + ["-var", "mode", "second"])
-            for rc, screen in ((rc1, s1), (rc2, s2), (rc3, s3)):
-                if rc != 0:
-                    failures.append(f"lmp exited with {rc}:\n{screen[-3000:]}")
+            def keep_full_dump():
+                if os.path.exists(os.path.join(workdir, case["dump"])):
+                    shutil.move(os.path.join(workdir, case["dump"]),
+                                os.path.join(workdir, "full.dump"))
+
+            _, log = run_restart_modes(keep_full_dump)
             if not failures:
                 diff, where = compare_dumps(os.path.join(workdir, "full.dump"),
                                             os.path.join(workdir, case["dump"]))

@@ -11,7 +11,10 @@ using namespace WETLB::LB;
 using L = D3Q19;
 
 namespace {
-double delta(int a, int b) { return a == b ? 1.0 : 0.0; }
+double delta(int a, int b)
+{
+  return a == b ? 1.0 : 0.0;
+}
 const CollisionOperator kOperators[] = {CollisionOperator::BGK, CollisionOperator::TRT,
                                         CollisionOperator::Regularized};
 

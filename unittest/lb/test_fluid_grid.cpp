@@ -159,8 +159,8 @@ TEST(FluidGrid, ShearWaveDecaysWithTheViscosity)
         g.stream_collide(p, kZero);
       }
       const double nu = -std::log(amplitude_now() / a0) / (k * k * steps);
-      std::printf("  shear wave %s tau %.2f: nu/nu_expected - 1 = %.2e\n", operator_name(op).c_str(),
-                  tau, nu / p.viscosity() - 1.0);
+      std::printf("  shear wave %s tau %.2f: nu/nu_expected - 1 = %.2e\n",
+                  operator_name(op).c_str(), tau, nu / p.viscosity() - 1.0);
       EXPECT_NEAR(nu / p.viscosity(), 1.0, 0.01) << operator_name(op) << " tau " << tau;
     }
 }
@@ -254,8 +254,8 @@ TEST(FluidGrid, RegularizedStaysStableWhereBGKAndTRTFail)
   const double e_reg = energy_after(CollisionOperator::Regularized, steps);
   const double e_bgk = energy_after(CollisionOperator::BGK, steps);
   const double e_trt = energy_after(CollisionOperator::TRT, steps);
-  std::printf("  Taylor-Green, tau %.4f, %d steps: E/E0 regularized %.4g, bgk %.4g, trt %.4g\n", tau,
-              steps, e_reg / e0, e_bgk / e0, e_trt / e0);
+  std::printf("  Taylor-Green, tau %.4f, %d steps: E/E0 regularized %.4g, bgk %.4g, trt %.4g\n",
+              tau, steps, e_reg / e0, e_bgk / e0, e_trt / e0);
   EXPECT_TRUE(std::isfinite(e_reg));
   EXPECT_LT(e_reg, e0);
   EXPECT_FALSE(std::isfinite(e_bgk) && e_bgk < e0) << "BGK did not fail here";
