@@ -31,6 +31,7 @@ namespace {
 constexpr double kWholeTolerance = 1e-9;
 // the lattice Mach number |u| / c_s above which the run stops (compressibility errors ~ Ma^2)
 constexpr double kMachLimit = 0.3;
+constexpr double kPi = 3.14159265358979323846;
 // relaxation times this close to 1/2 are stable only for smooth, slow flows
 constexpr double kRiskyTau = 0.51;
 const char *const kFaces[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
@@ -39,7 +40,7 @@ const char *const kFaces[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
 // fix ID group lb/ibm rho_f mu dx [keyword value ...]
 FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nevery_(1), op_(CollisionOperator::TRT), magic_(WETLB::LB::kMagicTRT),
-    umax_(0.0), check_every_(10), vtk_every_(0), single_precision_(false), lattice_steps_(0),
+    umax_(0.0), check_every_(10), vtk_every_(0), shear_wave_(0.0), single_precision_(false), lattice_steps_(0),
     mass0_(0.0), diagnostics_step_(-1)
 {
   if (narg < 6)
@@ -121,6 +122,13 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
       vtk_every_ = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
       vtk_prefix_ = arg[iarg + 2];
       if (vtk_every_ < 1) error->all(FLERR, "{}: vtk N must be >= 1 (got {})", kStyle, vtk_every_);
+      iarg += 3;
+    } else if (strcmp(key, "initial") == 0) {
+      need(2);
+      if (strcmp(arg[iarg + 1], "shear_wave") != 0)
+        error->all(FLERR, "{}: initial must be followed by shear_wave U (got {})", kStyle,
+                   arg[iarg + 1]);
+      shear_wave_ = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
       iarg += 3;
     } else if (strcmp(key, "precision") == 0) {
       need(1);
@@ -248,6 +256,18 @@ void FixLbIbm::build_lattice()
   // step's force (see FluidGrid::node_moments)
   const double rest[3] = {0.5 * force_lb_[0], 0.5 * force_lb_[1], 0.5 * force_lb_[2]};
   grid_->set_equilibrium(1.0, rest);
+  if (shear_wave_ != 0.0) {
+    const double k = 2.0 * kPi / global_n_[0];
+    for (int kk = 0; kk < local_n_[2]; kk++)
+      for (int j = 0; j < local_n_[1]; j++)
+        for (int i = 0; i < local_n_[0]; i++) {
+          const double u[3] = {rest[0],
+                               rest[1] + shear_wave_ / velocity_scale_ *
+                                   std::sin(k * (offset_[0] + i + 0.5)),
+                               rest[2]};
+          grid_->set_equilibrium(i, j, kk, 1.0, u);
+        }
+  }
   lattice_steps_ = 0;
   const double mine = local_mass();
   MPI_Allreduce(&mine, &mass0_, 1, MPI_DOUBLE, MPI_SUM, world);

@@ -49,6 +49,7 @@ class FixLbIbm : public Fix {
   int check_every_;                  // lattice steps between NaN / Mach checks
   int vtk_every_;
   std::string vtk_prefix_, read_fluid_;
+  double shear_wave_;    // initial u_y = U sin(2 pi (x - xlo) / Lx), 0 for a fluid at rest
 
   // lattice
   int global_n_[3], offset_[3], local_n_[3];

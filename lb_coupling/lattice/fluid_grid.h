@@ -24,6 +24,7 @@ namespace LB {
     virtual std::size_t nodes() const = 0;              // including the halo
     virtual std::size_t bytes_per_value() const = 0;    // 8 (double) or 4 (single)
     virtual void set_equilibrium(double rho, const double u[3]) = 0;
+  virtual void set_equilibrium(int i, int j, int k, double rho, const double u[3]) = 0;
     virtual void stream_collide(const CollisionParameters &p, const double force[3]) = 0;
     virtual void node_moments(int i, int j, int k, const double force[3], double &rho,
                               double u[3]) const = 0;
@@ -68,7 +69,7 @@ namespace LB {
 
     // every interior node at equilibrium with density rho and velocity u
     void set_equilibrium(double rho, const double u[3]) override;
-    void set_equilibrium(int i, int j, int k, double rho, const double u[3]);
+    void set_equilibrium(int i, int j, int k, double rho, const double u[3]) override;
 
     // one lattice step: pull-stream from the current grid (halo filled) and collide into the next,
     // then swap. force: a uniform body force density (lattice units), per node.
