@@ -40,8 +40,8 @@ const char *const kFaces[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
 // fix ID group lb/ibm rho_f mu dx [keyword value ...]
 FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nevery_(1), op_(CollisionOperator::TRT), magic_(WETLB::LB::kMagicTRT),
-    umax_(0.0), check_every_(10), vtk_every_(0), shear_wave_(0.0), single_precision_(false), lattice_steps_(0),
-    mass0_(0.0), diagnostics_step_(-1)
+    umax_(0.0), check_every_(1000), vtk_every_(0), shear_wave_(0.0), single_precision_(false),
+    lattice_steps_(0), mass0_(0.0), diagnostics_step_(-1)
 {
   if (narg < 6)
     error->all(FLERR, "Illegal fix lb/ibm command: expected rho_f mu dx [keyword value ...]");
@@ -225,12 +225,23 @@ void FixLbIbm::init()
                      "dt_lb is",
                      kStyle);
   }
-  if (!grid_) build_lattice();
+  if (!grid_) {
+    build_lattice();
+  } else {
+    for (int d = 0; d < 3; d++)
+      if (grid_built_n_[d] != global_n_[d])
+        error->all(FLERR,
+                   "{}: the box changed since the lattice was built ({} x {} x {} nodes, "
+                   "now {} x {} x {}); define the fix again",
+                   kStyle, grid_built_n_[0], grid_built_n_[1], grid_built_n_[2], global_n_[0],
+                   global_n_[1], global_n_[2]);
+  }
 }
 
 // nodes whose centres boxlo + (i + 1/2) dx lie in [sublo, subhi)
 void FixLbIbm::build_lattice()
 {
+  for (int d = 0; d < 3; d++) grid_built_n_[d] = global_n_[d];
   for (int d = 0; d < 3; d++) {
     auto first = [&](double x) {
       return static_cast<int>(std::ceil((x - domain->boxlo[d]) / dx_ - 0.5));
@@ -261,10 +272,10 @@ void FixLbIbm::build_lattice()
     for (int kk = 0; kk < local_n_[2]; kk++)
       for (int j = 0; j < local_n_[1]; j++)
         for (int i = 0; i < local_n_[0]; i++) {
-          const double u[3] = {rest[0],
-                               rest[1] + shear_wave_ / velocity_scale_ *
-                                   std::sin(k * (offset_[0] + i + 0.5)),
-                               rest[2]};
+          const double u[3] = {
+              rest[0],
+              rest[1] + shear_wave_ / velocity_scale_ * std::sin(k * (offset_[0] + i + 0.5)),
+              rest[2]};
           grid_->set_equilibrium(i, j, kk, 1.0, u);
         }
   }
@@ -282,8 +293,12 @@ void FixLbIbm::setup(int /*vflag*/)
 void FixLbIbm::post_force(int /*vflag*/)
 {
   if (update->ntimestep % nevery_) return;
-  lattice_step();
-  if (lattice_steps_ % check_every_ == 0) check_state();
+  // the kernel flags a NaN or a Mach number above the limit at every step; the scan that finds the
+  // node runs then, or every check steps
+  const int flagged = lattice_step() ? 0 : 1;
+  int any = 0;
+  MPI_Allreduce(&flagged, &any, 1, MPI_INT, MPI_MAX, world);
+  if (any || lattice_steps_ % check_every_ == 0) check_state();
   if (vtk_every_ > 0 && lattice_steps_ % vtk_every_ == 0) write_vtk();
 }
 
@@ -323,11 +338,13 @@ void FixLbIbm::exchange_halos()
   }
 }
 
-void FixLbIbm::lattice_step()
+bool FixLbIbm::lattice_step()
 {
   exchange_halos();
-  grid_->stream_collide(params_, force_lb_);
+  const double usq_limit = kMachLimit * kMachLimit * D3Q19::cs2;
+  const bool ok = grid_->stream_collide(params_, force_lb_, usq_limit);
   lattice_steps_++;
+  return ok;
 }
 
 double FixLbIbm::local_mass() const

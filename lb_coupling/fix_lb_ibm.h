@@ -52,7 +52,7 @@ class FixLbIbm : public Fix {
   double shear_wave_;    // initial u_y = U sin(2 pi (x - xlo) / Lx), 0 for a fluid at rest
 
   // lattice
-  int global_n_[3], offset_[3], local_n_[3];
+  int global_n_[3], offset_[3], local_n_[3], grid_built_n_[3];
   double dt_lb_, tau_, velocity_scale_, force_scale_;
   WETLB::LB::CollisionParameters params_;
   double force_lb_[3], wall_lb_[3][2][3];
@@ -66,7 +66,7 @@ class FixLbIbm : public Fix {
 
   void build_lattice();
   void exchange_halos();
-  void lattice_step();
+  bool lattice_step();
   void check_state();
   void compute_diagnostics();
   void write_vtk();

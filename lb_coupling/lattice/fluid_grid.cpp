@@ -24,10 +24,11 @@ namespace LB {
     // over directions unrolled at compile time, the loop over the row vectorized. The arithmetic is
     // that of collide<OP> (collision.h), which the tests compare it with.
     template <CollisionOperator OP, typename Real>
-    inline void collide_row_fused(int nx, const Real *const src[D3Q19::Q],
+    inline bool collide_row_fused(int nx, const Real *const src[D3Q19::Q],
                                   Real *const dst[D3Q19::Q], const double force[3], double wp,
-                                  double wm)
+                                  double wm, double usq_limit)
     {
+      int bad = 0;
       constexpr int Q = D3Q19::Q;
       constexpr double shift = FluidGridT<Real>::kShift;
       const double fx = force[0], fy = force[1], fz = force[2];
@@ -57,6 +58,7 @@ namespace LB {
                      uz = (jz + 0.5 * fz) * inv;
         const double usq = ux * ux + uy * uy + uz * uz;
         const double uf = ux * fx + uy * fy + uz * fz;
+        bad |= !(usq <= usq_limit);    // also true for NaN
         {
           const double w0 = D3Q19::w[0];
           const double feq = w0 * rho * (1.0 - 1.5 * usq);
@@ -81,15 +83,18 @@ namespace LB {
           d[q + 1][i] = static_cast<Real>(f[q + 1] + dp - dm - shift * w);
         }
       }
+      return bad == 0;
     }
 
     // The regularized operator along a row in two passes: the moments up to second order of the
     // pulled populations (every direction in registers), then each pair of opposite directions from
     // the equilibrium, the Hermite projection of the non-equilibrium part and the source.
     template <typename Real>
-    void collide_row_regularized(int nx, const Real *const src[D3Q19::Q], Real *const dst[D3Q19::Q],
-                                 const double force[3], double omega, double *work)
+    bool collide_row_regularized(int nx, const Real *const src[D3Q19::Q], Real *const dst[D3Q19::Q],
+                                 const double force[3], double omega, double *work,
+                                 double usq_limit)
     {
+      int bad = 0;
       constexpr int Q = D3Q19::Q;
       constexpr double shift = FluidGridT<Real>::kShift;
       const double fx = force[0], fy = force[1], fz = force[2];
@@ -135,6 +140,7 @@ namespace LB {
         uz[i] = w;
         usq[i] = u * u + v * v + w * w;
         uf[i] = u * fx + v * fy + w * fz;
+        bad |= !(usq[i] <= usq_limit);
         // Pi_neq = Pi - rho cs2 I - rho u u
         pxx[i] = xx - r * (D3Q19::cs2 + u * u);
         pyy[i] = yy - r * (D3Q19::cs2 + v * v);
@@ -177,6 +183,7 @@ namespace LB {
                                     sp * (even_src - odd_src) - shift * w);
         }
       }
+      return bad == 0;
     }
 
   }    // namespace
@@ -207,8 +214,10 @@ namespace LB {
 
   template <typename Real>
   template <CollisionOperator OP>
-  void FluidGridT<Real>::kernel(const CollisionParameters &p, const double force[3])
+  bool FluidGridT<Real>::kernel(const CollisionParameters &p, const double force[3],
+                                double usq_limit)
   {
+    bool ok = true;
     constexpr int Q = D3Q19::Q;
     const std::size_t stride = nodes_;
     const int nx = n_[0];
@@ -224,27 +233,32 @@ namespace LB {
           dst[q] = next_.data() + q * stride + row;
         }
         if constexpr (OP == CollisionOperator::Regularized)
-          collide_row_regularized<Real>(nx, src, dst, force, p.omega_plus, work_.data());
+          ok &= collide_row_regularized<Real>(nx, src, dst, force, p.omega_plus, work_.data(),
+                                              usq_limit);
         else
-          collide_row_fused<OP, Real>(nx, src, dst, force, p.omega_plus, wm);
+          ok &= collide_row_fused<OP, Real>(nx, src, dst, force, p.omega_plus, wm, usq_limit);
       }
+    return ok;
   }
 
   template <typename Real>
-  void FluidGridT<Real>::stream_collide(const CollisionParameters &p, const double force[3])
+  bool FluidGridT<Real>::stream_collide(const CollisionParameters &p, const double force[3],
+                                        double usq_limit)
   {
+    bool ok = true;
     switch (p.op) {
       case CollisionOperator::BGK:
-        kernel<CollisionOperator::BGK>(p, force);
+        ok = kernel<CollisionOperator::BGK>(p, force, usq_limit);
         break;
       case CollisionOperator::TRT:
-        kernel<CollisionOperator::TRT>(p, force);
+        ok = kernel<CollisionOperator::TRT>(p, force, usq_limit);
         break;
       case CollisionOperator::Regularized:
-        kernel<CollisionOperator::Regularized>(p, force);
+        ok = kernel<CollisionOperator::Regularized>(p, force, usq_limit);
         break;
     }
     std::swap(f_, next_);
+    return ok;
   }
 
   template <typename Real>

@@ -8,6 +8,7 @@
 
 #include "collision.h"
 
+#include <cmath>
 #include <cstddef>
 #include <type_traits>
 #include <vector>
@@ -24,8 +25,9 @@ namespace LB {
     virtual std::size_t nodes() const = 0;              // including the halo
     virtual std::size_t bytes_per_value() const = 0;    // 8 (double) or 4 (single)
     virtual void set_equilibrium(double rho, const double u[3]) = 0;
-  virtual void set_equilibrium(int i, int j, int k, double rho, const double u[3]) = 0;
-    virtual void stream_collide(const CollisionParameters &p, const double force[3]) = 0;
+    virtual void set_equilibrium(int i, int j, int k, double rho, const double u[3]) = 0;
+    virtual bool stream_collide(const CollisionParameters &p, const double force[3],
+                                double usq_limit = INFINITY) = 0;
     virtual void node_moments(int i, int j, int k, const double force[3], double &rho,
                               double u[3]) const = 0;
     virtual double node_density(int i, int j, int k) const = 0;
@@ -73,7 +75,10 @@ namespace LB {
 
     // one lattice step: pull-stream from the current grid (halo filled) and collide into the next,
     // then swap. force: a uniform body force density (lattice units), per node.
-    void stream_collide(const CollisionParameters &p, const double force[3]) override;
+    // Returns false if a node's |u|^2 exceeded usq_limit or was NaN (checked in the kernel at no
+    // extra memory traffic).
+    bool stream_collide(const CollisionParameters &p, const double force[3],
+                        double usq_limit = INFINITY) override;
 
     // density and velocity of an interior node at the last step (the current grid holds post-collision
     // populations; force is the body force of that step)
@@ -105,7 +110,7 @@ namespace LB {
 
     void face_range(int dim, int lo[3], int hi[3]) const;
     template <CollisionOperator OP>
-    void kernel(const CollisionParameters &p, const double force[3]);
+    bool kernel(const CollisionParameters &p, const double force[3], double usq_limit);
   };
 
   using FluidGrid = FluidGridT<double>;
