@@ -30,8 +30,10 @@ target_compile_options(wetlb_kernels PRIVATE -Wall -Wextra)
 # Pure lattice-Boltzmann kernels: no LAMMPS, no MPI
 add_library(wetlb_lb STATIC
   lb_coupling/lattice/collision.cpp
-  lb_coupling/lattice/fluid_grid.cpp)
-target_include_directories(wetlb_lb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling/lattice)
+  lb_coupling/lattice/fluid_grid.cpp
+  lb_coupling/ib/markers.cpp)
+target_include_directories(wetlb_lb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling/lattice
+                           ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling/ib)
 target_compile_options(wetlb_lb PRIVATE -Wall -Wextra -O3)
 if(WETLB_NATIVE)
   target_compile_options(wetlb_lb PRIVATE -march=native)

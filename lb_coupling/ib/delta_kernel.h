@@ -1,0 +1,45 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   WETLB - regularized delta kernels of the immersed-boundary method, in lattice units (x / dx).
+   Pure physics: no LAMMPS header may be included here.
+------------------------------------------------------------------------- */
+
+#ifndef WETLB_IB_DELTA_KERNEL_H
+#define WETLB_IB_DELTA_KERNEL_H
+
+#include <cmath>
+
+namespace WETLB {
+namespace IB {
+
+  enum class DeltaKernel {
+    Roma3,     // Roma, Peskin & Berger 1999: 3-point, support |r| < 3/2
+    Peskin4    // Peskin 2002: 4-point, support |r| < 2
+  };
+
+  // half-width of the support, in lattice spacings
+  inline double kernel_support(DeltaKernel k)
+  {
+    return k == DeltaKernel::Roma3 ? 1.5 : 2.0;
+  }
+
+  // One-dimensional kernel phi(r), r in lattice spacings. Both satisfy, for every shift r0,
+  //   sum_j phi(r0 - j) = 1,   sum_j (r0 - j) phi(r0 - j) = 0,   sum_j phi(r0 - j)^2 = C
+  // with C = 1/2 (Roma3) and 3/8 (Peskin4): interpolation and spreading conserve force and torque to
+  // first order, and the kernel weight of a marker does not depend on where it sits in a cell.
+  inline double phi(DeltaKernel k, double r)
+  {
+    const double a = std::fabs(r);
+    if (k == DeltaKernel::Roma3) {
+      if (a <= 0.5) return (1.0 + std::sqrt(1.0 - 3.0 * a * a)) / 3.0;
+      if (a <= 1.5) return (5.0 - 3.0 * a - std::sqrt(1.0 - 3.0 * (1.0 - a) * (1.0 - a))) / 6.0;
+      return 0.0;
+    }
+    if (a <= 1.0) return (3.0 - 2.0 * a + std::sqrt(1.0 + 4.0 * a - 4.0 * a * a)) / 8.0;
+    if (a <= 2.0) return (5.0 - 2.0 * a - std::sqrt(-7.0 + 12.0 * a - 4.0 * a * a)) / 8.0;
+    return 0.0;
+  }
+
+}    // namespace IB
+}    // namespace WETLB
+
+#endif
