@@ -11,8 +11,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import regress  # noqa: E402
 
-from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
-from vtkmodules.vtkIOXML import vtkXMLPImageDataReader  # noqa: E402
+from vtk_io import read_fluid  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--lmp", required=True)
@@ -40,11 +39,8 @@ def run(np_, grid):
     if rc != 0:
         print(screen[-2000:])
         sys.exit(f"FAIL lb_ranks: lmp failed on {np_} ranks ({grid})")
-    reader = vtkXMLPImageDataReader()
-    reader.SetFileName(os.path.join(work, "flow.400.pvti"))
-    reader.Update()
-    data = reader.GetOutput().GetCellData()
-    values = (vtk_to_numpy(data.GetArray("velocity")).copy(), vtk_to_numpy(data.GetArray("density")).copy())
+    _, _, _, velocity, density = read_fluid(os.path.join(work, "flow.400.pvti"))
+    values = (velocity, density)
     regress.shutil.rmtree(work, ignore_errors=True)
     return values
 

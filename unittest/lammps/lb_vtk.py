@@ -11,8 +11,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import regress  # noqa: E402
 
-from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
-from vtkmodules.vtkIOXML import vtkXMLPImageDataReader  # noqa: E402
+from vtk_io import read_fluid  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--lmp", required=True)
@@ -36,15 +35,7 @@ if rc != 0:
     print(screen[-2000:])
     print("FAIL lb_vtk: lmp failed")
     sys.exit(1)
-reader = vtkXMLPImageDataReader()
-reader.SetFileName(os.path.join(work, "flow.12000.pvti"))
-reader.Update()
-image = reader.GetOutput()
-points = image.GetDimensions()
-dims = tuple(n - 1 for n in points)    # a lattice node is a VTK cell
-origin, spacing = image.GetOrigin(), image.GetSpacing()
-vel = vtk_to_numpy(image.GetCellData().GetArray("velocity")).reshape(dims[2], dims[1], dims[0], 3)
-rho = vtk_to_numpy(image.GetCellData().GetArray("density"))
+dims, origin, spacing, vel, rho = read_fluid(os.path.join(work, "flow.12000.pvti"))
 failures = []
 if tuple(dims) != (4, 3, 16):
     failures.append(f"dimensions {dims}, expected (4, 3, 16)")
