@@ -166,6 +166,21 @@ void FixWetStereoCollide::setup(int /*vflag*/)
     iterations = std::max(iterations, wall->user_settings().iterations);
   }
   iterations_ = iterations > 0 ? iterations : WetStereoSettings::kDefaultIterations;
+  if (comm->me == 0) {
+    auto describe = [](const WETLB::Collision::ImpactModel &m) {
+      std::string law = m.law.name();
+      if (m.law.kind() == WETLB::Collision::RestitutionLaw::Kind::Linear)
+        law += fmt::format(" (St_c = {})", m.law.critical_stokes());
+      if (m.law.kind() == WETLB::Collision::RestitutionLaw::Kind::Exponential)
+        law += fmt::format(" (k = {})", m.law.exponent());
+      return fmt::format("restitution {}, mu = {}, detection gap = {}", law, m.mu, m.gap_threshold);
+    };
+    std::string msg = "Wet stereomechanical collisions:";
+    if (pair_) msg += "\n  pair_style wet/stereo: " + describe(models_[0]);
+    for (std::size_t k = 0; k < walls_.size(); k++)
+      msg += fmt::format("\n  fix {} wall/wet/stereo: {}", walls_[k]->id, describe(models_[1 + k]));
+    utils::logmesg(lmp, msg + "\n");
+  }
 
   resolve(true);
 }

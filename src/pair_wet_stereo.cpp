@@ -68,8 +68,11 @@ void PairWetStereo::settings(int narg, char **arg)
     error->all(FLERR,
                "Illegal pair_style wet/stereo command: expected mu St_c [keyword value ...]");
   WetStereoSettings s;
-  s.mu = utils::numeric(FLERR, arg[0], false, lmp);
-  if (s.mu <= 0.0)
+  if (strcmp(arg[0], "fluid") == 0)
+    s.mu_from_fluid = true;
+  else
+    s.mu = utils::numeric(FLERR, arg[0], false, lmp);
+  if (!s.mu_from_fluid && s.mu <= 0.0)
     error->all(FLERR, "{}: mu (fluid dynamic viscosity) must be > 0 (got {})", kStyle, s.mu);
   s.critical_stokes = utils::numeric(FLERR, arg[1], false, lmp);
   if (s.critical_stokes < 0.0)

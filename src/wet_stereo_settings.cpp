@@ -6,6 +6,8 @@
 
 #include "comm.h"
 #include "error.h"
+#include "fix_lb_ibm.h"
+#include "modify.h"
 #include "utils.h"
 
 #include <cstring>
@@ -62,6 +64,10 @@ int WetStereoSettings::parse(LAMMPS *lmp, const char *style, int narg, char **ar
   }
   if (allow_fluid && strcmp(key, "mu") == 0) {
     need(1);
+    if (strcmp(arg[iarg + 1], "fluid") == 0) {
+      mu_from_fluid = true;
+      return 2;
+    }
     mu = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
     if (mu <= 0.0) error->all(FLERR, "{}: mu must be > 0 (got {})", style, mu);
     return 2;
@@ -79,7 +85,10 @@ int WetStereoSettings::parse(LAMMPS *lmp, const char *style, int narg, char **ar
 WetStereoSettings WetStereoSettings::merged(const WetStereoSettings &fallback) const
 {
   WetStereoSettings out = *this;
-  if (out.mu < 0.0) out.mu = fallback.mu;
+  if (out.mu < 0.0 && !out.mu_from_fluid) {
+    out.mu = fallback.mu;
+    out.mu_from_fluid = fallback.mu_from_fluid;
+  }
   if (out.critical_stokes < 0.0) out.critical_stokes = fallback.critical_stokes;
   if (out.exponent < 0.0) out.exponent = fallback.exponent;
   if (out.gap < 0.0) out.gap = fallback.gap;
@@ -88,9 +97,25 @@ WetStereoSettings WetStereoSettings::merged(const WetStereoSettings &fallback) c
   return out;
 }
 
+namespace {
+// the fluid, if a fix lb/ibm is defined
+FixLbIbm *find_fluid(LAMMPS *lmp)
+{
+  const int ifix = lmp->modify->find_fix_by_style("^lb/ibm");
+  return ifix < 0 ? nullptr : dynamic_cast<FixLbIbm *>(lmp->modify->fix[ifix]);
+}
+}    // namespace
+
 ImpactModel WetStereoSettings::model(LAMMPS *lmp, const char *style) const
 {
   ImpactModel m;
+  FixLbIbm *fluid = find_fluid(lmp);
+  double mu = this->mu;
+  if (mu_from_fluid) {
+    if (!fluid)
+      lmp->error->all(FLERR, "{}: mu = fluid needs a fix lb/ibm (define it before the run)", style);
+    mu = fluid->viscosity();
+  }
   if (mu <= 0.0)
     lmp->error->all(FLERR,
                     "{}: the fluid viscosity mu is not set: define pair_style wet/stereo "
@@ -115,7 +140,8 @@ ImpactModel WetStereoSettings::model(LAMMPS *lmp, const char *style) const
       m.law = RestitutionLaw::dry();
       break;
   }
-  m.gap_threshold = gap < 0.0 ? 0.0 : gap;
+  // Sec. 2.3: in a resolved fluid, a gap below one grid spacing triggers the collision correction
+  m.gap_threshold = gap >= 0.0 ? gap : (fluid ? fluid->lattice_spacing() : 0.0);
   return m;
 }
 
@@ -137,4 +163,5 @@ void WetStereoSettings::read(LAMMPS *lmp, FILE *fp)
   gap = values[3];
   law = static_cast<int>(values[4]);
   iterations = static_cast<int>(values[5]);
+  mu_from_fluid = values[6] != 0.0;
 }

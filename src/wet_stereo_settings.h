@@ -14,6 +14,7 @@ namespace LAMMPS_NS {
 // pair style (for a wall) or from the defaults when the model is resolved.
 struct WetStereoSettings {
   double mu = -1.0;                 // fluid dynamic viscosity (Eq. 3)
+  bool mu_from_fluid = false;       // mu given as "fluid": that of fix lb/ibm
   double critical_stokes = -1.0;    // St_c of Eq. 2
   double exponent = -1.0;           // k of the exponential law
   double gap = -1.0;                // detection gap of Sec. 2.3 (distance units)
@@ -29,7 +30,9 @@ struct WetStereoSettings {
   // Fields not set here are taken from fallback.
   WetStereoSettings merged(const WetStereoSettings &fallback) const;
 
-  // The kernel's model; errors name the missing or invalid parameter.
+  // The kernel's model; errors name the missing or invalid parameter. With a fix lb/ibm defined,
+  // the detection gap defaults to its lattice spacing (seed paper, Sec. 2.3) and mu "fluid" is its
+  // viscosity.
   WETLB::Collision::ImpactModel model(LAMMPS *lmp, const char *style) const;
 
   void write(FILE *fp) const;
