@@ -147,16 +147,21 @@ ImpactModel WetStereoSettings::model(LAMMPS *lmp, const char *style) const
 
 void WetStereoSettings::write(FILE *fp) const
 {
-  const double values[6] = {mu,  critical_stokes,          exponent,
-                            gap, static_cast<double>(law), static_cast<double>(iterations)};
-  fwrite(values, sizeof(double), 6, fp);
+  const double values[7] = {mu,
+                            critical_stokes,
+                            exponent,
+                            gap,
+                            static_cast<double>(law),
+                            static_cast<double>(iterations),
+                            mu_from_fluid ? 1.0 : 0.0};
+  fwrite(values, sizeof(double), 7, fp);
 }
 
 void WetStereoSettings::read(LAMMPS *lmp, FILE *fp)
 {
-  double values[6];
-  if (lmp->comm->me == 0) utils::sfread(FLERR, values, sizeof(double), 6, fp, nullptr, lmp->error);
-  MPI_Bcast(values, 6, MPI_DOUBLE, 0, lmp->world);
+  double values[7];
+  if (lmp->comm->me == 0) utils::sfread(FLERR, values, sizeof(double), 7, fp, nullptr, lmp->error);
+  MPI_Bcast(values, 7, MPI_DOUBLE, 0, lmp->world);
   mu = values[0];
   critical_stokes = values[1];
   exponent = values[2];
