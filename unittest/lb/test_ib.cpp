@@ -76,3 +76,88 @@ TEST(Markers, LieOnTheSphereWithEqualAreasAndNearUniformSpacing)
     EXPECT_LT(max_nn * scale, 1.3) << "R = " << radius_in_dx;
   }
 }
+
+#include "transfer.h"
+
+#include <random>
+#include <vector>
+
+namespace {
+// a periodic-free test field on an n^3 block, nodes 0..n-1
+struct TestField {
+  int n;
+  std::vector<double> v;
+  explicit TestField(int n_) : n(n_), v(3 * n_ * n_ * n_, 0.0) {}
+  std::size_t at(int i, int j, int k, int d) const { return 3 * ((k * n + j) * n + i) + d; }
+  double value(int i, int j, int k, int d) const { return v[at(i, j, k, d)]; }
+  void add(int i, int j, int k, int d, double x) { v[at(i, j, k, d)] += x; }
+};
+}    // namespace
+
+TEST(Transfer, InterpolatesLinearFieldsExactly)
+{
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<> pos(4.0, 8.0);
+  for (DeltaKernel kernel : {DeltaKernel::Roma3, DeltaKernel::Peskin4}) {
+    TestField u(12);
+    // u = a + B x at the node positions x = i + 1/2
+    const double a[3] = {0.3, -0.1, 0.2};
+    const double b[3][3] = {{0.01, 0.02, -0.03}, {0.0, 0.05, 0.01}, {-0.02, 0.0, 0.04}};
+    for (int k = 0; k < 12; k++)
+      for (int j = 0; j < 12; j++)
+        for (int i = 0; i < 12; i++) {
+          const double x[3] = {i + 0.5, j + 0.5, k + 0.5};
+          for (int d = 0; d < 3; d++)
+            u.add(i, j, k, d, a[d] + b[d][0] * x[0] + b[d][1] * x[1] + b[d][2] * x[2]);
+        }
+    for (int trial = 0; trial < 50; trial++) {
+      const double x[3] = {pos(gen), pos(gen), pos(gen)};
+      double got[3];
+      interpolate(u, kernel, x, got);
+      for (int d = 0; d < 3; d++)
+        EXPECT_NEAR(got[d], a[d] + b[d][0] * x[0] + b[d][1] * x[1] + b[d][2] * x[2], 1e-13);
+    }
+  }
+}
+
+TEST(Transfer, SpreadingConservesForceAndTorqueAndIsTheAdjointOfInterpolation)
+{
+  std::mt19937 gen(6);
+  std::uniform_real_distribution<> pos(4.0, 8.0), val(-1.0, 1.0);
+  for (DeltaKernel kernel : {DeltaKernel::Roma3, DeltaKernel::Peskin4}) {
+    for (int trial = 0; trial < 20; trial++) {
+      TestField f(12), u(12);
+      for (double &x : u.v) x = val(gen);
+      const double x[3] = {pos(gen), pos(gen), pos(gen)};
+      const double force[3] = {val(gen), val(gen), val(gen)};
+      const double volume = 0.7;
+      spread(f, kernel, x, force, volume);
+      double total[3] = {0, 0, 0}, torque[3] = {0, 0, 0}, pairing = 0.0;
+      for (int k = 0; k < 12; k++)
+        for (int j = 0; j < 12; j++)
+          for (int i = 0; i < 12; i++) {
+            const double r[3] = {i + 0.5, j + 0.5, k + 0.5};
+            const double g[3] = {f.value(i, j, k, 0), f.value(i, j, k, 1), f.value(i, j, k, 2)};
+            for (int d = 0; d < 3; d++) {
+              total[d] += g[d];
+              pairing += g[d] * u.value(i, j, k, d);
+            }
+            torque[0] += r[1] * g[2] - r[2] * g[1];
+            torque[1] += r[2] * g[0] - r[0] * g[2];
+            torque[2] += r[0] * g[1] - r[1] * g[0];
+          }
+      const double expected_torque[3] = {x[1] * force[2] - x[2] * force[1],
+                                         x[2] * force[0] - x[0] * force[2],
+                                         x[0] * force[1] - x[1] * force[0]};
+      double interp[3];
+      interpolate(u, kernel, x, interp);
+      for (int d = 0; d < 3; d++) {
+        EXPECT_NEAR(total[d], force[d] * volume, 1e-14);
+        EXPECT_NEAR(torque[d], expected_torque[d] * volume, 1e-12);
+      }
+      EXPECT_NEAR(pairing,
+                  volume * (force[0] * interp[0] + force[1] * interp[1] + force[2] * interp[2]),
+                  1e-13);
+    }
+  }
+}
