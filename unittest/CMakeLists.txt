@@ -61,3 +61,8 @@ set_tests_properties(lammps.lb_vtk PROPERTIES PROCESSORS 2 TIMEOUT 300)
 add_test(NAME lammps.lb_ranks
          COMMAND ${WETLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/lb_ranks.py --lmp $<TARGET_FILE:lmp>)
 set_tests_properties(lammps.lb_ranks PROPERTIES PROCESSORS 2 TIMEOUT 300)
+# the fluid example: start-up of Poiseuille flow against the series solution, read back from VTK
+add_test(NAME examples.fluid_channel
+         COMMAND ${CMAKE_COMMAND} -E env WETLB_OUTPUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/fluid_channel
+                 ${CMAKE_SOURCE_DIR}/examples/fluid/run.sh 2 $<TARGET_FILE:lmp> --check 6.25e-4)
+set_tests_properties(examples.fluid_channel PROPERTIES PROCESSORS 2 TIMEOUT 300)
