@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
+#include <vector>
 
 using namespace WETLB::LB;
 
@@ -260,4 +263,73 @@ TEST(FluidGrid, RegularizedStaysStableWhereBGKAndTRTFail)
   EXPECT_LT(e_reg, e0);
   EXPECT_FALSE(std::isfinite(e_bgk) && e_bgk < e0) << "BGK did not fail here";
   EXPECT_FALSE(std::isfinite(e_trt) && e_trt < e0) << "TRT did not fail here";
+}
+
+namespace {
+template <typename Real> double kernel_vs_reference(CollisionOperator op)
+{
+  // random populations near equilibrium on a periodic block: one fused stream-collide against the
+  // node-by-node reference, pull f_q(x - c_q) then collide<OP> (collision.h)
+  const int nx = 7, ny = 5, nz = 4;
+  FluidGridT<Real> g(nx, ny, nz);
+  std::mt19937 gen(17);
+  std::uniform_real_distribution<> noise(-0.02, 0.02);
+  for (int k = 0; k < nz; k++)
+    for (int j = 0; j < ny; j++)
+      for (int i = 0; i < nx; i++) {
+        const double u[3] = {noise(gen), noise(gen), noise(gen)};
+        g.set_equilibrium(i, j, k, 1.0 + noise(gen), u);
+        for (int q = 0; q < D3Q19::Q; q++) {
+          const std::size_t n = g.index(i, j, k);
+          g.set_f(q, n, g.f(q, n) * (1.0 + noise(gen)));
+        }
+      }
+  for (int d = 0; d < 3; d++) g.copy_periodic(d);
+  const double force[3] = {2e-5, -1e-5, 3e-5};
+  const auto p = CollisionParameters::make(op, 0.62);
+  std::vector<double> expected;
+  for (int k = 0; k < nz; k++)
+    for (int j = 0; j < ny; j++)
+      for (int i = 0; i < nx; i++) {
+        double f[D3Q19::Q], rho, u[3];
+        for (int q = 0; q < D3Q19::Q; q++) {
+          const int *c = D3Q19::c[q];
+          f[q] = g.f(q, g.index(i - c[0], j - c[1], k - c[2]));
+        }
+        switch (op) {
+          case CollisionOperator::BGK:
+            collide<CollisionOperator::BGK>(f, force, p, rho, u);
+            break;
+          case CollisionOperator::TRT:
+            collide<CollisionOperator::TRT>(f, force, p, rho, u);
+            break;
+          case CollisionOperator::Regularized:
+            collide<CollisionOperator::Regularized>(f, force, p, rho, u);
+            break;
+        }
+        expected.insert(expected.end(), f, f + D3Q19::Q);
+      }
+  g.stream_collide(p, force);
+  double worst = 0.0;
+  std::size_t m = 0;
+  for (int k = 0; k < nz; k++)
+    for (int j = 0; j < ny; j++)
+      for (int i = 0; i < nx; i++)
+        for (int q = 0; q < D3Q19::Q; q++, m++)
+          worst = std::max(worst, std::fabs(g.f(q, g.index(i, j, k)) - expected[m]) / D3Q19::w[q]);
+  return worst;
+}
+}    // namespace
+
+TEST(FluidGrid, FusedKernelEqualsTheNodeReference)
+{
+  for (CollisionOperator op :
+       {CollisionOperator::BGK, CollisionOperator::TRT, CollisionOperator::Regularized}) {
+    const double d = kernel_vs_reference<double>(op), s = kernel_vs_reference<float>(op);
+    std::printf("  fused kernel vs collide<%s>: double %.2e, single %.2e (relative to w_q)\n",
+                operator_name(op).c_str(), d, s);
+    EXPECT_LT(d, 1e-14) << operator_name(op);
+    // single precision: the storage rounding of f - w_q (relative 6e-8 of values ~ 0.02 w_q)
+    EXPECT_LT(s, 1e-8) << operator_name(op);
+  }
 }
