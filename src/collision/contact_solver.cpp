@@ -102,7 +102,7 @@ namespace Collision {
           out = v;
           found = true;
         }
-          };
+      };
       for (int i = 0; i < m; i++) {
         consider({i});
         for (int j = i + 1; j < m; j++) {

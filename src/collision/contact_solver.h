@@ -82,7 +82,7 @@ namespace Collision {
   // (Guendelman, Bridson & Fedkiw 2003, SIGGRAPH, Sec. 6) takes the bodies in levels from the lowest
   // up; each level is resolved against the walls and the levels below it, which are held fixed
   // (infinite mass) and so stay resolved, with plastic impacts (e = 0). Bodies side by side (joined by
-  // contacts within 60 degrees of horizontal) form one level; a level still approaching after
+  // contacts within 30 degrees of horizontal) form one level; a level still approaching after
   // shock_sweeps passes moves as one body, its velocity projected onto the set where no contact
   // approaches (the frictionless plastic limit). It ends with no approaching contact, at the price of
   // momentum given to the walls instead of the lower bodies for the slow approaches it resolves.
