@@ -128,6 +128,23 @@ namespace LB {
     }
   }
 
+  // collide<OP> with the operator chosen at run time (one node; reference and tests)
+  inline void collide(CollisionOperator op, double f[D3Q19::Q], const double force[3],
+                      const CollisionParameters &p, double &rho, double u[3])
+  {
+    switch (op) {
+      case CollisionOperator::BGK:
+        collide<CollisionOperator::BGK>(f, force, p, rho, u);
+        break;
+      case CollisionOperator::TRT:
+        collide<CollisionOperator::TRT>(f, force, p, rho, u);
+        break;
+      case CollisionOperator::Regularized:
+        collide<CollisionOperator::Regularized>(f, force, p, rho, u);
+        break;
+    }
+  }
+
 }    // namespace LB
 }    // namespace WETLB
 

@@ -22,17 +22,7 @@ void collide_with(CollisionOperator op, double f[L::Q], const double force[3],
                   const CollisionParameters &p)
 {
   double rho, u[3];
-  switch (op) {
-    case CollisionOperator::BGK:
-      collide<CollisionOperator::BGK>(f, force, p, rho, u);
-      break;
-    case CollisionOperator::TRT:
-      collide<CollisionOperator::TRT>(f, force, p, rho, u);
-      break;
-    case CollisionOperator::Regularized:
-      collide<CollisionOperator::Regularized>(f, force, p, rho, u);
-      break;
-  }
+  collide(op, f, force, p, rho, u);
 }
 }    // namespace
 

@@ -296,17 +296,7 @@ template <typename Real> double kernel_vs_reference(CollisionOperator op)
           const int *c = D3Q19::c[q];
           f[q] = g.f(q, g.index(i - c[0], j - c[1], k - c[2]));
         }
-        switch (op) {
-          case CollisionOperator::BGK:
-            collide<CollisionOperator::BGK>(f, force, p, rho, u);
-            break;
-          case CollisionOperator::TRT:
-            collide<CollisionOperator::TRT>(f, force, p, rho, u);
-            break;
-          case CollisionOperator::Regularized:
-            collide<CollisionOperator::Regularized>(f, force, p, rho, u);
-            break;
-        }
+        collide(op, f, force, p, rho, u);
         expected.insert(expected.end(), f, f + D3Q19::Q);
       }
   g.stream_collide(p, force);
