@@ -22,16 +22,20 @@ namespace LB {
 
     // One pass over a row for BGK and TRT: the 19 pulled populations of a node in registers, the loops
     // over directions unrolled at compile time, the loop over the row vectorized. The arithmetic is
-    // that of collide<OP> (collision.h), which the tests compare it with.
-    template <CollisionOperator OP, typename Real>
+    // that of collide<OP> (collision.h), which the tests compare it with. FIELD: the row's nodes add
+    // their own force density field[c][i] to the uniform force.
+    template <CollisionOperator OP, bool FIELD, typename Real>
     inline bool collide_row_fused(int nx, const Real *const src[D3Q19::Q],
-                                  Real *const dst[D3Q19::Q], const double force[3], double wp,
-                                  double wm, double usq_limit)
+                                  Real *const dst[D3Q19::Q], const double force[3],
+                                  const double *const field[3], double wp, double wm,
+                                  double usq_limit)
     {
       int bad = 0;
       constexpr int Q = D3Q19::Q;
       constexpr double shift = FluidGridT<Real>::kShift;
-      const double fx = force[0], fy = force[1], fz = force[2];
+      const double *__restrict gx = field[0];
+      const double *__restrict gy = field[1];
+      const double *__restrict gz = field[2];
       const double sp = 1.0 - 0.5 * wp, sm = 1.0 - 0.5 * wm;
       const Real *__restrict s[Q];
       Real *__restrict d[Q];
@@ -43,6 +47,9 @@ namespace LB {
 #pragma GCC ivdep
       for (int i = 0; i < nx; i++) {
         double f[Q];
+        const double fx = FIELD ? force[0] + gx[i] : force[0];
+        const double fy = FIELD ? force[1] + gy[i] : force[1];
+        const double fz = FIELD ? force[2] + gz[i] : force[2];
 #pragma GCC unroll 19
         for (int q = 0; q < Q; q++) f[q] = static_cast<double>(s[q][i]) + shift * D3Q19::w[q];
         double rho = 0.0, jx = 0.0, jy = 0.0, jz = 0.0;
@@ -89,15 +96,14 @@ namespace LB {
     // The regularized operator along a row in two passes: the moments up to second order of the
     // pulled populations (every direction in registers), then each pair of opposite directions from
     // the equilibrium, the Hermite projection of the non-equilibrium part and the source.
-    template <typename Real>
+    template <bool FIELD, typename Real>
     bool collide_row_regularized(int nx, const Real *const src[D3Q19::Q], Real *const dst[D3Q19::Q],
-                                 const double force[3], double omega, double *work,
-                                 double usq_limit)
+                                 const double force[3], const double *const field[3],
+                                 double omega, double *work, double usq_limit)
     {
       int bad = 0;
       constexpr int Q = D3Q19::Q;
       constexpr double shift = FluidGridT<Real>::kShift;
-      const double fx = force[0], fy = force[1], fz = force[2];
       const double sp = 1.0 - 0.5 * omega;
       double *__restrict rho = work;
       double *__restrict ux = rho + nx;
@@ -112,6 +118,14 @@ namespace LB {
       double *__restrict usq = pyz + nx;
       double *__restrict uf = usq + nx;
       double *__restrict trace = uf + nx;
+      double *__restrict gx = trace + nx;    // the force of each node
+      double *__restrict gy = gx + nx;
+      double *__restrict gz = gy + nx;
+      for (int i = 0; i < nx; i++) {
+        gx[i] = FIELD ? force[0] + field[0][i] : force[0];
+        gy[i] = FIELD ? force[1] + field[1][i] : force[1];
+        gz[i] = FIELD ? force[2] + field[2][i] : force[2];
+      }
       const Real *__restrict s[Q];
       for (int q = 0; q < Q; q++) s[q] = src[q];
       for (int i = 0; i < nx; i++) {
@@ -133,6 +147,7 @@ namespace LB {
           yz += cy * cz * g;
         }
         const double inv = 1.0 / r;
+        const double fx = gx[i], fy = gy[i], fz = gz[i];
         const double u = (x + 0.5 * fx) * inv, v = (y + 0.5 * fy) * inv, w = (z + 0.5 * fz) * inv;
         rho[i] = r;
         ux[i] = u;
@@ -164,9 +179,9 @@ namespace LB {
         Real *__restrict dr = dst[q + 1];
         const double cx = D3Q19::c[q][0], cy = D3Q19::c[q][1], cz = D3Q19::c[q][2];
         const double w = D3Q19::w[q];
-        const double cf = cx * fx + cy * fy + cz * fz;
         const double c2[6] = {cx * cx, cy * cy, cz * cz, 2 * cx * cy, 2 * cx * cz, 2 * cy * cz};
         for (int i = 0; i < nx; i++) {
+          const double cf = cx * gx[i] + cy * gy[i] + cz * gz[i];
           const double cu = cx * ux[i] + cy * uy[i] + cz * uz[i];
           const double even_eq = w * rho[i] * (1.0 + 4.5 * cu * cu - 1.5 * usq[i]);
           const double odd_eq = w * rho[i] * 3.0 * cu;
@@ -212,8 +227,16 @@ namespace LB {
     for (int q = 0; q < D3Q19::Q; q++) set_f(q, n, equilibrium(q, rho, u));
   }
 
+  void FluidBlock::enable_force_field()
+  {
+    if (has_force_field()) return;
+    const std::size_t n = nodes();
+    for (auto &c : field_) c.assign(n, 0.0);
+    rows_.assign(static_cast<std::size_t>(size(1)) * size(2), 0);
+  }
+
   template <typename Real>
-  template <CollisionOperator OP>
+  template <CollisionOperator OP, bool FIELD>
   bool FluidGridT<Real>::kernel(const CollisionParameters &p, const double force[3],
                                 double usq_limit)
   {
@@ -221,7 +244,7 @@ namespace LB {
     constexpr int Q = D3Q19::Q;
     const std::size_t stride = nodes_;
     const int nx = n_[0];
-    if (OP == CollisionOperator::Regularized) work_.resize(13 * static_cast<std::size_t>(nx));
+    if (OP == CollisionOperator::Regularized) work_.resize(16 * static_cast<std::size_t>(nx));
     const double wm = OP == CollisionOperator::TRT ? p.omega_minus : p.omega_plus;
     const Real *src[Q];
     Real *dst[Q];
@@ -232,11 +255,25 @@ namespace LB {
           src[q] = f_.data() + q * stride + row + offset_[q];
           dst[q] = next_.data() + q * stride + row;
         }
-        if constexpr (OP == CollisionOperator::Regularized)
-          ok &= collide_row_regularized<Real>(nx, src, dst, force, p.omega_plus, work_.data(),
-                                              usq_limit);
-        else
-          ok &= collide_row_fused<OP, Real>(nx, src, dst, force, p.omega_plus, wm, usq_limit);
+        const double *field[3] = {nullptr, nullptr, nullptr};
+        const bool forced = FIELD && rows_[j + static_cast<std::size_t>(n_[1]) * k];
+        if (forced)
+          for (int c = 0; c < 3; c++) field[c] = field_[c].data() + row;
+        if constexpr (OP == CollisionOperator::Regularized) {
+          if (forced)
+            ok &= collide_row_regularized<true, Real>(nx, src, dst, force, field, p.omega_plus,
+                                                      work_.data(), usq_limit);
+          else
+            ok &= collide_row_regularized<false, Real>(nx, src, dst, force, field, p.omega_plus,
+                                                       work_.data(), usq_limit);
+        } else {
+          if (forced)
+            ok &= collide_row_fused<OP, true, Real>(nx, src, dst, force, field, p.omega_plus, wm,
+                                                    usq_limit);
+          else
+            ok &= collide_row_fused<OP, false, Real>(nx, src, dst, force, field, p.omega_plus, wm,
+                                                     usq_limit);
+        }
       }
     return ok;
   }
@@ -246,15 +283,19 @@ namespace LB {
                                         double usq_limit)
   {
     bool ok = true;
+    const bool field = has_force_field();
     switch (p.op) {
       case CollisionOperator::BGK:
-        ok = kernel<CollisionOperator::BGK>(p, force, usq_limit);
+        ok = field ? kernel<CollisionOperator::BGK, true>(p, force, usq_limit)
+                   : kernel<CollisionOperator::BGK, false>(p, force, usq_limit);
         break;
       case CollisionOperator::TRT:
-        ok = kernel<CollisionOperator::TRT>(p, force, usq_limit);
+        ok = field ? kernel<CollisionOperator::TRT, true>(p, force, usq_limit)
+                   : kernel<CollisionOperator::TRT, false>(p, force, usq_limit);
         break;
       case CollisionOperator::Regularized:
-        ok = kernel<CollisionOperator::Regularized>(p, force, usq_limit);
+        ok = field ? kernel<CollisionOperator::Regularized, true>(p, force, usq_limit)
+                   : kernel<CollisionOperator::Regularized, false>(p, force, usq_limit);
         break;
     }
     std::swap(f_, next_);
@@ -272,6 +313,19 @@ namespace LB {
     // sum f* c = sum f c + F, so the velocity of the step is (sum f* c - F/2) / rho
     const double minus_force[3] = {-force[0], -force[1], -force[2]};
     moments(fl, minus_force, rho, u);
+  }
+
+  template <typename Real>
+  void FluidGridT<Real>::incoming_moments(int i, int j, int k, double &rho, double mom[3]) const
+  {
+    // pull: f_q(x, t + 1) = f*_q(x - c_q, t)
+    const long n = static_cast<long>(index(i, j, k));
+    rho = mom[0] = mom[1] = mom[2] = 0.0;
+    for (int q = 0; q < D3Q19::Q; q++) {
+      const double g = f(q, static_cast<std::size_t>(n + offset_[q]));
+      rho += g;
+      for (int d = 0; d < 3; d++) mom[d] += D3Q19::c[q][d] * g;
+    }
   }
 
   template <typename Real> double FluidGridT<Real>::node_density(int i, int j, int k) const

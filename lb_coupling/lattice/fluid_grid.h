@@ -21,6 +21,19 @@ namespace LB {
   class FluidBlock {
    public:
     virtual ~FluidBlock() = default;
+
+    // Per-node force density (lattice units) added to the uniform force of stream_collide, for the
+    // immersed boundary: three arrays of nodes() values in the block's node layout, allocated (zero)
+    // by enable_force_field, and a flag per row (j, k) at j + size(1) k saying the row has forced
+    // nodes. Rows without the flag take the uniform-force path of the kernel, so a sparse force
+    // costs memory traffic only where it acts. The caller zeroes what it set.
+    void enable_force_field();
+    bool has_force_field() const { return !field_[0].empty(); }
+    double *force_field(int c) { return field_[c].data(); }
+    const double *force_field(int c) const { return field_[c].data(); }
+    unsigned char *forced_rows() { return rows_.data(); }
+    const unsigned char *forced_rows() const { return rows_.data(); }
+
     virtual int size(int dim) const = 0;
     virtual std::size_t nodes() const = 0;              // including the halo
     virtual std::size_t bytes_per_value() const = 0;    // 8 (double) or 4 (single)
@@ -37,6 +50,14 @@ namespace LB {
     virtual void copy_periodic(int dim) = 0;
     virtual void fill_wall(int dim, int side, const double u_wall[3], double rho_wall = 1.0) = 0;
     virtual void *state() = 0;    // the current grid, 19 x nodes() values, for restart files
+    // Density and momentum sum_q f_q, sum_q c_q f_q of the populations that the next stream_collide
+    // will collide at interior node (i, j, k), before any force: the streamed populations. Needs the
+    // halos and walls of that step filled.
+    virtual void incoming_moments(int i, int j, int k, double &rho, double mom[3]) const = 0;
+
+   protected:
+    std::vector<double> field_[3];
+    std::vector<unsigned char> rows_;
   };
 
   // Storage: structure of arrays, population q of node n at f[q * nodes() + n], nodes in x-fastest
@@ -68,6 +89,7 @@ namespace LB {
       f_[q * nodes_ + node] = static_cast<Real>(value - kShift * D3Q19::w[q]);
     }
     void *state() override { return f_.data(); }
+    void incoming_moments(int i, int j, int k, double &rho, double mom[3]) const override;
 
     // every interior node at equilibrium with density rho and velocity u
     void set_equilibrium(double rho, const double u[3]) override;
@@ -109,7 +131,7 @@ namespace LB {
     long offset_[D3Q19::Q];            // index offset of the source node x - c_q
 
     void face_range(int dim, int lo[3], int hi[3]) const;
-    template <CollisionOperator OP>
+    template <CollisionOperator OP, bool FIELD>
     bool kernel(const CollisionParameters &p, const double force[3], double usq_limit);
   };
 
