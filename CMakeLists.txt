@@ -31,7 +31,8 @@ target_compile_options(wetlb_kernels PRIVATE -Wall -Wextra)
 add_library(wetlb_lb STATIC
   lb_coupling/lattice/collision.cpp
   lb_coupling/lattice/fluid_grid.cpp
-  lb_coupling/ib/markers.cpp)
+  lb_coupling/ib/markers.cpp
+  lb_coupling/ib/ib_coupling.cpp)
 target_include_directories(wetlb_lb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling/lattice
                            ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling/ib)
 target_compile_options(wetlb_lb PRIVATE -Wall -Wextra -O3)

@@ -4,10 +4,13 @@
 
 #include "fix_lb_ibm.h"
 
+#include "atom.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
 #include "force.h"
+#include "group.h"
+#include "modify.h"
 #include "update.h"
 #include "utils.h"
 
@@ -15,6 +18,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <mpi.h>
+#include <unordered_map>
 #include <vector>
 
 using namespace LAMMPS_NS;
@@ -35,13 +40,18 @@ constexpr double kPi = 3.14159265358979323846;
 // relaxation times this close to 1/2 are stable only for smooth, slow flows
 constexpr double kRiskyTau = 0.51;
 const char *const kFaces[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
+// spheres below this diameter (in dx) are an error: the markers of a retracted surface would sit
+// within one kernel width of the centre; below the warning diameter the drag error exceeds ~5 %
+constexpr double kMinDiameter = 4.0;
+constexpr double kWarnDiameter = 8.0;
 }    // namespace
 
 // fix ID group lb/ibm rho_f mu dx [keyword value ...]
 FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nevery_(1), op_(CollisionOperator::TRT), magic_(WETLB::LB::kMagicTRT),
     umax_(0.0), check_every_(1000), vtk_every_(0), shear_wave_(0.0), single_precision_(false),
-    lattice_steps_(0), mass0_(0.0), diagnostics_step_(-1)
+    lattice_steps_(0), mass0_(0.0), diagnostics_step_(-1), buoyancy_(true), coupling_time_(0.0),
+    coupling_steps_(0)
 {
   if (narg < 6)
     error->all(FLERR, "Illegal fix lb/ibm command: expected rho_f mu dx [keyword value ...]");
@@ -138,6 +148,37 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
         single_precision_ = true;
       else
         error->all(FLERR, "{}: precision must be double or single (got {})", kStyle, arg[iarg + 1]);
+      iarg += 2;
+    } else if (strcmp(key, "kernel") == 0) {
+      need(1);
+      if (strcmp(arg[iarg + 1], "roma3") == 0)
+        ib_options_.kernel = WETLB::IB::DeltaKernel::Roma3;
+      else if (strcmp(arg[iarg + 1], "peskin4") == 0)
+        ib_options_.kernel = WETLB::IB::DeltaKernel::Peskin4;
+      else
+        error->all(FLERR, "{}: kernel must be roma3 or peskin4 (got {})", kStyle, arg[iarg + 1]);
+      iarg += 2;
+    } else if (strcmp(key, "iterations") == 0) {
+      need(1);
+      ib_options_.iterations = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (ib_options_.iterations < 1)
+        error->all(FLERR, "{}: iterations must be >= 1 (got {})", kStyle, ib_options_.iterations);
+      iarg += 2;
+    } else if (strcmp(key, "retraction") == 0) {
+      need(1);
+      ib_options_.retraction = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (ib_options_.retraction < 0.0 || ib_options_.retraction > 1.0)
+        error->all(FLERR, "{}: retraction (in dx) must be in [0, 1] (got {})", kStyle,
+                   ib_options_.retraction);
+      iarg += 2;
+    } else if (strcmp(key, "buoyancy") == 0) {
+      need(1);
+      if (strcmp(arg[iarg + 1], "yes") == 0)
+        buoyancy_ = true;
+      else if (strcmp(arg[iarg + 1], "no") == 0)
+        buoyancy_ = false;
+      else
+        error->all(FLERR, "{}: buoyancy must be yes or no (got {})", kStyle, arg[iarg + 1]);
       iarg += 2;
     } else if (strcmp(key, "read_fluid") == 0) {
       need(1);
@@ -236,6 +277,67 @@ void FixLbIbm::init()
                    kStyle, grid_built_n_[0], grid_built_n_[1], grid_built_n_[2], global_n_[0],
                    global_n_[1], global_n_[2]);
   }
+
+  // the spheres of the group, coupled by the immersed boundary
+  gravity_.clear();
+  for (int i = 0; i < modify->nfix; i++)
+    if (utils::strmatch(modify->fix[i]->style, "^gravity")) gravity_.push_back(modify->fix[i]);
+  if (group->count(igroup) > 0 || !pending_inner_.empty()) make_coupler();
+}
+
+void FixLbIbm::make_coupler()
+{
+  if (!atom->sphere_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR,
+               "{}: the spheres of group {} need atom_style sphere (radius, rmass, omega, "
+               "torque); use an empty group for the fluid alone",
+               kStyle, group->names[igroup]);
+  double rmin = INFINITY, rmax = 0.0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->mask[i] & groupbit) {
+      rmin = std::min(rmin, atom->radius[i]);
+      rmax = std::max(rmax, atom->radius[i]);
+    }
+  double all_min, all_max;
+  MPI_Allreduce(&rmin, &all_min, 1, MPI_DOUBLE, MPI_MIN, world);
+  MPI_Allreduce(&rmax, &all_max, 1, MPI_DOUBLE, MPI_MAX, world);
+  if (std::isfinite(all_min) && 2.0 * all_min < kMinDiameter * dx_)
+    error->all(FLERR,
+               "{}: a sphere of diameter {} is {:.3g} dx across; the immersed boundary needs at "
+               "least {} dx (use a finer lattice)",
+               kStyle, 2.0 * all_min, 2.0 * all_min / dx_, kMinDiameter);
+  if (std::isfinite(all_min) && 2.0 * all_min < kWarnDiameter * dx_ && comm->me == 0)
+    error->warning(FLERR,
+                   "{}: the smallest sphere is {:.3g} dx across; below {} dx the drag error "
+                   "of the immersed boundary grows beyond a few percent",
+                   kStyle, 2.0 * all_min / dx_, kWarnDiameter);
+  if (coupler_) return;
+  const int halo = ib_options_.kernel == WETLB::IB::DeltaKernel::Roma3 ? 2 : 3;
+  int thin = 0, any_thin = 0;
+  for (int d = 0; d < 3; d++)
+    if (local_n_[d] < halo) thin = 1;
+  MPI_Allreduce(&thin, &any_thin, 1, MPI_INT, MPI_MAX, world);
+  if (any_thin)
+    error->all(FLERR,
+               "{}: the immersed boundary needs at least {} lattice nodes per processor along "
+               "each dimension; use fewer processors or a finer lattice",
+               kStyle, halo);
+  const bool periodic[3] = {domain->periodicity[0] != 0, domain->periodicity[1] != 0,
+                            domain->periodicity[2] != 0};
+  coupler_ = std::make_unique<WETLB::IB::Coupler>(global_n_, periodic, offset_, local_n_,
+                                                  ib_options_);
+  if (!pending_inner_.empty()) coupler_->previous_inner() = pending_inner_;
+  pending_inner_.clear();
+  if (comm->me == 0)
+    utils::logmesg(lmp,
+                   "{}: immersed boundary on the spheres of group {}: kernel {}, {} direct-forcing "
+                   "pass(es), markers retracted by {} dx, buoyancy {}; sphere diameters {:.4g} to "
+                   "{:.4g} dx\n",
+                   kStyle, group->names[igroup],
+                   ib_options_.kernel == WETLB::IB::DeltaKernel::Roma3 ? "roma3" : "peskin4",
+                   ib_options_.iterations, ib_options_.retraction,
+                   buoyancy_ ? (gravity_.empty() ? "on (no fix gravity)" : "on") : "off",
+                   2.0 * all_min / dx_, 2.0 * all_max / dx_);
 }
 
 // nodes whose centres boxlo + (i + 1/2) dx lie in [sublo, subhi)
@@ -288,18 +390,150 @@ void FixLbIbm::build_lattice()
 void FixLbIbm::setup(int /*vflag*/)
 {
   diagnostics_step_ = -1;
+  apply_loads();    // the loads held from the last lattice step (none at the start)
 }
 
 void FixLbIbm::post_force(int /*vflag*/)
 {
-  if (update->ntimestep % nevery_) return;
-  // the kernel flags a NaN or a Mach number above the limit at every step; the scan that finds the
-  // node runs then, or every check steps
-  const int flagged = lattice_step() ? 0 : 1;
-  int any = 0;
-  MPI_Allreduce(&flagged, &any, 1, MPI_INT, MPI_MAX, world);
-  if (any || lattice_steps_ % check_every_ == 0) check_state();
-  if (vtk_every_ > 0 && lattice_steps_ % vtk_every_ == 0) write_vtk();
+  if (update->ntimestep % nevery_ == 0) {
+    // the kernel flags a NaN or a Mach number above the limit at every step; the scan that finds
+    // the node runs then, or every check steps
+    const int flagged = lattice_step() ? 0 : 1;
+    int any = 0;
+    MPI_Allreduce(&flagged, &any, 1, MPI_INT, MPI_MAX, world);
+    if (any || lattice_steps_ % check_every_ == 0) check_state();
+    if (vtk_every_ > 0 && lattice_steps_ % vtk_every_ == 0) write_vtk();
+  }
+  apply_loads();
+}
+
+// every owned sphere of the group, from every rank, ordered by atom ID: the coupling sees the same
+// list on every rank (the exact positions of the owners, not ghost images)
+void FixLbIbm::gather_spheres()
+{
+  constexpr int kValues = 11;
+  std::vector<double> mine;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    mine.push_back(static_cast<double>(atom->tag[i]));
+    for (int d = 0; d < 3; d++) mine.push_back((atom->x[i][d] - domain->boxlo[d]) / dx_);
+    for (int d = 0; d < 3; d++) mine.push_back(atom->v[i][d] / velocity_scale_);
+    for (int d = 0; d < 3; d++) mine.push_back(atom->omega[i][d] * dt_lb_);
+    mine.push_back(atom->radius[i] / dx_);
+  }
+  const int count = static_cast<int>(mine.size());
+  std::vector<int> counts(comm->nprocs), displs(comm->nprocs, 0);
+  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  for (int p = 1; p < comm->nprocs; p++) displs[p] = displs[p - 1] + counts[p - 1];
+  std::vector<double> all(displs.back() + counts.back());
+  MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
+                 MPI_DOUBLE, world);
+  spheres_.resize(all.size() / kValues);
+  for (std::size_t s = 0; s < spheres_.size(); s++) {
+    const double *v = &all[kValues * s];
+    WETLB::IB::Sphere &sp = spheres_[s];
+    sp.tag = static_cast<long>(v[0]);
+    for (int d = 0; d < 3; d++) {
+      sp.x[d] = v[1 + d];
+      sp.v[d] = v[4 + d];
+      sp.omega[d] = v[7 + d];
+    }
+    sp.radius = v[10];
+  }
+  std::sort(spheres_.begin(), spheres_.end(),
+            [](const WETLB::IB::Sphere &a, const WETLB::IB::Sphere &b) { return a.tag < b.tag; });
+}
+
+// the velocity window of the coupling, halo() layers, in the order x, y, z like the populations
+void FixLbIbm::exchange_window()
+{
+  for (int d = 0; d < 3; d++) {
+    const bool periodic = domain->periodicity[d];
+    if (comm->procgrid[d] == 1) {
+      if (periodic) coupler_->copy_periodic(d);
+      continue;
+    }
+    const bool lower_edge = !periodic && comm->myloc[d] == 0;
+    const bool upper_edge = !periodic && comm->myloc[d] == comm->procgrid[d] - 1;
+    const int lower = lower_edge ? MPI_PROC_NULL : comm->procneigh[d][0];
+    const int upper = upper_edge ? MPI_PROC_NULL : comm->procneigh[d][1];
+    const int n = static_cast<int>(coupler_->face_values(d));
+    window_send_.resize(n);
+    window_recv_.resize(n);
+    coupler_->pack_face(d, +1, window_send_.data());
+    MPI_Sendrecv(window_send_.data(), n, MPI_DOUBLE, upper, 2, window_recv_.data(), n, MPI_DOUBLE,
+                 lower, 2, world, MPI_STATUS_IGNORE);
+    if (!lower_edge) coupler_->unpack_halo(d, -1, window_recv_.data());
+    coupler_->pack_face(d, -1, window_send_.data());
+    MPI_Sendrecv(window_send_.data(), n, MPI_DOUBLE, lower, 3, window_recv_.data(), n, MPI_DOUBLE,
+                 upper, 3, world, MPI_STATUS_IGNORE);
+    if (!upper_edge) coupler_->unpack_halo(d, +1, window_recv_.data());
+  }
+}
+
+// One lattice step of the immersed boundary (see WETLB::IB::Coupler): the force field of this step
+// and the loads of every sphere, reduced exactly so that they are the same bits on any number of
+// ranks. Loads are converted to LAMMPS units and held until the next lattice step.
+void FixLbIbm::couple()
+{
+  const double start = MPI_Wtime();
+  gather_spheres();
+  coupler_->begin(spheres_, *grid_, force_lb_);
+  for (int it = 0; it < ib_options_.iterations; it++) {
+    exchange_window();
+    coupler_->iterate(*grid_);
+  }
+  coupler_->accumulate();
+  auto &sums = coupler_->sums();
+  constexpr int L = WETLB::IB::ExactSum::kLimbs;
+  limbs_.resize(L * sums.size());
+  limbs_sum_.resize(limbs_.size());
+  for (std::size_t k = 0; k < sums.size(); k++) sums[k].to_limbs(&limbs_[L * k]);
+  MPI_Allreduce(limbs_.data(), limbs_sum_.data(), static_cast<int>(limbs_.size()), MPI_INT64_T,
+                MPI_SUM, world);
+  for (std::size_t k = 0; k < sums.size(); k++)
+    sums[k] = WETLB::IB::ExactSum::from_limbs(&limbs_sum_[L * k]);
+  std::vector<double> force, torque;
+  coupler_->loads(force, torque);
+  // lattice force (density x cell volume) to LAMMPS force; torque has one more length dx
+  const double fscale = dx_ * dx_ * dx_ / force_scale_, tscale = fscale * dx_;
+  loads_.clear();
+  for (std::size_t s = 0; s < spheres_.size(); s++) {
+    std::array<double, 6> &l = loads_[spheres_[s].tag];
+    for (int d = 0; d < 3; d++) {
+      l[d] = force[3 * s + d] * fscale;
+      l[3 + d] = torque[3 * s + d] * tscale;
+    }
+  }
+  coupling_time_ += MPI_Wtime() - start;
+  coupling_steps_++;
+}
+
+// the held hydrodynamic loads, and the buoyancy -rho_f V g of every fix gravity acting on a sphere
+void FixLbIbm::apply_loads()
+{
+  if (!coupler_) return;
+  const double volume_factor = 4.0 / 3.0 * kPi;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    auto found = loads_.find(atom->tag[i]);
+    if (found != loads_.end()) {
+      for (int d = 0; d < 3; d++) {
+        atom->f[i][d] += found->second[d];
+        atom->torque[i][d] += found->second[3 + d];
+      }
+    }
+    if (!buoyancy_) continue;
+    const double r = atom->radius[i];
+    const double displaced = rho_f_ * volume_factor * r * r * r;
+    for (Fix *g : gravity_) {
+      if (!(atom->mask[i] & g->groupbit)) continue;
+      int dim = 0;
+      const double *gvec = static_cast<const double *>(g->extract("gvec", dim));
+      if (!gvec) continue;
+      for (int d = 0; d < 3; d++) atom->f[i][d] -= displaced * gvec[d];
+    }
+  }
 }
 
 // Exchange faces in the order x, y, z (a face spans the halos of the dimensions before it, so
@@ -341,10 +575,25 @@ void FixLbIbm::exchange_halos()
 bool FixLbIbm::lattice_step()
 {
   exchange_halos();
+  if (coupler_) couple();
   const double usq_limit = kMachLimit * kMachLimit * D3Q19::cs2;
   const bool ok = grid_->stream_collide(params_, force_lb_, usq_limit);
   lattice_steps_++;
   return ok;
+}
+
+// density and velocity of an interior node after the last step, with the force of that step
+void FixLbIbm::node_state(int i, int j, int k, double &rho, double u[3]) const
+{
+  if (!grid_->has_force_field()) {
+    grid_->node_moments(i, j, k, force_lb_, rho, u);
+    return;
+  }
+  const std::size_t n = grid_->field_index(i, j, k);
+  const double f[3] = {force_lb_[0] + grid_->force_field(0)[n],
+                       force_lb_[1] + grid_->force_field(1)[n],
+                       force_lb_[2] + grid_->force_field(2)[n]};
+  grid_->node_moments(i, j, k, f, rho, u);
 }
 
 double FixLbIbm::local_mass() const
@@ -368,7 +617,7 @@ void FixLbIbm::check_state()
     for (int j = 0; j < local_n_[1]; j++)
       for (int i = 0; i < local_n_[0]; i++) {
         double rho, u[3];
-        grid_->node_moments(i, j, k, force_lb_, rho, u);
+        node_state(i, j, k, rho, u);
         double mach = std::sqrt((u[0] * u[0] + u[1] * u[1] + u[2] * u[2]) / D3Q19::cs2);
         if (!std::isfinite(mach) || !std::isfinite(rho)) mach = INFINITY;
         if (mach > mine.value) {
@@ -404,7 +653,7 @@ void FixLbIbm::compute_diagnostics()
     for (int j = 0; j < local_n_[1]; j++)
       for (int i = 0; i < local_n_[0]; i++) {
         double rho, u[3];
-        grid_->node_moments(i, j, k, force_lb_, rho, u);
+        node_state(i, j, k, rho, u);
         sums[0] += rho;
         for (int d = 0; d < 3; d++) sums[1 + d] += rho * u[d];
         const double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
@@ -455,7 +704,7 @@ void FixLbIbm::write_vtk()
     for (int j = 0; j < local_n_[1]; j++)
       for (int i = 0; i < local_n_[0]; i++) {
         double rho, u[3];
-        grid_->node_moments(i, j, k, force_lb_, rho, u);
+        node_state(i, j, k, rho, u);
         rho_v.push_back(rho * rho_f_);
         for (int d = 0; d < 3; d++) vel.push_back(u[d] * velocity_scale_);
       }
@@ -514,6 +763,23 @@ void FixLbIbm::write_restart_file(const char *file)
   fwrite(&lattice_steps_, sizeof(bigint), 1, fp);
   fwrite(&mass0_, sizeof(double), 1, fp);
   fwrite(grid_->state(), grid_->bytes_per_value(), D3Q19::Q * grid_->nodes(), fp);
+  // the coupling: the force field of the last step (the diagnostics need it) and, per sphere, the
+  // inner-fluid integrals and the held loads
+  const int has_field = grid_->has_force_field() ? 1 : 0;
+  fwrite(&has_field, sizeof(int), 1, fp);
+  if (has_field)
+    for (int c = 0; c < 3; c++) fwrite(grid_->force_field(c), sizeof(double), grid_->nodes(), fp);
+  std::vector<double> spheres;
+  if (coupler_)
+    for (const auto &entry : coupler_->previous_inner()) {
+      spheres.push_back(static_cast<double>(entry.first));
+      for (double v : entry.second) spheres.push_back(v);
+      auto held = loads_.find(entry.first);
+      for (int d = 0; d < 6; d++) spheres.push_back(held == loads_.end() ? 0.0 : held->second[d]);
+    }
+  const int nspheres = static_cast<int>(spheres.size() / 14);
+  fwrite(&nspheres, sizeof(int), 1, fp);
+  fwrite(spheres.data(), sizeof(double), spheres.size(), fp);
   fclose(fp);
 }
 
@@ -550,12 +816,34 @@ void FixLbIbm::read_fluid_state()
   utils::sfread(FLERR, &mass0, sizeof(double), 1, fp, name.c_str(), error);
   utils::sfread(FLERR, grid_->state(), grid_->bytes_per_value(), D3Q19::Q * grid_->nodes(), fp,
                 name.c_str(), error);
+  int has_field = 0, nspheres = 0;
+  utils::sfread(FLERR, &has_field, sizeof(int), 1, fp, name.c_str(), error);
+  if (has_field) {
+    grid_->enable_force_field();
+    for (int c = 0; c < 3; c++)
+      utils::sfread(FLERR, grid_->force_field(c), sizeof(double), grid_->nodes(), fp, name.c_str(),
+                    error);
+  }
+  utils::sfread(FLERR, &nspheres, sizeof(int), 1, fp, name.c_str(), error);
+  std::vector<double> spheres(14 * static_cast<std::size_t>(nspheres));
+  utils::sfread(FLERR, spheres.data(), sizeof(double), spheres.size(), fp, name.c_str(), error);
   fclose(fp);
+  pending_inner_.clear();
+  loads_.clear();
+  for (int s = 0; s < nspheres; s++) {
+    const double *v = &spheres[14 * s];
+    const tagint tag = static_cast<tagint>(v[0]);
+    pending_inner_[tag] = std::vector<double>(v + 1, v + 8);
+    std::array<double, 6> &held = loads_[tag];
+    for (int d = 0; d < 6; d++) held[d] = v[8 + d];
+  }
   lattice_steps_ = steps;
   mass0_ = mass0;
 }
 
 double FixLbIbm::memory_usage()
 {
-  return grid_ ? 2.0 * D3Q19::Q * grid_->nodes() * grid_->bytes_per_value() : 0.0;
+  double bytes = grid_ ? 2.0 * D3Q19::Q * grid_->nodes() * grid_->bytes_per_value() : 0.0;
+  if (grid_ && grid_->has_force_field()) bytes += 3.0 * sizeof(double) * grid_->nodes();
+  return bytes;
 }

@@ -13,7 +13,11 @@ FixStyle(lb/ibm,FixLbIbm);
 
 #include "fix.h"
 #include "fluid_grid.h"
+#include "ib_coupling.h"
 
+#include <map>
+#include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,7 +27,8 @@ namespace LAMMPS_NS {
 // D3Q19 lattice-Boltzmann fluid on LAMMPS's domain decomposition: each rank owns the nodes whose
 // centres lie in its subdomain, with one halo layer exchanged by MPI. Periodic where the box is
 // periodic, halfway bounce-back walls (optionally moving) on the other faces, a uniform body force.
-// This issue's fluid runs on its own; the spheres of the group are coupled in a later issue.
+// The finite-size spheres of the group are coupled by a resolved immersed boundary
+// (WETLB::IB::Coupler): each gets its hydrodynamic force and torque, held between lattice steps.
 class FixLbIbm : public Fix {
  public:
   FixLbIbm(class LAMMPS *, int, char **);
@@ -72,6 +77,27 @@ class FixLbIbm : public Fix {
   void write_vtk();
   void read_fluid_state();
   double local_mass() const;
+  void node_state(int i, int j, int k, double &rho, double u[3]) const;
+
+  // immersed-boundary coupling of the group's spheres
+  WETLB::IB::CouplingOptions ib_options_;
+  bool buoyancy_;
+  std::unique_ptr<WETLB::IB::Coupler> coupler_;
+  std::vector<WETLB::IB::Sphere> spheres_;
+  std::map<tagint, std::array<double, 6>> loads_;    // held force and torque by atom ID
+  std::vector<double> window_send_, window_recv_;
+  std::vector<std::int64_t> limbs_, limbs_sum_;
+  std::vector<class Fix *> gravity_;
+  // coupling state read with read_fluid, installed when the coupler is made
+  std::map<long, std::vector<double>> pending_inner_;
+  double coupling_time_;    // seconds spent in the coupling, for the benchmark
+  bigint coupling_steps_;
+
+  void make_coupler();
+  void gather_spheres();
+  void couple();
+  void exchange_window();
+  void apply_loads();
 };
 
 }    // namespace LAMMPS_NS

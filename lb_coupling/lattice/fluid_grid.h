@@ -33,6 +33,11 @@ namespace LB {
     const double *force_field(int c) const { return field_[c].data(); }
     unsigned char *forced_rows() { return rows_.data(); }
     const unsigned char *forced_rows() const { return rows_.data(); }
+    // index of interior or halo node (i, j, k), each from -1 to size: x fastest, halo included
+    std::size_t field_index(int i, int j, int k) const
+    {
+      return (static_cast<std::size_t>(k + 1) * (size(1) + 2) + (j + 1)) * (size(0) + 2) + (i + 1);
+    }
 
     virtual int size(int dim) const = 0;
     virtual std::size_t nodes() const = 0;              // including the halo

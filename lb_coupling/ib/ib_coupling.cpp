@@ -1,0 +1,389 @@
+/* ----------------------------------------------------------------------
+   WETLB - immersed-boundary coupling of spheres to a D3Q19 block
+------------------------------------------------------------------------- */
+
+#include "ib_coupling.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace WETLB {
+namespace IB {
+
+  namespace {
+    constexpr double kPi = 3.14159265358979323846;
+    // half the diagonal of a cell: a node farther than this from the surface is fully in or out
+    constexpr double kHalfDiagonal = 0.8660254037844387;
+
+    void cross(const double a[3], const double b[3], double out[3])
+    {
+      out[0] = a[1] * b[2] - a[2] * b[1];
+      out[1] = a[2] * b[0] - a[0] * b[2];
+      out[2] = a[0] * b[1] - a[1] * b[0];
+    }
+  }    // namespace
+
+  double solid_fraction(const double d[3], double radius)
+  {
+    const double dist = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (dist <= radius - kHalfDiagonal) return 1.0;
+    if (dist >= radius + kHalfDiagonal) return 0.0;
+    double inside = 0.0, total = 0.0;
+    for (int c = 0; c < 8; c++) {
+      // corner relative to the centre: node - centre + (+-1/2, +-1/2, +-1/2)
+      const double x = -d[0] + ((c & 1) ? 0.5 : -0.5);
+      const double y = -d[1] + ((c & 2) ? 0.5 : -0.5);
+      const double z = -d[2] + ((c & 4) ? 0.5 : -0.5);
+      const double phi = std::sqrt(x * x + y * y + z * z) - radius;
+      if (phi < 0.0) inside -= phi;
+      total += std::fabs(phi);
+    }
+    return total > 0.0 ? inside / total : 0.5;
+  }
+
+  Coupler::Coupler(const int global_n[3], const bool periodic[3], const int lo[3], const int n[3],
+                   const CouplingOptions &options) :
+      options_(options)
+  {
+    halo_ = options.kernel == DeltaKernel::Roma3 ? 2 : 3;
+    points_ = options.kernel == DeltaKernel::Roma3 ? 3 : 4;
+    for (int d = 0; d < 3; d++) {
+      global_[d] = global_n[d];
+      periodic_[d] = periodic[d];
+      lo_[d] = lo[d];
+      n_[d] = n[d];
+      wn_[d] = n[d] + 2 * halo_;
+    }
+    const std::size_t size = static_cast<std::size_t>(wn_[0]) * wn_[1] * wn_[2];
+    for (auto &c : u_) c.assign(size, 0.0);
+    rho_.assign(size, 1.0);
+  }
+
+  int Coupler::own_index(int d, long g) const
+  {
+    const long N = global_[d];
+    if (periodic_[d])
+      g = ((g % N) + N) % N;
+    else if (g < 0 || g >= N)
+      return -1;
+    const long l = g - lo_[d];
+    return (l >= 0 && l < n_[d]) ? static_cast<int>(l) : -1;
+  }
+
+  // position in the window counted from its first (halo) layer, 0 .. n + 2 halo - 1; -1: no node
+  int Coupler::window_index(int d, long g) const
+  {
+    const long N = global_[d];
+    if (!periodic_[d] && (g < 0 || g >= N)) return -1;    // beyond a wall: no node
+    long l = g - lo_[d];
+    if (periodic_[d]) {
+      while (l < -halo_) l += N;
+      while (l >= n_[d] + halo_) l -= N;
+    }
+    return (l >= -halo_ && l < n_[d] + halo_) ? static_cast<int>(l + halo_) : -1;
+  }
+
+  // the local nodes within R + kernel support + 1 of the centre, split at periodic images
+  void Coupler::add_boxes(int sphere, const Sphere &s)
+  {
+    std::vector<std::pair<int, int>> ranges[3];
+    const double reach = s.radius + kernel_support(options_.kernel) + 1.0;
+    for (int d = 0; d < 3; d++) {
+      const long a = static_cast<long>(std::floor(s.x[d] - reach - 0.5));
+      const long b = static_cast<long>(std::ceil(s.x[d] + reach - 0.5));    // inclusive
+      const long N = global_[d];
+      auto clip = [&](long first, long last) {
+        const long f = std::max(first, static_cast<long>(lo_[d]));
+        const long l = std::min(last, static_cast<long>(lo_[d] + n_[d] - 1));
+        if (f <= l) ranges[d].emplace_back(static_cast<int>(f - lo_[d]), static_cast<int>(l - lo_[d] + 1));
+      };
+      if (!periodic_[d])
+        clip(std::max(a, 0L), std::min(b, N - 1));
+      else if (b - a + 1 >= N)
+        clip(0, N - 1);
+      else
+        for (long k = -2; k <= 2; k++) clip(a + k * N, b + k * N);
+    }
+    for (const auto &x : ranges[0])
+      for (const auto &y : ranges[1])
+        for (const auto &z : ranges[2])
+          boxes_.push_back({sphere, {x.first, y.first, z.first}, {x.second, y.second, z.second}});
+  }
+
+  void Coupler::begin(const std::vector<Sphere> &spheres, LB::FluidBlock &grid,
+                      const double force_ext[3])
+  {
+    const bool first = !grid.has_force_field();
+    grid.enable_force_field();
+    grid_ = &grid;
+    double *field[3] = {grid.force_field(0), grid.force_field(1), grid.force_field(2)};
+    unsigned char *rows = grid.forced_rows();
+    if (first || previous_boxes_.empty()) {
+      // a field read from a restart file, or the first step: clear it all
+      for (int c = 0; c < 3; c++) std::fill(field[c], field[c] + grid.nodes(), 0.0);
+      std::fill(rows, rows + static_cast<std::size_t>(n_[1]) * n_[2], 0);
+    }
+    for (const Box &b : previous_boxes_)
+      for (int k = b.lo[2]; k < b.hi[2]; k++)
+        for (int j = b.lo[1]; j < b.hi[1]; j++) {
+          rows[j + static_cast<std::size_t>(n_[1]) * k] = 0;
+          for (int i = b.lo[0]; i < b.hi[0]; i++)
+            for (int c = 0; c < 3; c++) field[c][grid.field_index(i, j, k)] = 0.0;
+        }
+
+    spheres_ = spheres;
+    boxes_.clear();
+    markers_.clear();
+    sums_.assign(kSums * spheres.size(), ExactSum());
+    marker_count_total_ = 0;
+    std::vector<char> relevant(spheres.size(), 0);
+    for (std::size_t s = 0; s < spheres.size(); s++) {
+      const std::size_t before = boxes_.size();
+      add_boxes(static_cast<int>(s), spheres[s]);
+      relevant[s] = boxes_.size() > before;
+    }
+
+    // u* at the local nodes of the boxes, from the streamed populations
+    for (const Box &b : boxes_)
+      for (int k = b.lo[2]; k < b.hi[2]; k++)
+        for (int j = b.lo[1]; j < b.hi[1]; j++) {
+          rows[j + static_cast<std::size_t>(n_[1]) * k] = 1;
+          for (int i = b.lo[0]; i < b.hi[0]; i++) {
+            double rho, mom[3];
+            grid.incoming_moments(i, j, k, rho, mom);
+            const std::size_t w = windex(i, j, k);
+            rho_[w] = rho;
+            for (int d = 0; d < 3; d++) u_[d][w] = (mom[d] + 0.5 * force_ext[d]) / rho;
+          }
+        }
+
+    // the markers whose stencil touches a local node
+    for (std::size_t s = 0; s < spheres.size(); s++) {
+      const Sphere &sp = spheres[s];
+      const double rm = sp.radius - options_.retraction;
+      const int count = marker_count(sp.radius, 1.0, options_.retraction);
+      marker_count_total_ += count;
+      if (!relevant[s]) continue;
+      auto found = directions_.find(count);
+      if (found == directions_.end())
+        found = directions_.emplace(count, unit_sphere_markers(count)).first;
+      const std::vector<Point> &dirs = found->second;
+      for (int m = 0; m < count; m++) {
+        Marker mk;
+        mk.sphere = static_cast<int>(s);
+        bool touches = true, home = true;
+        double x[3];
+        for (int d = 0; d < 3; d++) {
+          mk.r[d] = rm * dirs[m][d];
+          x[d] = sp.x[d] + mk.r[d];
+        }
+        for (int d = 0; d < 3 && touches; d++) {
+          const long g0 = options_.kernel == DeltaKernel::Roma3
+              ? std::lround(x[d] - 0.5) - 1
+              : static_cast<long>(std::floor(x[d] - 0.5)) - 1;
+          bool any = false;
+          for (int p = 0; p < points_; p++) {
+            const long g = g0 + p;
+            mk.weight[d][p] = phi(options_.kernel, x[d] - (g + 0.5));
+            mk.window[d][p] = window_index(d, g);
+            mk.own[d][p] = own_index(d, g);
+            any |= mk.own[d][p] >= 0 && mk.weight[d][p] != 0.0;
+          }
+          for (int p = points_; p < 4; p++) {
+            mk.weight[d][p] = 0.0;
+            mk.window[d][p] = mk.own[d][p] = -1;
+          }
+          touches = any;
+          home &= own_index(d, static_cast<long>(std::floor(x[d]))) >= 0;
+        }
+        if (!touches) continue;
+        mk.home = home;
+        double wr[3];
+        cross(sp.omega, mk.r, wr);
+        for (int d = 0; d < 3; d++) {
+          mk.ub[d] = sp.v[d] + wr[d];
+          mk.force[d] = mk.dforce[d] = 0.0;
+        }
+        markers_.push_back(mk);
+      }
+    }
+    previous_boxes_ = boxes_;
+  }
+
+  void Coupler::iterate(LB::FluidBlock &grid)
+  {
+    const int P = points_;
+    slip_ = 0.0;
+    // interpolate the velocity of the last pass to every marker
+    for (Marker &mk : markers_) {
+      double U[3] = {0.0, 0.0, 0.0};
+      for (int c = 0; c < P; c++) {
+        if (mk.window[2][c] < 0) continue;
+        for (int b = 0; b < P; b++) {
+          if (mk.window[1][b] < 0) continue;
+          const double wbc = mk.weight[2][c] * mk.weight[1][b];
+          for (int a = 0; a < P; a++) {
+            if (mk.window[0][a] < 0) continue;
+            const double w = wbc * mk.weight[0][a];
+            const std::size_t n =
+                (static_cast<std::size_t>(mk.window[2][c]) * wn_[1] + mk.window[1][b]) * wn_[0] +
+                mk.window[0][a];
+            for (int d = 0; d < 3; d++) U[d] += w * u_[d][n];
+          }
+        }
+      }
+      double slip = 0.0;
+      for (int d = 0; d < 3; d++) {
+        mk.dforce[d] = 2.0 * (mk.ub[d] - U[d]);
+        mk.force[d] += mk.dforce[d];
+        slip += (mk.ub[d] - U[d]) * (mk.ub[d] - U[d]);
+      }
+      slip_ = std::max(slip_, std::sqrt(slip));
+    }
+    // spread this pass's forces to the local nodes, and correct their velocity
+    double *field[3] = {grid.force_field(0), grid.force_field(1), grid.force_field(2)};
+    for (const Marker &mk : markers_) {
+      const Sphere &sp = spheres_[mk.sphere];
+      const double rm = sp.radius - options_.retraction;
+      const double dv = 4.0 * kPi * rm * rm / marker_count(sp.radius, 1.0, options_.retraction);
+      for (int c = 0; c < P; c++) {
+        const int k = mk.own[2][c];
+        if (k < 0) continue;
+        for (int b = 0; b < P; b++) {
+          const int j = mk.own[1][b];
+          if (j < 0) continue;
+          const double wbc = mk.weight[2][c] * mk.weight[1][b] * dv;
+          for (int a = 0; a < P; a++) {
+            const int i = mk.own[0][a];
+            if (i < 0) continue;
+            const double w = wbc * mk.weight[0][a];
+            const std::size_t fi = grid.field_index(i, j, k), wi = windex(i, j, k);
+            for (int d = 0; d < 3; d++) {
+              const double f = w * mk.dforce[d];
+              field[d][fi] += f;
+              u_[d][wi] += 0.5 * f / rho_[wi];
+            }
+          }
+        }
+      }
+    }
+  }
+
+  void Coupler::accumulate()
+  {
+    for (const Marker &mk : markers_) {
+      if (!mk.home) continue;
+      const Sphere &sp = spheres_[mk.sphere];
+      const double rm = sp.radius - options_.retraction;
+      const double dv = 4.0 * kPi * rm * rm / marker_count(sp.radius, 1.0, options_.retraction);
+      double f[3], t[3];
+      for (int d = 0; d < 3; d++) f[d] = -mk.force[d] * dv;
+      cross(mk.r, f, t);
+      ExactSum *s = &sums_[kSums * mk.sphere];
+      for (int d = 0; d < 3; d++) {
+        s[kMarkerForce + d].add(f[d]);
+        s[kMarkerTorque + d].add(t[d]);
+      }
+    }
+    for (const Box &b : boxes_) {
+      const Sphere &sp = spheres_[b.sphere];
+      ExactSum *s = &sums_[kSums * b.sphere];
+      for (int k = b.lo[2]; k < b.hi[2]; k++)
+        for (int j = b.lo[1]; j < b.hi[1]; j++)
+          for (int i = b.lo[0]; i < b.hi[0]; i++) {
+            const int g[3] = {lo_[0] + i, lo_[1] + j, lo_[2] + k};
+            double d[3];    // centre - node, nearest image
+            for (int e = 0; e < 3; e++) {
+              d[e] = sp.x[e] - (g[e] + 0.5);
+              if (periodic_[e]) d[e] -= global_[e] * std::round(d[e] / global_[e]);
+            }
+            const double alpha = solid_fraction(d, sp.radius);
+            if (alpha == 0.0) continue;
+            const std::size_t w = windex(i, j, k);
+            const double mom[3] = {rho_[w] * u_[0][w], rho_[w] * u_[1][w], rho_[w] * u_[2][w]};
+            const double r[3] = {-d[0], -d[1], -d[2]};
+            double l[3];
+            cross(r, mom, l);
+            for (int e = 0; e < 3; e++) {
+              s[kInnerMomentum + e].add(alpha * mom[e]);
+              s[kInnerAngular + e].add(alpha * l[e]);
+            }
+            s[kInnerVolume].add(alpha);
+          }
+    }
+  }
+
+  void Coupler::loads(std::vector<double> &force, std::vector<double> &torque)
+  {
+    const std::size_t ns = spheres_.size();
+    force.assign(3 * ns, 0.0);
+    torque.assign(3 * ns, 0.0);
+    for (std::size_t s = 0; s < ns; s++) {
+      const ExactSum *sum = &sums_[kSums * s];
+      std::vector<double> inner(7);
+      for (int e = 0; e < 7; e++) inner[e] = sum[kInnerMomentum + e].value();
+      auto prev = previous_.find(spheres_[s].tag);
+      const std::vector<double> &old = prev == previous_.end() ? inner : prev->second;
+      for (int d = 0; d < 3; d++) {
+        force[3 * s + d] = sum[kMarkerForce + d].value() + (inner[d] - old[d]);
+        torque[3 * s + d] = sum[kMarkerTorque + d].value() + (inner[3 + d] - old[3 + d]);
+      }
+      previous_[spheres_[s].tag] = inner;
+    }
+  }
+
+  void Coupler::face_range(int dim, int lo[3], int hi[3]) const
+  {
+    for (int d = 0; d < 3; d++) {
+      lo[d] = d < dim ? -halo_ : 0;
+      hi[d] = d < dim ? n_[d] + halo_ : n_[d];
+    }
+  }
+
+  std::size_t Coupler::face_values(int dim) const
+  {
+    int lo[3], hi[3];
+    face_range(dim, lo, hi);
+    std::size_t count = 3 * static_cast<std::size_t>(halo_);
+    for (int d = 0; d < 3; d++)
+      if (d != dim) count *= hi[d] - lo[d];
+    return count;
+  }
+
+  void Coupler::pack_face(int dim, int side, double *buffer) const
+  {
+    int lo[3], hi[3];
+    face_range(dim, lo, hi);
+    lo[dim] = side < 0 ? 0 : n_[dim] - halo_;
+    hi[dim] = lo[dim] + halo_;
+    std::size_t m = 0;
+    for (int c = 0; c < 3; c++)
+      for (int k = lo[2]; k < hi[2]; k++)
+        for (int j = lo[1]; j < hi[1]; j++)
+          for (int i = lo[0]; i < hi[0]; i++) buffer[m++] = u_[c][windex(i, j, k)];
+  }
+
+  void Coupler::unpack_halo(int dim, int side, const double *buffer)
+  {
+    int lo[3], hi[3];
+    face_range(dim, lo, hi);
+    lo[dim] = side < 0 ? -halo_ : n_[dim];
+    hi[dim] = lo[dim] + halo_;
+    std::size_t m = 0;
+    for (int c = 0; c < 3; c++)
+      for (int k = lo[2]; k < hi[2]; k++)
+        for (int j = lo[1]; j < hi[1]; j++)
+          for (int i = lo[0]; i < hi[0]; i++) u_[c][windex(i, j, k)] = buffer[m++];
+  }
+
+  void Coupler::copy_periodic(int dim)
+  {
+    std::vector<double> buffer(face_values(dim));
+    pack_face(dim, +1, buffer.data());
+    unpack_halo(dim, -1, buffer.data());
+    pack_face(dim, -1, buffer.data());
+    unpack_halo(dim, +1, buffer.data());
+  }
+
+}    // namespace IB
+}    // namespace WETLB

@@ -1,0 +1,152 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   WETLB - resolved immersed-boundary coupling of spheres to a D3Q19 block: direct forcing with
+   multi-direct-forcing iterations, retracted markers, and the inner-fluid correction of the force and
+   torque. Lattice units throughout (dx = 1, dt_lb = 1, reference density 1). Pure physics: no LAMMPS
+   or MPI header; the caller exchanges the velocity halo and reduces the sums.
+------------------------------------------------------------------------- */
+
+#ifndef WETLB_IB_COUPLING_H
+#define WETLB_IB_COUPLING_H
+
+#include "delta_kernel.h"
+#include "exact_sum.h"
+#include "fluid_grid.h"
+#include "markers.h"
+
+#include <map>
+#include <vector>
+
+namespace WETLB {
+namespace IB {
+
+  // A sphere in lattice units: centre x in the global lattice frame (node g sits at g + 1/2), velocity
+  // per lattice step, angular velocity per lattice step, radius in dx. The same list, ordered by tag,
+  // must be given on every rank.
+  struct Sphere {
+    long tag;
+    double x[3], v[3], omega[3], radius;
+  };
+
+  struct CouplingOptions {
+    DeltaKernel kernel = DeltaKernel::Roma3;
+    int iterations = 2;         // direct-forcing passes per lattice step (Breugem 2012)
+    double retraction = 0.3;    // markers at radius R - retraction (dx)
+  };
+
+  // Per-sphere sums that the caller reduces over ranks (exactly, see ExactSum), in this order:
+  enum SumIndex {
+    kMarkerForce = 0,      // - sum_m F_m dV_m            (3)
+    kMarkerTorque = 3,     // - sum_m r_m x F_m dV_m      (3)
+    kInnerMomentum = 6,    // sum_nodes alpha rho u       (3)
+    kInnerAngular = 9,     // sum_nodes alpha d x rho u   (3)
+    kInnerVolume = 12,     // sum_nodes alpha             (1)
+    kSums = 13
+  };
+
+  // One step of the coupling (Uhlmann 2005, Breugem 2012, in lattice-Boltzmann form):
+  //  begin:      u*(x) = (sum_q c_q f_q + F_ext / 2) / rho at the nodes near the spheres, from the
+  //              streamed populations (FluidBlock::incoming_moments); the force field is cleared.
+  //  iterate:    (repeated) U_m = sum_x u(x) delta(x - X_m) at each marker; dF_m = 2 (U_b - U_m)
+  //              with U_b = V + Omega x r_m the rigid-body velocity of the surface, since the Guo
+  //              scheme's velocity is u = u* + F / (2 rho); F_m += dF_m; the node force density
+  //              f(x) += sum_m dF_m delta(x - X_m) dV_m goes into the block's force field, and
+  //              u(x) += f / (2 rho) prepares the next pass. Between passes the caller exchanges the
+  //              velocity halo (pack_face / unpack_halo / copy_periodic, width halo()).
+  //  accumulate: the sums above over the markers homed here (the nearest node is local) and the
+  //              local nodes, with the solid volume fraction alpha of each node's cell from the signed
+  //              distance at its 8 corners (Kempe & Froehlich 2012, Eq. 31).
+  //  loads:      after the reduction, force = -sum F_m dV_m + d/dt sum alpha rho u and torque alike
+  //              (the inner-fluid correction: the fluid inside the sphere keeps its own momentum, which
+  //              makes density ratios down to 1 stable).
+  // Every rank sees every sphere and computes the markers that touch its nodes in the same order,
+  // from the same data: the force field, and after the exact reduction the loads, are the same bits
+  // on any decomposition.
+  class Coupler {
+   public:
+    // global_n: lattice size; lo, n: the nodes this block owns (global index lo .. lo + n - 1)
+    Coupler(const int global_n[3], const bool periodic[3], const int lo[3], const int n[3],
+            const CouplingOptions &options);
+
+    // halo width of the velocity window: a marker whose stencil touches a local node reads nodes up
+    // to this far outside (2 for Roma3, 3 for Peskin4)
+    int halo() const { return halo_; }
+    const CouplingOptions &options() const { return options_; }
+
+    void begin(const std::vector<Sphere> &spheres, LB::FluidBlock &grid, const double force_ext[3]);
+    void iterate(LB::FluidBlock &grid);
+    void accumulate();
+    // per-sphere sums, kSums per sphere in the order of the list given to begin
+    std::vector<ExactSum> &sums() { return sums_; }
+    // force and torque of each sphere (lattice units) from the reduced sums; remembers the inner
+    // integrals for the next step (a sphere seen for the first time has no inner-fluid term)
+    void loads(std::vector<double> &force, std::vector<double> &torque);
+
+    // velocity window halo exchange: faces of halo() layers, x then y then z (a face spans the
+    // halos of the dimensions before it)
+    std::size_t face_values(int dim) const;
+    void pack_face(int dim, int side, double *buffer) const;
+    void unpack_halo(int dim, int side, const double *buffer);
+    void copy_periodic(int dim);
+
+    // inner integrals of the last step by tag, for restart files (7 values: momentum, angular, volume)
+    std::map<long, std::vector<double>> &previous_inner() { return previous_; }
+    std::size_t markers_total() const { return marker_count_total_; }
+    // largest |U_b - U_m| over the local markers at the start of the last pass (lattice velocity)
+    double last_slip() const { return slip_; }
+    std::size_t markers_local() const { return markers_.size(); }
+
+    // velocity in the window at local node (i, j, k), -halo() <= i < n + halo()
+    double window_velocity(int i, int j, int k, int d) const { return u_[d][windex(i, j, k)]; }
+
+   private:
+    struct Box {
+      int sphere;
+      int lo[3], hi[3];    // local own nodes, hi exclusive
+    };
+    struct Marker {
+      int sphere;
+      bool home;
+      double r[3];                     // offset from the centre
+      double ub[3];                    // rigid-body velocity of the surface
+      double force[3];                 // accumulated force density
+      double dforce[3];                // this pass
+      double weight[3][4];             // kernel weights per dimension
+      int window[3][4];                // window position per dimension (from the first halo layer),
+                                       // -1: no node (beyond a wall)
+      int own[3][4];                   // local own index per dimension, -1: not local
+    };
+
+    CouplingOptions options_;
+    int global_[3], lo_[3], n_[3], halo_, points_;
+    bool periodic_[3];
+    int wn_[3];                        // window size per dimension
+    std::vector<double> u_[3], rho_;    // window fields
+    std::vector<Box> boxes_, previous_boxes_;
+    std::vector<Marker> markers_;
+    std::vector<Sphere> spheres_;
+    std::vector<ExactSum> sums_;
+    std::map<int, std::vector<Point>> directions_;    // unit markers by count
+    std::map<long, std::vector<double>> previous_;
+    std::size_t marker_count_total_ = 0;
+    double slip_ = 0.0;
+    LB::FluidBlock *grid_ = nullptr;
+
+    std::size_t windex(int i, int j, int k) const
+    {
+      return (static_cast<std::size_t>(k + halo_) * wn_[1] + (j + halo_)) * wn_[0] + (i + halo_);
+    }
+    int own_index(int d, long g) const;       // local own index of global node g, or -1
+    int window_index(int d, long g) const;    // local window index of global node g, or -1 if none
+    void add_boxes(int sphere, const Sphere &s);
+    void face_range(int dim, int lo[3], int hi[3]) const;
+  };
+
+  // Solid volume fraction of the cell [p - 1/2, p + 1/2]^3 around a node, for a sphere of radius R
+  // whose centre is at displacement d from the node: the level-set estimate of Kempe & Froehlich
+  // (2012), sum_corners -phi H(-phi) / sum_corners |phi| with phi = |corner - centre| - R.
+  double solid_fraction(const double d[3], double radius);
+
+}    // namespace IB
+}    // namespace WETLB
+
+#endif

@@ -1,0 +1,270 @@
+// Unit tests of the immersed-boundary coupling (lb_coupling/ib/ib_coupling.h), no LAMMPS, no MPI:
+// exact sums, momentum exchange, the direct-forcing iterations, and the same bits on one block as on
+// a box cut into two blocks (the decomposition emulated here the way fix lb/ibm exchanges halos).
+
+#include "exact_sum.h"
+#include "fluid_grid.h"
+#include "ib_coupling.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cmath>
+#include <memory>
+#include <random>
+#include <vector>
+
+using namespace WETLB;
+using namespace WETLB::IB;
+using WETLB::LB::CollisionOperator;
+using WETLB::LB::CollisionParameters;
+using WETLB::LB::FluidGrid;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+// a block of a periodic box with its coupler
+struct Block {
+  int lo[3], n[3];
+  std::unique_ptr<FluidGrid> grid;
+  std::unique_ptr<Coupler> coupler;
+};
+
+// the box global[] cut along x at the given node (cut = 0: one block)
+std::vector<Block> make_blocks(const int global[3], int cut, const CouplingOptions &options)
+{
+  std::vector<Block> blocks;
+  const bool periodic[3] = {true, true, true};
+  const int starts[2] = {0, cut};
+  const int parts = cut > 0 ? 2 : 1;
+  for (int p = 0; p < parts; p++) {
+    Block b;
+    b.lo[0] = starts[p];
+    b.n[0] = (p == parts - 1 ? global[0] : cut) - starts[p];
+    for (int d = 1; d < 3; d++) {
+      b.lo[d] = 0;
+      b.n[d] = global[d];
+    }
+    b.grid = std::make_unique<FluidGrid>(b.n[0], b.n[1], b.n[2]);
+    b.coupler = std::make_unique<Coupler>(global, periodic, b.lo, b.n, options);
+    // a smooth, non-uniform flow from the global coordinates
+    for (int k = 0; k < b.n[2]; k++)
+      for (int j = 0; j < b.n[1]; j++)
+        for (int i = 0; i < b.n[0]; i++) {
+          const double x = 2 * kPi * (b.lo[0] + i + 0.5) / global[0];
+          const double y = 2 * kPi * (j + 0.5) / global[1];
+          const double z = 2 * kPi * (k + 0.5) / global[2];
+          const double u[3] = {0.01 * std::sin(y), 0.01 * std::cos(z) * std::sin(x),
+                               0.005 * std::cos(x + y)};
+          b.grid->set_equilibrium(i, j, k, 1.0 + 0.001 * std::sin(x + z), u);
+        }
+    blocks.push_back(std::move(b));
+  }
+  return blocks;
+}
+
+// x faces between the blocks (periodic), then y and z within each block; Pack/Unpack on a block
+template <class Values, class Pack, class Unpack, class Copy>
+void exchange(std::vector<Block> &blocks, Values values, Pack pack, Unpack unpack, Copy copy)
+{
+  if (blocks.size() == 1) {
+    copy(blocks[0], 0);
+  } else {
+    for (int side : {+1, -1}) {
+      // block p's face on side goes to the neighbour's opposite halo
+      for (int p = 0; p < 2; p++) {
+        Block &from = blocks[p], &to = blocks[1 - p];
+        std::vector<typename Values::value_type> buffer(values(from, 0));
+        pack(from, 0, side, buffer.data());
+        unpack(to, 0, -side, buffer.data());
+      }
+    }
+  }
+  for (int d = 1; d < 3; d++)
+    for (Block &b : blocks) copy(b, d);
+}
+
+struct GridValues {
+  using value_type = double;
+  std::size_t operator()(Block &b, int d) const { return b.grid->face_values(d); }
+};
+struct WindowValues {
+  using value_type = double;
+  std::size_t operator()(Block &b, int d) const { return b.coupler->face_values(d); }
+};
+
+void exchange_grid(std::vector<Block> &blocks)
+{
+  exchange(
+      blocks, GridValues(),
+      [](Block &b, int d, int side, double *buf) { b.grid->pack_face(d, side, buf); },
+      [](Block &b, int d, int side, const double *buf) { b.grid->unpack_halo(d, side, buf); },
+      [](Block &b, int d) { b.grid->copy_periodic(d); });
+}
+
+void exchange_window(std::vector<Block> &blocks)
+{
+  exchange(
+      blocks, WindowValues(),
+      [](Block &b, int d, int side, double *buf) { b.coupler->pack_face(d, side, buf); },
+      [](Block &b, int d, int side, const double *buf) { b.coupler->unpack_halo(d, side, buf); },
+      [](Block &b, int d) { b.coupler->copy_periodic(d); });
+}
+
+// one coupled lattice step on all blocks; the loads (reduced exactly over the blocks)
+void coupled_step(std::vector<Block> &blocks, const std::vector<Sphere> &spheres,
+                  const CouplingOptions &options, std::vector<double> &force,
+                  std::vector<double> &torque)
+{
+  const double zero[3] = {0, 0, 0};
+  exchange_grid(blocks);
+  for (Block &b : blocks) b.coupler->begin(spheres, *b.grid, zero);
+  for (int it = 0; it < options.iterations; it++) {
+    exchange_window(blocks);
+    for (Block &b : blocks) b.coupler->iterate(*b.grid);
+  }
+  std::vector<std::int64_t> total(ExactSum::kLimbs * kSums * spheres.size(), 0), limbs(4);
+  for (Block &b : blocks) {
+    b.coupler->accumulate();
+    const auto &sums = b.coupler->sums();
+    for (std::size_t k = 0; k < sums.size(); k++) {
+      sums[k].to_limbs(limbs.data());
+      for (int l = 0; l < ExactSum::kLimbs; l++) total[ExactSum::kLimbs * k + l] += limbs[l];
+    }
+  }
+  for (Block &b : blocks) {
+    auto &sums = b.coupler->sums();
+    for (std::size_t k = 0; k < sums.size(); k++)
+      sums[k] = ExactSum::from_limbs(&total[ExactSum::kLimbs * k]);
+    b.coupler->loads(force, torque);
+  }
+  const auto p = CollisionParameters::make(CollisionOperator::TRT, 0.8);
+  for (Block &b : blocks) b.grid->stream_collide(p, zero);
+}
+
+double global_population(std::vector<Block> &blocks, int q, int gi, int j, int k)
+{
+  for (Block &b : blocks)
+    if (gi >= b.lo[0] && gi < b.lo[0] + b.n[0])
+      return b.grid->f(q, b.grid->index(gi - b.lo[0], j, k));
+  return NAN;
+}
+}    // namespace
+
+TEST(ExactSum, IndependentOfOrderAndGrouping)
+{
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> x(10000);
+  long double reference = 0.0L;
+  for (double &v : x) {
+    v = u(gen) * std::pow(10.0, 6 * u(gen));
+    reference += v;
+  }
+  ExactSum forward, backward, a, b;
+  for (double v : x) forward.add(v);
+  for (auto it = x.rbegin(); it != x.rend(); ++it) backward.add(*it);
+  for (std::size_t k = 0; k < x.size(); k++) (k % 3 ? a : b).add(x[k]);
+  std::int64_t la[4], lb[4], sum[4];
+  a.to_limbs(la);
+  b.to_limbs(lb);
+  for (int k = 0; k < 4; k++) sum[k] = la[k] + lb[k];
+  const double split = ExactSum::from_limbs(sum).value();
+  EXPECT_EQ(forward.value(), backward.value());
+  EXPECT_EQ(forward.value(), split);
+  EXPECT_NEAR(forward.value(), static_cast<double>(reference), 1e-12 * std::fabs(forward.value()));
+  ExactSum negative;
+  negative.add(-2.5e-7);
+  negative.add(-1.25);
+  EXPECT_EQ(negative.value(), -1.25 - 2.5e-7);
+}
+
+TEST(SolidFraction, VolumeOfTheCellsIsTheSphereVolume)
+{
+  // the cell fractions sum to 4/3 pi R^3 at second order in 1/R (measured: -0.33 / R^2)
+  for (double R : {4.0, 6.0, 8.0}) {
+    const double c[3] = {0.13, 0.37, 0.71};
+    double volume = 0.0;
+    const int n = static_cast<int>(R) + 3;
+    for (int k = -n; k <= n; k++)
+      for (int j = -n; j <= n; j++)
+        for (int i = -n; i <= n; i++) {
+          const double d[3] = {c[0] - (i + 0.5), c[1] - (j + 0.5), c[2] - (k + 0.5)};
+          volume += solid_fraction(d, R);
+        }
+    const double exact = 4.0 / 3.0 * kPi * R * R * R;
+    EXPECT_NEAR(volume / exact, 1.0, 0.4 / (R * R)) << "R = " << R;
+  }
+}
+
+// The force the markers put into the fluid is exactly the opposite of what the sphere gets from them
+// (partition of unity of the kernel), and each direct-forcing pass reduces the slip between the
+// interpolated velocity and the rigid-body velocity of the surface.
+TEST(Coupler, MomentumExchangeIsExactAndIterationsReduceTheSlip)
+{
+  const int global[3] = {20, 20, 20};
+  CouplingOptions options;
+  options.iterations = 1;
+  auto blocks = make_blocks(global, 0, options);
+  Block &b = blocks[0];
+  const std::vector<Sphere> spheres = {
+      {1, {10.2, 9.7, 10.4}, {0.01, -0.005, 0.002}, {0.0, 0.0, 0.003}, 5.0}};
+  std::vector<double> force, torque;
+  coupled_step(blocks, spheres, options, force, torque);
+  double spread[3] = {0, 0, 0};
+  for (int k = 0; k < 20; k++)
+    for (int j = 0; j < 20; j++)
+      for (int i = 0; i < 20; i++)
+        for (int d = 0; d < 3; d++) spread[d] += b.grid->force_field(d)[b.grid->field_index(i, j, k)];
+  // first step: no inner-fluid term, the load is the marker sum alone
+  for (int d = 0; d < 3; d++) EXPECT_NEAR(spread[d], -force[d], 1e-14);
+  EXPECT_GT(std::fabs(force[0]), 1e-3);
+
+  // the slip at the start of passes 1 .. 6 of the next step
+  const double zero[3] = {0, 0, 0};
+  exchange_grid(blocks);
+  b.coupler->begin(spheres, *b.grid, zero);
+  std::vector<double> slip;
+  for (int it = 0; it < 6; it++) {
+    exchange_window(blocks);
+    b.coupler->iterate(*b.grid);
+    slip.push_back(b.coupler->last_slip());
+  }
+  for (int it = 1; it < 6; it++) EXPECT_LT(slip[it], 0.7 * slip[it - 1]) << "pass " << it;
+  std::printf("  slip at passes 1..6 (of |U_b| = %.3g): %.3g %.3g %.3g %.3g %.3g %.3g\n",
+              std::sqrt(0.01 * 0.01 + 0.005 * 0.005 + 0.002 * 0.002), slip[0], slip[1], slip[2],
+              slip[3], slip[4], slip[5]);
+}
+
+// One block and the same box in two blocks (cut through one sphere, another sphere across the
+// periodic boundary): the populations after three coupled steps and the loads are the same bits.
+TEST(Coupler, TwoBlocksGiveTheSameBitsAsOne)
+{
+  const int global[3] = {24, 16, 14};
+  for (auto kernel : {DeltaKernel::Roma3, DeltaKernel::Peskin4}) {
+    CouplingOptions options;
+    options.kernel = kernel;
+    options.iterations = 3;
+    const std::vector<Sphere> spheres = {
+        {3, {11.8, 7.3, 6.9}, {0.004, 0.001, -0.002}, {0.001, -0.002, 0.003}, 4.5},
+        {7, {0.6, 15.2, 3.1}, {-0.003, 0.002, 0.001}, {0.0, 0.002, -0.001}, 4.0}};
+    auto one = make_blocks(global, 0, options);
+    auto two = make_blocks(global, 12, options);
+    for (int step = 0; step < 3; step++) {
+      std::vector<double> f1, t1, f2, t2;
+      coupled_step(one, spheres, options, f1, t1);
+      coupled_step(two, spheres, options, f2, t2);
+      for (std::size_t k = 0; k < f1.size(); k++) {
+        ASSERT_EQ(f1[k], f2[k]) << "step " << step << " force " << k;
+        ASSERT_EQ(t1[k], t2[k]) << "step " << step << " torque " << k;
+      }
+    }
+    for (int q = 0; q < LB::D3Q19::Q; q++)
+      for (int k = 0; k < global[2]; k++)
+        for (int j = 0; j < global[1]; j++)
+          for (int i = 0; i < global[0]; i++)
+            ASSERT_EQ(global_population(one, q, i, j, k), global_population(two, q, i, j, k))
+                << "q " << q << " node " << i << " " << j << " " << k;
+  }
+}
