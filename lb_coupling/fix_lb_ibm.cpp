@@ -44,13 +44,16 @@ const char *const kFaces[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
 // within one kernel width of the centre; below the warning diameter the drag error exceeds ~5 %
 constexpr double kMinDiameter = 4.0;
 constexpr double kWarnDiameter = 8.0;
+// per sphere in the restart companion file: ID, 7 inner-fluid sums, 12 held loads, 6 velocities
+constexpr int kRestartValues = 26;
 }    // namespace
 
 // fix ID group lb/ibm rho_f mu dx [keyword value ...]
 FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nevery_(1), op_(CollisionOperator::TRT), magic_(WETLB::LB::kMagicTRT),
     umax_(0.0), check_every_(1000), vtk_every_(0), shear_wave_(0.0), single_precision_(false),
-    lattice_steps_(0), mass0_(0.0), diagnostics_step_(-1), buoyancy_(true), coupling_time_(0.0),
+    lattice_steps_(0), mass0_(0.0), diagnostics_step_(-1), buoyancy_(true), virtual_mass_(2.0),
+    coupling_time_(0.0),
     coupling_steps_(0)
 {
   if (narg < 6)
@@ -170,6 +173,12 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
       if (ib_options_.retraction < 0.0 || ib_options_.retraction > 1.0)
         error->all(FLERR, "{}: retraction (in dx) must be in [0, 1] (got {})", kStyle,
                    ib_options_.retraction);
+      iarg += 2;
+    } else if (strcmp(key, "virtual_mass") == 0) {
+      need(1);
+      virtual_mass_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (virtual_mass_ < 0.0)
+        error->all(FLERR, "{}: virtual_mass must be >= 0 (got {})", kStyle, virtual_mass_);
       iarg += 2;
     } else if (strcmp(key, "buoyancy") == 0) {
       need(1);
@@ -331,11 +340,11 @@ void FixLbIbm::make_coupler()
   if (comm->me == 0)
     utils::logmesg(lmp,
                    "{}: immersed boundary on the spheres of group {}: kernel {}, {} direct-forcing "
-                   "pass(es), markers retracted by {} dx, buoyancy {}; sphere diameters {:.4g} to "
-                   "{:.4g} dx\n",
+                   "pass(es), markers retracted by {} dx, virtual mass C_v = {}, buoyancy {}; "
+                   "sphere diameters {:.4g} to {:.4g} dx\n",
                    kStyle, group->names[igroup],
                    ib_options_.kernel == WETLB::IB::DeltaKernel::Roma3 ? "roma3" : "peskin4",
-                   ib_options_.iterations, ib_options_.retraction,
+                   ib_options_.iterations, ib_options_.retraction, virtual_mass_,
                    buoyancy_ ? (gravity_.empty() ? "on (no fix gravity)" : "on") : "off",
                    2.0 * all_min / dx_, 2.0 * all_max / dx_);
 }
@@ -499,39 +508,65 @@ void FixLbIbm::couple()
   const double fscale = dx_ * dx_ * dx_ / force_scale_, tscale = fscale * dx_;
   loads_.clear();
   for (std::size_t s = 0; s < spheres_.size(); s++) {
-    std::array<double, 6> &l = loads_[spheres_[s].tag];
+    const WETLB::IB::Sphere &sp = spheres_[s];
+    std::array<double, 12> &l = loads_[sp.tag];
+    std::array<double, 6> now;
+    for (int d = 0; d < 3; d++) {
+      now[d] = sp.v[d] * velocity_scale_;
+      now[3 + d] = sp.omega[d] / dt_lb_;
+    }
+    auto last = last_velocity_.find(sp.tag);
     for (int d = 0; d < 3; d++) {
       l[d] = force[3 * s + d] * fscale;
       l[3 + d] = torque[3 * s + d] * tscale;
+      l[6 + d] = last == last_velocity_.end() ? 0.0 : (now[d] - last->second[d]) / dt_lb_;
+      l[9 + d] = last == last_velocity_.end() ? 0.0 : (now[3 + d] - last->second[3 + d]) / dt_lb_;
     }
+    last_velocity_[sp.tag] = now;
   }
   coupling_time_ += MPI_Wtime() - start;
   coupling_steps_++;
 }
 
-// the held hydrodynamic loads, and the buoyancy -rho_f V g of every fix gravity acting on a sphere
+// The held hydrodynamic loads, and the buoyancy -rho_f V g of every fix gravity acting on a sphere.
+// Explicit coupling is unstable for light spheres: in one lattice step the direct forcing drags
+// along a kernel-wide fluid shell whose inertia can exceed the sphere's (for rotation already at
+// density ratio ~2 with d = 8 dx). The virtual-mass scheme of Schwarz, Kempe & Froehlich (2015,
+// J. Comput. Phys. 281) adds m_v dU/dt to both sides, the right one lagged by a lattice step:
+//   (m + m_v) dU/dt = F_hyd + F_g + m_v (U^n - U^{n-1}) / dt_lb,    m_v = C_v rho_f V,
+// and likewise for rotation with I_v = C_v (2/5) rho_f V R^2. It leaves steady and uniformly
+// accelerated motion exact. The force given to the integrator is m dU/dt - F_g, with F_g the
+// gravity and buoyancy of the sphere (the other forces on it are taken as they are).
 void FixLbIbm::apply_loads()
 {
   if (!coupler_) return;
   const double volume_factor = 4.0 / 3.0 * kPi;
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit)) continue;
-    auto found = loads_.find(atom->tag[i]);
-    if (found != loads_.end()) {
-      for (int d = 0; d < 3; d++) {
-        atom->f[i][d] += found->second[d];
-        atom->torque[i][d] += found->second[3 + d];
-      }
-    }
-    if (!buoyancy_) continue;
-    const double r = atom->radius[i];
+    const double r = atom->radius[i], m = atom->rmass[i];
     const double displaced = rho_f_ * volume_factor * r * r * r;
+    double weight[3] = {0.0, 0.0, 0.0}, buoyancy[3] = {0.0, 0.0, 0.0};
     for (Fix *g : gravity_) {
       if (!(atom->mask[i] & g->groupbit)) continue;
       int dim = 0;
       const double *gvec = static_cast<const double *>(g->extract("gvec", dim));
       if (!gvec) continue;
-      for (int d = 0; d < 3; d++) atom->f[i][d] -= displaced * gvec[d];
+      for (int d = 0; d < 3; d++) {
+        weight[d] += m * gvec[d];
+        if (buoyancy_) buoyancy[d] -= displaced * gvec[d];
+      }
+    }
+    for (int d = 0; d < 3; d++) atom->f[i][d] += buoyancy[d];
+    auto found = loads_.find(atom->tag[i]);
+    if (found == loads_.end()) continue;
+    const std::array<double, 12> &l = found->second;
+    const double mv = virtual_mass_ * displaced;
+    const double share = m / (m + mv), rot_share = m / (m + mv);    // I / (I + I_v) = m / (m + m_v)
+    const double inertia_v = 0.4 * mv * r * r;
+    for (int d = 0; d < 3; d++) {
+      const double gravity = weight[d] + buoyancy[d];
+      atom->f[i][d] += share * (l[d] + mv * l[6 + d] / force->ftm2v) - (1.0 - share) * gravity;
+      atom->torque[i][d] += rot_share * (l[3 + d] + inertia_v * l[9 + d] / force->ftm2v);
     }
   }
 }
@@ -775,9 +810,12 @@ void FixLbIbm::write_restart_file(const char *file)
       spheres.push_back(static_cast<double>(entry.first));
       for (double v : entry.second) spheres.push_back(v);
       auto held = loads_.find(entry.first);
-      for (int d = 0; d < 6; d++) spheres.push_back(held == loads_.end() ? 0.0 : held->second[d]);
+      for (int d = 0; d < 12; d++) spheres.push_back(held == loads_.end() ? 0.0 : held->second[d]);
+      auto last = last_velocity_.find(entry.first);
+      for (int d = 0; d < 6; d++)
+        spheres.push_back(last == last_velocity_.end() ? NAN : last->second[d]);
     }
-  const int nspheres = static_cast<int>(spheres.size() / 14);
+  const int nspheres = static_cast<int>(spheres.size() / kRestartValues);
   fwrite(&nspheres, sizeof(int), 1, fp);
   fwrite(spheres.data(), sizeof(double), spheres.size(), fp);
   fclose(fp);
@@ -825,17 +863,22 @@ void FixLbIbm::read_fluid_state()
                     error);
   }
   utils::sfread(FLERR, &nspheres, sizeof(int), 1, fp, name.c_str(), error);
-  std::vector<double> spheres(14 * static_cast<std::size_t>(nspheres));
+  std::vector<double> spheres(kRestartValues * static_cast<std::size_t>(nspheres));
   utils::sfread(FLERR, spheres.data(), sizeof(double), spheres.size(), fp, name.c_str(), error);
   fclose(fp);
   pending_inner_.clear();
   loads_.clear();
+  last_velocity_.clear();
   for (int s = 0; s < nspheres; s++) {
-    const double *v = &spheres[14 * s];
+    const double *v = &spheres[kRestartValues * s];
     const tagint tag = static_cast<tagint>(v[0]);
     pending_inner_[tag] = std::vector<double>(v + 1, v + 8);
-    std::array<double, 6> &held = loads_[tag];
-    for (int d = 0; d < 6; d++) held[d] = v[8 + d];
+    std::array<double, 12> &held = loads_[tag];
+    for (int d = 0; d < 12; d++) held[d] = v[8 + d];
+    if (!std::isnan(v[20])) {
+      std::array<double, 6> &last = last_velocity_[tag];
+      for (int d = 0; d < 6; d++) last[d] = v[20 + d];
+    }
   }
   lattice_steps_ = steps;
   mass0_ = mass0;

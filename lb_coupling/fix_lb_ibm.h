@@ -84,7 +84,11 @@ class FixLbIbm : public Fix {
   bool buoyancy_;
   std::unique_ptr<WETLB::IB::Coupler> coupler_;
   std::vector<WETLB::IB::Sphere> spheres_;
-  std::map<tagint, std::array<double, 6>> loads_;    // held force and torque by atom ID
+  // held by atom ID until the next lattice step: hydrodynamic force and torque, and the lagged
+  // linear and angular accelerations of the virtual-mass stabilization (LAMMPS units)
+  std::map<tagint, std::array<double, 12>> loads_;
+  std::map<tagint, std::array<double, 6>> last_velocity_;    // v and omega at the last lattice step
+  double virtual_mass_;    // C_v of Schwarz, Kempe & Froehlich (2015)
   std::vector<double> window_send_, window_recv_;
   std::vector<std::int64_t> limbs_, limbs_sum_;
   std::vector<class Fix *> gravity_;
