@@ -10,6 +10,7 @@
 #include "error.h"
 #include "force.h"
 #include "group.h"
+#include "memory.h"
 #include "modify.h"
 #include "update.h"
 #include "utils.h"
@@ -53,7 +54,7 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nevery_(1), op_(CollisionOperator::TRT), magic_(WETLB::LB::kMagicTRT),
     umax_(0.0), check_every_(1000), vtk_every_(0), shear_wave_(0.0), single_precision_(false),
     lattice_steps_(0), mass0_(0.0), diagnostics_step_(-1), buoyancy_(true), virtual_mass_(2.0),
-    coupling_time_(0.0),
+    coupling_time_(0.0), hydro_nmax_(0), hydro_(nullptr),
     coupling_steps_(0)
 {
   if (narg < 6)
@@ -203,7 +204,16 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
   global_freq = 1;
   extvector = 0;
   restart_file = 1;
+  // per atom: the hydrodynamic force and torque on each sphere of the group (zero for the others)
+  peratom_flag = 1;
+  size_peratom_cols = 6;
+  peratom_freq = 1;
   for (double &d : diagnostics_) d = 0.0;
+}
+
+FixLbIbm::~FixLbIbm()
+{
+  memory->destroy(hydro_);
 }
 
 int FixLbIbm::setmask()
@@ -539,6 +549,14 @@ void FixLbIbm::couple()
 // gravity and buoyancy of the sphere (the other forces on it are taken as they are).
 void FixLbIbm::apply_loads()
 {
+  if (atom->nmax > hydro_nmax_) {
+    hydro_nmax_ = atom->nmax;
+    memory->destroy(hydro_);
+    memory->create(hydro_, hydro_nmax_, 6, "lb/ibm:hydro");
+    array_atom = hydro_;
+  }
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int c = 0; c < 6; c++) hydro_[i][c] = 0.0;
   if (!coupler_) return;
   const double volume_factor = 4.0 / 3.0 * kPi;
   for (int i = 0; i < atom->nlocal; i++) {
@@ -560,6 +578,7 @@ void FixLbIbm::apply_loads()
     auto found = loads_.find(atom->tag[i]);
     if (found == loads_.end()) continue;
     const std::array<double, 12> &l = found->second;
+    for (int c = 0; c < 6; c++) hydro_[i][c] = l[c];
     const double mv = virtual_mass_ * displaced;
     const double share = m / (m + mv), rot_share = m / (m + mv);    // I / (I + I_v) = m / (m + m_v)
     const double inertia_v = 0.4 * mv * r * r;

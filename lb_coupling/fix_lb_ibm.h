@@ -32,6 +32,7 @@ namespace LAMMPS_NS {
 class FixLbIbm : public Fix {
  public:
   FixLbIbm(class LAMMPS *, int, char **);
+  ~FixLbIbm() override;
   int setmask() override;
   void init() override;
   void setup(int) override;
@@ -95,6 +96,8 @@ class FixLbIbm : public Fix {
   // coupling state read with read_fluid, installed when the coupler is made
   std::map<long, std::vector<double>> pending_inner_;
   double coupling_time_;    // seconds spent in the coupling, for the benchmark
+  int hydro_nmax_;
+  double **hydro_;    // per-atom output: hydrodynamic force and torque of the last lattice step
   bigint coupling_steps_;
 
   void make_coupler();

@@ -1,0 +1,94 @@
+#!/usr/bin/python3
+"""The collision hand-off inside the resolved fluid: a sphere sent towards a wall (in.wall_rebound)
+for a range of viscosities, i.e. Stokes numbers. For each run it prints
+  St_app  Stokes number (Eq. 4) with the velocity one diameter before contact (what an experiment
+          such as Joseph et al. 2001 would call the impact velocity)
+  St_imp  Stokes number with the velocity at the moment the gap falls below dx (what Eq. 2 uses)
+  e_law   e_dry (1 - St_c / St_imp), the impulse of fix wall/wet/stereo
+  e_meas  largest rebound velocity / approach velocity
+and plots e_meas and the law against St_app (rebound.png).
+  rebound.py [--lmp LMP] [--np N] [--out DIR]
+"""
+import argparse
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+E_DRY, ST_C, RATIO, D, V0 = 0.97, 10.0, 8.0, 12.0, 0.05
+VISCOSITIES = [0.05, 0.03, 0.02, 0.012, 0.008, 0.005]
+
+
+def run(lmp, np_, nu, work):
+    cmd = ["mpirun", "-np", str(np_)]
+    if os.geteuid() == 0:
+        cmd.append("--allow-run-as-root")
+    cmd += [lmp, "-in", os.path.join(HERE, "in.wall_rebound"), "-log", "none", "-var", "nu",
+            str(nu)]
+    out = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit(out.stdout[-3000:] + out.stderr[-2000:])
+    rows = []
+    started = False
+    for line in out.stdout.splitlines():
+        parts = line.split()
+        if parts[:1] == ["Step"]:
+            started = True
+            continue
+        if started:
+            try:
+                rows.append([float(p) for p in parts])
+            except ValueError:
+                started = False
+    return rows
+
+
+def analyse(rows, nu):
+    stokes = lambda v: RATIO * abs(v) * D / (9.0 * nu)    # Eq. 4, wall (M = 0)
+    approach = next(vz for _, gap, vz in rows if gap <= D)
+    event = next(k for k in range(1, len(rows)) if rows[k][2] > 0.0 and rows[k - 1][2] < 0.0)
+    impact = rows[event - 1][2]
+    rebound = max(vz for _, _, vz in rows[event:])
+    st_imp = stokes(impact)
+    e_law = E_DRY * (1.0 - ST_C / st_imp) if st_imp > ST_C else 0.0
+    return stokes(approach), st_imp, e_law, rebound / abs(approach), rebound / abs(impact)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--lmp", default=os.path.join(HERE, "..", "..", "build", "lmp"))
+    parser.add_argument("--np", type=int, default=2)
+    parser.add_argument("--out", default=os.path.join(HERE, "output"))
+    args = parser.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    print(f"{'nu':>7} {'St_app':>7} {'St_imp':>7} {'e_law':>7} {'e_meas':>7} {'v_out/v_imp':>11}")
+    results = []
+    for nu in VISCOSITIES:
+        st_app, st_imp, e_law, e_meas, e_imp = analyse(run(os.path.abspath(args.lmp), args.np, nu,
+                                                           args.out), nu)
+        results.append((st_app, st_imp, e_law, e_meas))
+        print(f"{nu:7.3f} {st_app:7.2f} {st_imp:7.2f} {e_law:7.4f} {e_meas:7.4f} {e_imp:11.4f}")
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    st = [r[0] for r in results]
+    ax.plot(st, [r[3] for r in results], "o-", label="measured: v_out / v_approach (1 d before)")
+    ax.plot(st, [E_DRY * max(0.0, 1 - ST_C / s) for s in st], "k--",
+            label="Eq. 2 with St of the approach velocity")
+    ax.plot(st, [r[2] for r in results], "s:", label="Eq. 2 at the hand-off (gap = dx)")
+    ax.set_xscale("log")
+    ax.set_xlabel("St (approach, Eq. 4)")
+    ax.set_ylabel("e")
+    ax.set_title("sphere-wall rebound in the resolved fluid (d = 12 dx)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.out, "rebound.png"), dpi=120)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,151 @@
+#!/usr/bin/python3
+"""Validation of the immersed-boundary coupling of fix lb/ibm through the built lmp, against
+published or analytic numbers, with stated tolerances. Prints every measured figure.
+
+  ib_validation.py --lmp build/lmp zick_homsy [--full]   drag of a simple cubic array (Zick & Homsy
+                                                       1982, Table 2) at phi 0.064 and 0.216;
+                                                       d/dx 8 and 12 (--full: 8, 12, 16)
+  ib_validation.py --lmp build/lmp torque [--full]       rotating sphere vs 8 pi mu R^3 Omega, box
+                                                       sizes L/R 4 and 6 (--full: 4, 5.33, 8),
+                                                       extrapolated to L -> infinity
+  ib_validation.py --lmp build/lmp shear [--full]        free neutrally buoyant sphere in simple
+                                                       shear: Omega / (gamma / 2), H/d 3 (--full: 3, 4)
+All inputs are in unittest/lammps/inputs/in.ib_*.
+"""
+import argparse
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+INPUTS = os.path.join(HERE, "inputs")
+# Zick & Homsy (1982), Table 2 (as in ../shared/reference/README.md)
+ZICK_HOMSY = {0.064: 2.810, 0.216: 7.442}
+
+
+def mpirun(np_):
+    cmd = ["mpirun", "-np", str(np_)]
+    if os.geteuid() == 0:
+        cmd.append("--allow-run-as-root")
+    return cmd
+
+
+def run(lmp, name, variables, np_=1):
+    """run inputs/in.NAME with -var settings; the columns of the last thermo row by name"""
+    with tempfile.TemporaryDirectory() as work:
+        cmd = mpirun(np_) + [lmp, "-in", os.path.join(INPUTS, name), "-log", "none"]
+        for key, value in variables.items():
+            cmd += ["-var", key, str(value)]
+        out = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
+    if out.returncode != 0 or "ERROR" in out.stdout:
+        sys.exit("lmp failed:\n" + out.stdout[-2000:] + out.stderr[-2000:])
+    lines = out.stdout.splitlines()
+    head = max(i for i, l in enumerate(lines) if l.split()[:1] == ["Step"])
+    names = lines[head].split()
+    last = None
+    for line in lines[head + 1:]:
+        parts = line.split()
+        if len(parts) != len(names):
+            break
+        try:
+            last = [float(p) for p in parts]
+        except ValueError:
+            break
+    return dict(zip(names, last))
+
+
+def zick_homsy(lmp, full):
+    failures = []
+    resolutions = [8, 12, 16] if full else [8, 12]
+    print("Zick & Homsy drag, K = F / (6 pi mu a U); TRT tau = 1, Roma3 kernel, 2 passes, "
+          "retraction 0.3 dx")
+    print(f"{'phi':>6} {'d/dx':>7} {'L':>4} {'K':>9} {'K_ZH':>7} {'error':>8} {'F/(G L^3)-1':>12}")
+    for phi, reference in ZICK_HOMSY.items():
+        errors = []
+        for nominal in resolutions:
+            # the cube side is a whole number of dx; the radius then gives phi exactly
+            ratio = (4.0 * math.pi / (3.0 * phi)) ** (1.0 / 3.0) / 2.0    # L / d
+            side = round(ratio * nominal)
+            a = side * (3.0 * phi / (4.0 * math.pi)) ** (1.0 / 3.0)
+            steps = 10 * side * side    # ~ 2 viscous times L^2 / nu
+            row = run(lmp, "in.ib_zick_homsy", {"L": side, "a": a, "steps": steps}, np_=2)
+            k = row["v_K"]
+            err = k / reference - 1.0
+            errors.append((2 * a, err))
+            print(f"{phi:6.3f} {2 * a:7.3f} {side:4d} {k:9.4f} {reference:7.3f} {100 * err:7.2f}% "
+                  f"{row['v_balance']:12.2e}")
+            if abs(row["v_balance"]) > 1e-6:
+                failures.append(f"phi {phi} d {2 * a:.2f}: force balance {row['v_balance']:.2e}")
+        for (d0, e0), (d1, e1) in zip(errors, errors[1:]):
+            order = math.log(abs(e0) / abs(e1)) / math.log(d1 / d0)
+            print(f"  phi {phi}: observed order {order:.2f} between d/dx {d0:.1f} and {d1:.1f}")
+            # a diffuse interface is at least first order in dx / d
+            if order < 1.0:
+                failures.append(f"phi {phi}: order {order:.2f} < 1 between d/dx {d0:.1f}, {d1:.1f}")
+        # tolerance: 10 % at d/dx ~ 12, the resolution the paper's scenes use
+        at12 = [e for d, e in errors if 11 < d < 13]
+        if at12 and abs(at12[0]) > 0.10:
+            failures.append(f"phi {phi}: error {100 * at12[0]:.1f} % at d/dx 12 above 10 %")
+    return failures
+
+
+def torque(lmp, full):
+    failures = []
+    radius, omega = 6.0, 1e-3
+    sides = [24, 32, 48] if full else [24, 36]
+    print(f"Torque on a sphere of R = {radius:g} dx rotating at Omega = {omega:g} (lattice units), "
+          "T / (8 pi mu R^3 Omega)")
+    data = []
+    for side in sides:
+        row = run(lmp, "in.ib_torque", {"L": side, "R": radius, "W": omega, "steps": 3000}, np_=2)
+        data.append(((radius / side) ** 3, row["v_ratio"]))
+        print(f"  L = {side:3d} (L/R {side / radius:5.2f}): {row['v_ratio']:.5f}")
+    # T(L) = T_inf (1 + c (R/L)^3): the two largest boxes give T_inf and c
+    (x0, t0), (x1, t1) = data[-2], data[-1]
+    c_over = (t0 - t1) / (x0 - x1)
+    t_inf = t1 - c_over * x1
+    print(f"  extrapolated to an unbounded fluid: {t_inf:.5f} (error {100 * (t_inf - 1):.2f} %), "
+          f"periodic coefficient c = {c_over / t_inf:.2f}")
+    # tolerance: 5 % (the drag of the same spheres is within 5 % at this resolution)
+    if abs(t_inf - 1.0) > 0.05:
+        failures.append(f"extrapolated torque {t_inf:.4f} off by more than 5 %")
+    if not c_over > 0:
+        failures.append("the periodic images must raise the torque")
+    return failures
+
+
+def shear(lmp, full):
+    failures = []
+    heights = [36, 48] if full else [36]
+    print("Free neutrally buoyant sphere (d = 12 dx) in simple shear: Omega_y / (gamma / 2)")
+    for height in heights:
+        row = run(lmp, "in.ib_shear", {"H": height, "steps": 3000}, np_=2)
+        print(f"  H/d = {height / 12:.1f}: {row['v_ratio']:.5f}; |v|/U = {row['v_speed']:.2e}, "
+              f"drift {row['v_drift']:.2e} R")
+        # tolerance: 3 % (wall confinement at H/d = 3 lowers the rate by a little)
+        if abs(row["v_ratio"] - 1.0) > 0.03:
+            failures.append(f"H/d {height / 12:.1f}: rotation rate {row['v_ratio']:.4f} of gamma/2")
+        if row["v_speed"] > 1e-3 or row["v_drift"] > 1e-3:
+            failures.append(f"H/d {height / 12:.1f}: the sphere left the centre")
+    return failures
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--lmp", required=True)
+    parser.add_argument("case", choices=["zick_homsy", "torque", "shear"])
+    parser.add_argument("--full", action="store_true", help="the full resolution study")
+    args = parser.parse_args()
+    failures = {"zick_homsy": zick_homsy, "torque": torque, "shear": shear}[args.case](
+        os.path.abspath(args.lmp), args.full)
+    for f in failures:
+        print("FAIL:", f)
+    print("PASS" if not failures else "FAIL")
+    sys.exit(1 if failures else 0)
+
+
+if __name__ == "__main__":
+    main()
