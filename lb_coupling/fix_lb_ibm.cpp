@@ -45,7 +45,7 @@ const char *const kFaces[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
 // within one kernel width of the centre; below the warning diameter the drag error exceeds ~5 %
 constexpr double kMinDiameter = 4.0;
 constexpr double kWarnDiameter = 8.0;
-// per sphere in the restart companion file: ID, 7 inner-fluid sums, 12 held loads, 6 velocities
+// per sphere in the restart companion file: ID, 7 inner-fluid sums, 12 held loads, 6 accelerations
 constexpr int kRestartValues = 26;
 }    // namespace
 
@@ -430,7 +430,7 @@ void FixLbIbm::post_force(int /*vflag*/)
 // list on every rank (the exact positions of the owners, not ghost images)
 void FixLbIbm::gather_spheres()
 {
-  constexpr int kValues = 11;
+  constexpr int kValues = 13;
   std::vector<double> mine;
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit)) continue;
@@ -439,6 +439,8 @@ void FixLbIbm::gather_spheres()
     for (int d = 0; d < 3; d++) mine.push_back(atom->v[i][d] / velocity_scale_);
     for (int d = 0; d < 3; d++) mine.push_back(atom->omega[i][d] * dt_lb_);
     mine.push_back(atom->radius[i] / dx_);
+    mine.push_back(atom->rmass[i]);
+    mine.push_back(static_cast<double>(atom->mask[i]));
   }
   const int count = static_cast<int>(mine.size());
   std::vector<int> counts(comm->nprocs), displs(comm->nprocs, 0);
@@ -448,8 +450,12 @@ void FixLbIbm::gather_spheres()
   MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
                  MPI_DOUBLE, world);
   spheres_.resize(all.size() / kValues);
+  sphere_mass_.clear();
+  sphere_mask_.clear();
   for (std::size_t s = 0; s < spheres_.size(); s++) {
     const double *v = &all[kValues * s];
+    sphere_mass_[static_cast<tagint>(v[0])] = v[11];
+    sphere_mask_[static_cast<tagint>(v[0])] = static_cast<int>(v[12]);
     WETLB::IB::Sphere &sp = spheres_[s];
     sp.tag = static_cast<long>(v[0]);
     for (int d = 0; d < 3; d++) {
@@ -512,41 +518,68 @@ void FixLbIbm::couple()
                 MPI_SUM, world);
   for (std::size_t k = 0; k < sums.size(); k++)
     sums[k] = WETLB::IB::ExactSum::from_limbs(&limbs_sum_[L * k]);
-  std::vector<double> force, torque;
-  coupler_->loads(force, torque);
+  std::vector<double> hforce, htorque;
+  coupler_->loads(hforce, htorque);
   // lattice force (density x cell volume) to LAMMPS force; torque has one more length dx
   const double fscale = dx_ * dx_ * dx_ / force_scale_, tscale = fscale * dx_;
+  // The equation of motion with the virtual-mass stabilization (see apply_loads), run for every
+  // sphere on every rank so that its state follows the sphere wherever it migrates.
   loads_.clear();
+  const double volume_factor = 4.0 / 3.0 * kPi;
   for (std::size_t s = 0; s < spheres_.size(); s++) {
     const WETLB::IB::Sphere &sp = spheres_[s];
+    const double r = sp.radius * dx_, m = sphere_mass_[sp.tag];
+    const double displaced = rho_f_ * volume_factor * r * r * r;
+    const double mv = virtual_mass_ * displaced, inertia = 0.4 * m * r * r,
+                 inertia_v = 0.4 * mv * r * r;
+    double weight[3], buoyancy[3];
+    gravity_on(sphere_mask_[sp.tag], m, displaced, weight, buoyancy);
     std::array<double, 12> &l = loads_[sp.tag];
-    std::array<double, 6> now;
+    std::array<double, 6> &a = acceleration_[sp.tag];    // zero for a new sphere
     for (int d = 0; d < 3; d++) {
-      now[d] = sp.v[d] * velocity_scale_;
-      now[3 + d] = sp.omega[d] / dt_lb_;
+      l[d] = hforce[3 * s + d] * fscale;
+      l[3 + d] = htorque[3 * s + d] * tscale;
+      // (m + m_v) a^n = F_hyd + F_g + m_v a^(n-1), in force units (a in velocity / time)
+      a[d] = ((l[d] + weight[d] + buoyancy[d]) * force->ftm2v + mv * a[d]) / (m + mv);
+      a[3 + d] = (l[3 + d] * force->ftm2v + inertia_v * a[3 + d]) / (inertia + inertia_v);
+      // what the integrator must receive on top of the weight fix gravity adds
+      l[6 + d] = m * a[d] / force->ftm2v - weight[d];
+      l[9 + d] = inertia * a[3 + d] / force->ftm2v;
     }
-    auto last = last_velocity_.find(sp.tag);
-    for (int d = 0; d < 3; d++) {
-      l[d] = force[3 * s + d] * fscale;
-      l[3 + d] = torque[3 * s + d] * tscale;
-      l[6 + d] = last == last_velocity_.end() ? 0.0 : (now[d] - last->second[d]) / dt_lb_;
-      l[9 + d] = last == last_velocity_.end() ? 0.0 : (now[3 + d] - last->second[3 + d]) / dt_lb_;
-    }
-    last_velocity_[sp.tag] = now;
   }
   coupling_time_ += MPI_Wtime() - start;
   coupling_steps_++;
 }
 
-// The held hydrodynamic loads, and the buoyancy -rho_f V g of every fix gravity acting on a sphere.
-// Explicit coupling is unstable for light spheres: in one lattice step the direct forcing drags
-// along a kernel-wide fluid shell whose inertia can exceed the sphere's (for rotation already at
-// density ratio ~2 with d = 8 dx). The virtual-mass scheme of Schwarz, Kempe & Froehlich (2015,
-// J. Comput. Phys. 281) adds m_v dU/dt to both sides, the right one lagged by a lattice step:
-//   (m + m_v) dU/dt = F_hyd + F_g + m_v (U^n - U^{n-1}) / dt_lb,    m_v = C_v rho_f V,
-// and likewise for rotation with I_v = C_v (2/5) rho_f V R^2. It leaves steady and uniformly
-// accelerated motion exact. The force given to the integrator is m dU/dt - F_g, with F_g the
-// gravity and buoyancy of the sphere (the other forces on it are taken as they are).
+// weight m g and buoyancy -rho_f V g of the fix gravity commands acting on a sphere of this mask
+void FixLbIbm::gravity_on(int mask, double mass, double displaced, double weight[3],
+                          double buoyancy[3]) const
+{
+  for (int d = 0; d < 3; d++) weight[d] = buoyancy[d] = 0.0;
+  for (Fix *g : gravity_) {
+    if (!(mask & g->groupbit)) continue;
+    int dim = 0;
+    const double *gvec = static_cast<const double *>(g->extract("gvec", dim));
+    if (!gvec) continue;
+    for (int d = 0; d < 3; d++) {
+      weight[d] += mass * gvec[d];
+      if (buoyancy_) buoyancy[d] -= displaced * gvec[d];
+    }
+  }
+}
+
+// The loads held from the last lattice step. Explicit coupling is unstable for light spheres: in
+// one lattice step the direct forcing drags along a kernel-wide fluid shell whose inertia can exceed
+// the sphere's (for rotation already at density ratio ~2 with d = 8 dx). The virtual-mass scheme of
+// Schwarz, Kempe & Froehlich (2015, J. Comput. Phys. 281) adds m_v dU/dt to both sides of the
+// equation of motion, the right one lagged by a lattice step:
+//   (m + m_v) a^n = F_hyd^n + F_g + m_v a^(n-1),    m_v = C_v rho_f V,
+// and likewise for rotation with I_v = C_v (2/5) rho_f V R^2; F_g is the weight and buoyancy. The
+// lagged term is the acceleration the scheme gave at the previous lattice step (not a difference of
+// velocities, which would take the impulses of the collision law for a hydrodynamic acceleration and
+// make spheres rebound from a perfectly inelastic impact). Steady motion and constant accelerations
+// are exact. The integrator receives m a^n - m g on top of fix gravity's m g; other forces on the
+// sphere (none in the paper's scenes) act as they are.
 void FixLbIbm::apply_loads()
 {
   if (atom->nmax > hydro_nmax_) {
@@ -561,31 +594,21 @@ void FixLbIbm::apply_loads()
   const double volume_factor = 4.0 / 3.0 * kPi;
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit)) continue;
-    const double r = atom->radius[i], m = atom->rmass[i];
-    const double displaced = rho_f_ * volume_factor * r * r * r;
-    double weight[3] = {0.0, 0.0, 0.0}, buoyancy[3] = {0.0, 0.0, 0.0};
-    for (Fix *g : gravity_) {
-      if (!(atom->mask[i] & g->groupbit)) continue;
-      int dim = 0;
-      const double *gvec = static_cast<const double *>(g->extract("gvec", dim));
-      if (!gvec) continue;
-      for (int d = 0; d < 3; d++) {
-        weight[d] += m * gvec[d];
-        if (buoyancy_) buoyancy[d] -= displaced * gvec[d];
-      }
-    }
-    for (int d = 0; d < 3; d++) atom->f[i][d] += buoyancy[d];
     auto found = loads_.find(atom->tag[i]);
-    if (found == loads_.end()) continue;
+    if (found == loads_.end()) {
+      // no lattice step yet: buoyancy alone
+      const double r = atom->radius[i];
+      double weight[3], buoyancy[3];
+      gravity_on(atom->mask[i], atom->rmass[i], rho_f_ * volume_factor * r * r * r, weight,
+                 buoyancy);
+      for (int d = 0; d < 3; d++) atom->f[i][d] += buoyancy[d];
+      continue;
+    }
     const std::array<double, 12> &l = found->second;
     for (int c = 0; c < 6; c++) hydro_[i][c] = l[c];
-    const double mv = virtual_mass_ * displaced;
-    const double share = m / (m + mv), rot_share = m / (m + mv);    // I / (I + I_v) = m / (m + m_v)
-    const double inertia_v = 0.4 * mv * r * r;
     for (int d = 0; d < 3; d++) {
-      const double gravity = weight[d] + buoyancy[d];
-      atom->f[i][d] += share * (l[d] + mv * l[6 + d] / force->ftm2v) - (1.0 - share) * gravity;
-      atom->torque[i][d] += rot_share * (l[3 + d] + inertia_v * l[9 + d] / force->ftm2v);
+      atom->f[i][d] += l[6 + d];
+      atom->torque[i][d] += l[9 + d];
     }
   }
 }
@@ -830,9 +853,8 @@ void FixLbIbm::write_restart_file(const char *file)
       for (double v : entry.second) spheres.push_back(v);
       auto held = loads_.find(entry.first);
       for (int d = 0; d < 12; d++) spheres.push_back(held == loads_.end() ? 0.0 : held->second[d]);
-      auto last = last_velocity_.find(entry.first);
-      for (int d = 0; d < 6; d++)
-        spheres.push_back(last == last_velocity_.end() ? NAN : last->second[d]);
+      auto a = acceleration_.find(entry.first);
+      for (int d = 0; d < 6; d++) spheres.push_back(a == acceleration_.end() ? 0.0 : a->second[d]);
     }
   const int nspheres = static_cast<int>(spheres.size() / kRestartValues);
   fwrite(&nspheres, sizeof(int), 1, fp);
@@ -887,17 +909,15 @@ void FixLbIbm::read_fluid_state()
   fclose(fp);
   pending_inner_.clear();
   loads_.clear();
-  last_velocity_.clear();
+  acceleration_.clear();
   for (int s = 0; s < nspheres; s++) {
     const double *v = &spheres[kRestartValues * s];
     const tagint tag = static_cast<tagint>(v[0]);
     pending_inner_[tag] = std::vector<double>(v + 1, v + 8);
     std::array<double, 12> &held = loads_[tag];
     for (int d = 0; d < 12; d++) held[d] = v[8 + d];
-    if (!std::isnan(v[20])) {
-      std::array<double, 6> &last = last_velocity_[tag];
-      for (int d = 0; d < 6; d++) last[d] = v[20 + d];
-    }
+    std::array<double, 6> &a = acceleration_[tag];
+    for (int d = 0; d < 6; d++) a[d] = v[20 + d];
   }
   lattice_steps_ = steps;
   mass0_ = mass0;

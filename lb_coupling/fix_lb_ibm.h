@@ -85,10 +85,13 @@ class FixLbIbm : public Fix {
   bool buoyancy_;
   std::unique_ptr<WETLB::IB::Coupler> coupler_;
   std::vector<WETLB::IB::Sphere> spheres_;
-  // held by atom ID until the next lattice step: hydrodynamic force and torque, and the lagged
-  // linear and angular accelerations of the virtual-mass stabilization (LAMMPS units)
+  // held by atom ID until the next lattice step: hydrodynamic force and torque, then the force and
+  // torque given to the integrator (LAMMPS units)
   std::map<tagint, std::array<double, 12>> loads_;
-  std::map<tagint, std::array<double, 6>> last_velocity_;    // v and omega at the last lattice step
+  // linear and angular acceleration of the last lattice step (virtual-mass scheme), by atom ID
+  std::map<tagint, std::array<double, 6>> acceleration_;
+  std::map<tagint, double> sphere_mass_;
+  std::map<tagint, int> sphere_mask_;
   double virtual_mass_;    // C_v of Schwarz, Kempe & Froehlich (2015)
   std::vector<double> window_send_, window_recv_;
   std::vector<std::int64_t> limbs_, limbs_sum_;
@@ -105,6 +108,8 @@ class FixLbIbm : public Fix {
   void couple();
   void exchange_window();
   void apply_loads();
+  void gravity_on(int mask, double mass, double displaced, double weight[3],
+                  double buoyancy[3]) const;
 };
 
 }    // namespace LAMMPS_NS

@@ -16,7 +16,7 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 E_DRY, ST_C, RATIO, D, V0 = 0.97, 10.0, 8.0, 12.0, 0.05
-VISCOSITIES = [0.05, 0.03, 0.02, 0.012, 0.008, 0.005]
+VISCOSITIES = [0.03, 0.02, 0.012, 0.008, 0.005, 0.003]
 
 
 def run(lmp, np_, nu, work):
@@ -44,11 +44,15 @@ def run(lmp, np_, nu, work):
 
 
 def analyse(rows, nu):
+    """None if the sphere never reached the wall"""
     stokes = lambda v: RATIO * abs(v) * D / (9.0 * nu)    # Eq. 4, wall (M = 0)
-    approach = next(vz for _, gap, vz in rows if gap <= D)
-    event = next(k for k in range(1, len(rows)) if rows[k][2] > 0.0 and rows[k - 1][2] < 0.0)
-    impact = rows[event - 1][2]
-    rebound = max(vz for _, _, vz in rows[event:])
+    approach = next(row[2] for row in rows if row[1] <= D)
+    events = [k for k in range(1, len(rows)) if rows[k][3] > rows[k - 1][3]]
+    if not events:
+        return None
+    event = events[0]
+    impact = rows[event - 1][2]    # the step before the impulse
+    rebound = max(row[2] for row in rows[event:])
     st_imp = stokes(impact)
     e_law = E_DRY * (1.0 - ST_C / st_imp) if st_imp > ST_C else 0.0
     return stokes(approach), st_imp, e_law, rebound / abs(approach), rebound / abs(impact)
@@ -65,8 +69,11 @@ def main():
     print(f"{'nu':>7} {'St_app':>7} {'St_imp':>7} {'e_law':>7} {'e_meas':>7} {'v_out/v_imp':>11}")
     results = []
     for nu in VISCOSITIES:
-        st_app, st_imp, e_law, e_meas, e_imp = analyse(run(os.path.abspath(args.lmp), args.np, nu,
-                                                           args.out), nu)
+        result = analyse(run(os.path.abspath(args.lmp), args.np, nu, args.out), nu)
+        if result is None:
+            print(f"{nu:7.3f}  no impact within the run")
+            continue
+        st_app, st_imp, e_law, e_meas, e_imp = result
         results.append((st_app, st_imp, e_law, e_meas))
         print(f"{nu:7.3f} {st_app:7.2f} {st_imp:7.2f} {e_law:7.4f} {e_meas:7.4f} {e_imp:11.4f}")
     try:

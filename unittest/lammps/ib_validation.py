@@ -10,6 +10,10 @@ published or analytic numbers, with stated tolerances. Prints every measured fig
                                                        extrapolated to L -> infinity
   ib_validation.py --lmp build/lmp shear [--full]        free neutrally buoyant sphere in simple
                                                        shear: Omega / (gamma / 2), H/d 3 (--full: 3, 4)
+  ib_validation.py --lmp build/lmp settling [--full]     terminal velocity of the Table 1 PVC sphere
+                                                       (d = 12 dx) against Abraham's drag law, in a
+                                                       periodic box of width 6 d (--full: 6 and 8 d,
+                                                       extrapolated in 1/W, and nevery 4)
 All inputs are in unittest/lammps/inputs/in.ib_*.
 """
 import argparse
@@ -44,16 +48,18 @@ def run(lmp, name, variables, np_=1):
     lines = out.stdout.splitlines()
     head = max(i for i, l in enumerate(lines) if l.split()[:1] == ["Step"])
     names = lines[head].split()
-    last = None
+    history = []
     for line in lines[head + 1:]:
         parts = line.split()
         if len(parts) != len(names):
             break
         try:
-            last = [float(p) for p in parts]
+            history.append([float(p) for p in parts])
         except ValueError:
             break
-    return dict(zip(names, last))
+    result = dict(zip(names, history[-1]))
+    result["_history"] = history
+    return result
 
 
 def zick_homsy(lmp, full):
@@ -132,14 +138,60 @@ def shear(lmp, full):
     return failures
 
 
+# Table 1 (seed paper) via ../shared/reference: PVC, unbounded terminal Re from Abraham's law
+PVC_RE, GLYCERINE = 31.4648, {"rho": 1208.0, "mu": 0.05748, "d": 0.0127}
+
+
+def settling(lmp, full):
+    failures = []
+    u_abraham = PVC_RE * GLYCERINE["mu"] / (GLYCERINE["rho"] * GLYCERINE["d"])
+    print(f"PVC sphere settling in glycerine, d = 12 dx, box W x W x 12 d periodic; Abraham: "
+          f"Re = {PVC_RE}, U = {u_abraham:.5f} m/s")
+    runs = [(6, 1), (8, 1), (6, 4)] if full else [(6, 1)]
+    results = {}
+    for width, nevery in runs:
+        row = run(lmp, "in.ib_settling", {"WD": width, "nevery": nevery, "time": 1.5}, np_=2)
+        history = row["_history"]
+        u_end = -history[-1][2]
+        u_before = -history[int(0.8 * (len(history) - 1))][2]
+        drift = (u_end - u_before) / u_end
+        results[(width, nevery)] = u_end
+        print(f"  W = {width} d, nevery {nevery}: U = {u_end:.5f} m/s, Re = {row['v_Re']:.2f}, "
+              f"U / U_Abraham = {u_end / u_abraham:.4f} (change over the last 20 %: "
+              f"{100 * drift:.2f} %)")
+        if abs(drift) > 0.01:
+            failures.append(f"W {width} d: not terminal (velocity still changing {100 * drift:.1f} %)")
+    if (8, 1) in results:
+        # hindrance ~ 1/W (phi^(1/3)): extrapolate to an unbounded fluid
+        u6, u8 = results[(6, 1)], results[(8, 1)]
+        u_inf = (8 * u8 - 6 * u6) / 2.0
+        print(f"  extrapolated (U linear in d/W): U = {u_inf:.5f} m/s, "
+              f"{100 * (u_inf / u_abraham - 1):.2f} % from Abraham")
+        if abs(u_inf / u_abraham - 1.0) > 0.05:
+            failures.append(f"extrapolated terminal velocity {100 * (u_inf / u_abraham - 1):.1f} % "
+                            "from Abraham's law (tolerance 5 %)")
+    if (6, 4) in results:
+        diff = results[(6, 4)] / results[(6, 1)] - 1.0
+        print(f"  nevery 4 (particles on a 4x finer clock) vs nevery 1: {100 * diff:.3f} %")
+        if abs(diff) > 0.01:
+            failures.append(f"nevery 4 differs from nevery 1 by {100 * diff:.2f} %")
+    # tolerance at W = 6 d: within 15 % of the unbounded value (hindrance of the periodic array
+    # and the diffuse interface both slow it down)
+    ratio = results[(6, 1)] / u_abraham
+    if not 0.85 < ratio < 1.02:
+        failures.append(f"W 6 d: U / U_Abraham = {ratio:.3f} outside (0.85, 1.02)")
+    return failures
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--lmp", required=True)
-    parser.add_argument("case", choices=["zick_homsy", "torque", "shear"])
+    parser.add_argument("case", choices=["zick_homsy", "torque", "shear", "settling"])
     parser.add_argument("--full", action="store_true", help="the full resolution study")
     args = parser.parse_args()
-    failures = {"zick_homsy": zick_homsy, "torque": torque, "shear": shear}[args.case](
+    failures = {"zick_homsy": zick_homsy, "torque": torque, "shear": shear,
+                "settling": settling}[args.case](
         os.path.abspath(args.lmp), args.full)
     for f in failures:
         print("FAIL:", f)

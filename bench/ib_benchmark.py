@@ -1,0 +1,91 @@
+#!/usr/bin/python3
+"""Cost of the immersed-boundary coupling of fix lb/ibm through the built lmp: a closed box of
+96^3 nodes with 64 spheres of d = 12 dx (4 x 4 x 4, the size of the paper's sedimentation scene)
+against the same lattice without spheres, on 1 and 2 ranks. Prints the throughput of both (million
+lattice updates per second), the coupling's share, and the time per sphere per lattice step.
+  bench/ib_benchmark.py [--build build] [--steps N] [--diameter D]
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+SCRIPT = """
+units           lj
+atom_style      sphere
+atom_modify     map array
+boundary        f f f
+region          box block 0 {n} 0 {n} 0 {n}
+create_box      1 box
+{atoms}
+timestep        1.0
+group           coupled {group}
+fix             fluid coupled lb/ibm 1.0 $(1/6) 1.0
+fix             grav all gravity 1e-5 vector 0 0 -1
+fix             integ all nve/sphere
+thermo          0
+run             10
+run             {steps}
+"""
+
+
+def mpirun(np_):
+    cmd = ["mpirun", "-np", str(np_)]
+    if os.geteuid() == 0:
+        cmd.append("--allow-run-as-root")
+    return cmd
+
+
+def loop_time(lmp, np_, script):
+    with tempfile.TemporaryDirectory() as work:
+        path = os.path.join(work, "in.bench")
+        with open(path, "w") as fh:
+            fh.write(script)
+        out = subprocess.run(mpirun(np_) + [lmp, "-in", path, "-log", "none"], cwd=work,
+                             capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit(out.stdout[-3000:] + out.stderr[-2000:])
+    times = re.findall(r"Loop time of ([0-9.eE+-]+) on", out.stdout)
+    return float(times[-1])
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    here = os.path.dirname(os.path.abspath(__file__))
+    parser.add_argument("--build", default=os.path.join(here, "..", "build"))
+    parser.add_argument("--steps", type=int, default=100)
+    parser.add_argument("--diameter", type=float, default=12.0)
+    args = parser.parse_args()
+    lmp = os.path.abspath(os.path.join(args.build, "lmp"))
+    spacing = 2 * args.diameter
+    n = int(4 * spacing)
+    atoms = []
+    for k in range(4):
+        for j in range(4):
+            for i in range(4):
+                # slightly off the lattice symmetry, ids in creation order on any processor grid
+                atoms.append(f"create_atoms 1 single {(i + 0.5) * spacing + 0.13 * j:.3f} "
+                             f"{(j + 0.5) * spacing + 0.11 * k:.3f} {(k + 0.5) * spacing:.3f}")
+    atoms.append(f"set type 1 diameter {args.diameter} density 7.06")
+    nodes = n ** 3
+    print(f"lattice {n}^3 = {nodes} nodes, 64 spheres of d = {args.diameter:g} dx, "
+          f"{args.steps} lattice steps")
+    print(f"{'ranks':>5} {'fluid MLUPS':>12} {'coupled MLUPS':>14} {'coupling share':>15} "
+          f"{'us/sphere/step':>15}")
+    for np_ in (1, 2):
+        fluid = loop_time(lmp, np_, SCRIPT.format(n=n, atoms="\n".join(atoms), group="empty",
+                                                  steps=args.steps))
+        coupled = loop_time(lmp, np_, SCRIPT.format(n=n, atoms="\n".join(atoms), group="type 1",
+                                                    steps=args.steps))
+        mf = nodes * args.steps / fluid / 1e6
+        mc = nodes * args.steps / coupled / 1e6
+        per_sphere = (coupled - fluid) / (64 * args.steps) * 1e6
+        print(f"{np_:5d} {mf:12.1f} {mc:14.1f} {100 * (1 - fluid / coupled):14.1f}% "
+              f"{per_sphere:15.1f}")
+
+
+if __name__ == "__main__":
+    main()
