@@ -45,8 +45,9 @@ const char *const kFaces[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
 // within one kernel width of the centre; below the warning diameter the drag error exceeds ~5 %
 constexpr double kMinDiameter = 4.0;
 constexpr double kWarnDiameter = 8.0;
-// per sphere in the restart companion file: ID, 7 inner-fluid sums, 12 held loads, 6 accelerations
-constexpr int kRestartValues = 26;
+// per sphere in the restart companion file: ID, 7 inner-fluid sums, 12 held loads, 6 accelerations,
+// 6 velocities
+constexpr int kRestartValues = 32;
 }    // namespace
 
 // fix ID group lb/ibm rho_f mu dx [keyword value ...]
@@ -518,8 +519,27 @@ void FixLbIbm::couple()
                 MPI_SUM, world);
   for (std::size_t k = 0; k < sums.size(); k++)
     sums[k] = WETLB::IB::ExactSum::from_limbs(&limbs_sum_[L * k]);
+  // velocity changes since the last lattice step that the held accelerations do not explain: the
+  // impulses of the collision law (lattice units)
+  std::vector<double> jumps(6 * spheres_.size(), 0.0);
+  for (std::size_t s = 0; s < spheres_.size(); s++) {
+    const WETLB::IB::Sphere &sp = spheres_[s];
+    std::array<double, 6> now;
+    for (int d = 0; d < 3; d++) {
+      now[d] = sp.v[d] * velocity_scale_;
+      now[3 + d] = sp.omega[d] / dt_lb_;
+    }
+    auto last = last_velocity_.find(sp.tag);
+    auto a = acceleration_.find(sp.tag);
+    if (last != last_velocity_.end() && a != acceleration_.end())
+      for (int d = 0; d < 3; d++) {
+        jumps[6 * s + d] = (now[d] - last->second[d] - dt_lb_ * a->second[d]) / velocity_scale_;
+        jumps[6 * s + 3 + d] = (now[3 + d] - last->second[3 + d] - dt_lb_ * a->second[3 + d]) * dt_lb_;
+      }
+    last_velocity_[sp.tag] = now;
+  }
   std::vector<double> hforce, htorque;
-  coupler_->loads(hforce, htorque);
+  coupler_->loads(hforce, htorque, &jumps);
   // lattice force (density x cell volume) to LAMMPS force; torque has one more length dx
   const double fscale = dx_ * dx_ * dx_ / force_scale_, tscale = fscale * dx_;
   // The equation of motion with the virtual-mass stabilization (see apply_loads), run for every
@@ -855,6 +875,9 @@ void FixLbIbm::write_restart_file(const char *file)
       for (int d = 0; d < 12; d++) spheres.push_back(held == loads_.end() ? 0.0 : held->second[d]);
       auto a = acceleration_.find(entry.first);
       for (int d = 0; d < 6; d++) spheres.push_back(a == acceleration_.end() ? 0.0 : a->second[d]);
+      auto last = last_velocity_.find(entry.first);
+      for (int d = 0; d < 6; d++)
+        spheres.push_back(last == last_velocity_.end() ? NAN : last->second[d]);
     }
   const int nspheres = static_cast<int>(spheres.size() / kRestartValues);
   fwrite(&nspheres, sizeof(int), 1, fp);
@@ -910,6 +933,7 @@ void FixLbIbm::read_fluid_state()
   pending_inner_.clear();
   loads_.clear();
   acceleration_.clear();
+  last_velocity_.clear();
   for (int s = 0; s < nspheres; s++) {
     const double *v = &spheres[kRestartValues * s];
     const tagint tag = static_cast<tagint>(v[0]);
@@ -918,6 +942,10 @@ void FixLbIbm::read_fluid_state()
     for (int d = 0; d < 12; d++) held[d] = v[8 + d];
     std::array<double, 6> &a = acceleration_[tag];
     for (int d = 0; d < 6; d++) a[d] = v[20 + d];
+    if (!std::isnan(v[26])) {
+      std::array<double, 6> &last = last_velocity_[tag];
+      for (int d = 0; d < 6; d++) last[d] = v[26 + d];
+    }
   }
   lattice_steps_ = steps;
   mass0_ = mass0;

@@ -5,7 +5,8 @@ for a range of viscosities, i.e. Stokes numbers. For each run it prints
           such as Joseph et al. 2001 would call the impact velocity)
   St_imp  Stokes number with the velocity at the moment the gap falls below dx (what Eq. 2 uses)
   e_law   e_dry (1 - St_c / St_imp), the impulse of fix wall/wet/stereo
-  e_meas  largest rebound velocity / approach velocity
+  e_meas  largest rebound velocity / approach velocity (velocities from the displacement; 0 if
+          the sphere stays within 1.5 dx of the wall)
 and plots e_meas and the law against St_app (rebound.png).
   rebound.py [--lmp LMP] [--np N] [--out DIR]
 """
@@ -44,15 +45,20 @@ def run(lmp, np_, nu, work):
 
 
 def analyse(rows, nu):
-    """None if the sphere never reached the wall"""
+    """None if the sphere never reached the wall. Velocities from the displacement per step: the
+    velocity printed at the end of a step in contact is not the one the contact solver works on
+    (the drift velocity), while the gap shows what the sphere does."""
     stokes = lambda v: RATIO * abs(v) * D / (9.0 * nu)    # Eq. 4, wall (M = 0)
-    approach = next(row[2] for row in rows if row[1] <= D)
+    speed = [rows[k + 1][1] - rows[k][1] for k in range(len(rows) - 1)]    # d gap / dt, dt = 1
+    approach = next(speed[k] for k in range(len(speed)) if rows[k][1] <= D)
     events = [k for k in range(1, len(rows)) if rows[k][3] > rows[k - 1][3]]
     if not events:
         return None
     event = events[0]
-    impact = rows[event - 1][2]    # the step before the impulse
-    rebound = max(row[2] for row in rows[event:])
+    impact = speed[event - 1]    # the step before the impulse
+    # a sphere that stays within the film hovers at gap ~ dx with speeds of a few % of the impact:
+    # a rebound is a departure beyond 1.5 dx
+    rebound = max(speed[event:]) if max(row[1] for row in rows[event:]) > 1.5 else 0.0
     st_imp = stokes(impact)
     e_law = E_DRY * (1.0 - ST_C / st_imp) if st_imp > ST_C else 0.0
     return stokes(approach), st_imp, e_law, rebound / abs(approach), rebound / abs(impact)

@@ -313,7 +313,8 @@ namespace IB {
     }
   }
 
-  void Coupler::loads(std::vector<double> &force, std::vector<double> &torque)
+  void Coupler::loads(std::vector<double> &force, std::vector<double> &torque,
+                      const std::vector<double> *jumps)
   {
     const std::size_t ns = spheres_.size();
     force.assign(3 * ns, 0.0);
@@ -323,7 +324,14 @@ namespace IB {
       std::vector<double> inner(7);
       for (int e = 0; e < 7; e++) inner[e] = sum[kInnerMomentum + e].value();
       auto prev = previous_.find(spheres_[s].tag);
-      const std::vector<double> &old = prev == previous_.end() ? inner : prev->second;
+      std::vector<double> old = prev == previous_.end() ? inner : prev->second;
+      if (jumps && prev != previous_.end()) {
+        const double volume = inner[6], r = spheres_[s].radius;
+        for (int d = 0; d < 3; d++) {
+          old[d] += volume * (*jumps)[6 * s + d];
+          old[3 + d] += 0.4 * volume * r * r * (*jumps)[6 * s + 3 + d];
+        }
+      }
       for (int d = 0; d < 3; d++) {
         force[3 * s + d] = sum[kMarkerForce + d].value() + (inner[d] - old[d]);
         torque[3 * s + d] = sum[kMarkerTorque + d].value() + (inner[3 + d] - old[3 + d]);

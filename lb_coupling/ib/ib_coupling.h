@@ -78,8 +78,14 @@ namespace IB {
     // per-sphere sums, kSums per sphere in the order of the list given to begin
     std::vector<ExactSum> &sums() { return sums_; }
     // force and torque of each sphere (lattice units) from the reduced sums; remembers the inner
-    // integrals for the next step (a sphere seen for the first time has no inner-fluid term)
-    void loads(std::vector<double> &force, std::vector<double> &torque);
+    // integrals for the next step (a sphere seen for the first time has no inner-fluid term).
+    // jumps (optional, 6 per sphere): velocity and angular velocity changes since the last step that
+    // were not hydrodynamic (the impulses of the collision law). The fluid inside a sphere follows
+    // such a jump over the next steps; the inner integral of the last step is shifted by the rigid
+    // motion of that fluid (momentum V dU, angular momentum 2/5 V R^2 dOmega, density 1) so that
+    // the follow-up is not taken for a hydrodynamic force on the sphere.
+    void loads(std::vector<double> &force, std::vector<double> &torque,
+               const std::vector<double> *jumps = nullptr);
 
     // velocity window halo exchange: faces of halo() layers, x then y then z (a face spans the
     // halos of the dimensions before it)
