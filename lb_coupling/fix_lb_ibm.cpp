@@ -281,9 +281,8 @@ void FixLbIbm::init()
                      kStyle, tau_);
     if (umax_ > 0.0 && umax_ / velocity_scale_ / std::sqrt(D3Q19::cs2) > 0.1)
       error->warning(FLERR,
-                     "{}: lattice Mach number of umax above 0.1: compressibility errors "
-                     "~Ma^2; use a smaller time step or larger nevery is not the remedy, a smaller "
-                     "dt_lb is",
+                     "{}: lattice Mach number of umax above 0.1: compressibility errors grow as "
+                     "Ma^2; reduce dt_lb (the time step times nevery)",
                      kStyle);
   }
   if (!grid_) {

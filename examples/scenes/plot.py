@@ -1,0 +1,63 @@
+#!/usr/bin/python3
+"""Trajectories of the settling and the neutrally buoyant sphere (x-z plane, and z against time)
+from the dumps of in.settling_neutral, as in the seed paper's Fig. 4.
+  plot.py [material ...]   (reads output/spheres.MATERIAL.dump)"""
+import os
+import sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+OUT = os.environ.get("WETLB_OUTPUT_DIR", os.path.join(HERE, "output"))
+
+
+def read_dump(path):
+    """{timestep: array of rows (id type radius x y z vx vy vz ...)} of a LAMMPS custom dump"""
+    frames, lines = {}, open(path).read().splitlines()
+    k = 0
+    while k < len(lines):
+        if lines[k].startswith("ITEM: TIMESTEP"):
+            step = int(lines[k + 1])
+            n = int(lines[k + 3])
+            rows = [list(map(float, lines[k + 9 + i].split())) for i in range(n)]
+            frames[step] = np.array(rows)
+            k += 9 + n
+        else:
+            k += 1
+    return frames
+
+
+def main():
+    materials = sys.argv[1:] or ["pvc"]
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.5))
+    for m in materials:
+        frames = read_dump(os.path.join(OUT, f"spheres.{m}.dump"))
+        steps = sorted(frames)
+        s1 = np.array([frames[s][0] for s in steps])
+        s2 = np.array([frames[s][1] for s in steps])
+        line, = ax.plot(100 * s1[:, 3], 100 * s1[:, 5], label=f"{m}: settling")
+        ax.plot(100 * s2[:, 3], 100 * s2[:, 5], "--", color=line.get_color(),
+                label=f"{m}: neutrally buoyant")
+        bx.plot(steps, 100 * s1[:, 5], color=line.get_color(), label=f"{m}: settling")
+        bx.plot(steps, 100 * s2[:, 5], "--", color=line.get_color())
+    for r, (x, z) in ((0.635, (4.40, 5.00)), (1.27, (4.05, 2.50))):
+        ax.add_patch(plt.Circle((x, z), r, fill=False, color="gray", lw=0.8))
+    ax.set_xlim(0, 8.1)
+    ax.set_ylim(0, 6.1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (cm)")
+    ax.set_ylabel("z (cm)")
+    ax.set_title("trajectories (circles: initial positions)")
+    ax.legend(fontsize=7)
+    bx.set_xlabel("step")
+    bx.set_ylabel("z (cm)")
+    bx.set_title("height of the centres")
+    fig.tight_layout()
+    fig.savefig(os.path.join(OUT, "settling_neutral.png"), dpi=120)
+
+
+if __name__ == "__main__":
+    main()
