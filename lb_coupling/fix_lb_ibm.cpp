@@ -55,7 +55,7 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nevery_(1), op_(CollisionOperator::TRT), magic_(WETLB::LB::kMagicTRT),
     umax_(0.0), check_every_(1000), vtk_every_(0), shear_wave_(0.0), single_precision_(false),
     lattice_steps_(0), mass0_(0.0), diagnostics_step_(-1), buoyancy_(true), virtual_mass_(2.0),
-    coupling_time_(0.0), hydro_nmax_(0), hydro_(nullptr),
+    coupling_time_(0.0), lattice_time_(0.0), hydro_nmax_(0), hydro_(nullptr),
     coupling_steps_(0)
 {
   if (narg < 6)
@@ -406,6 +406,18 @@ void FixLbIbm::build_lattice()
   if (!read_fluid_.empty()) read_fluid_state();
 }
 
+// time spent in the fluid and in the coupling during the run, on rank 0
+void FixLbIbm::post_run()
+{
+  if (comm->me == 0 && lattice_time_ > 0.0)
+    utils::logmesg(lmp,
+                   "{}: {:.4g} s in lattice steps, of which {:.4g} s in the immersed-boundary "
+                   "coupling ({} lattice steps, rank 0)\n",
+                   kStyle, lattice_time_, coupling_time_, coupling_steps_);
+  lattice_time_ = coupling_time_ = 0.0;
+  coupling_steps_ = 0;
+}
+
 void FixLbIbm::setup(int /*vflag*/)
 {
   diagnostics_step_ = -1;
@@ -670,11 +682,13 @@ void FixLbIbm::exchange_halos()
 
 bool FixLbIbm::lattice_step()
 {
+  const double start = MPI_Wtime();
   exchange_halos();
   if (coupler_) couple();
   const double usq_limit = kMachLimit * kMachLimit * D3Q19::cs2;
   const bool ok = grid_->stream_collide(params_, force_lb_, usq_limit);
   lattice_steps_++;
+  lattice_time_ += MPI_Wtime() - start;
   return ok;
 }
 

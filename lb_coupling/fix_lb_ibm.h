@@ -37,6 +37,7 @@ class FixLbIbm : public Fix {
   void init() override;
   void setup(int) override;
   void post_force(int) override;
+  void post_run() override;
   double compute_vector(int) override;
   void write_restart_file(const char *) override;
   double memory_usage() override;
@@ -100,6 +101,7 @@ class FixLbIbm : public Fix {
   // coupling state read with read_fluid, installed when the coupler is made
   std::map<long, std::vector<double>> pending_inner_;
   double coupling_time_;    // seconds spent in the coupling, for the benchmark
+  double lattice_time_;     // seconds spent in lattice steps (coupling included)
   int hydro_nmax_;
   double **hydro_;    // per-atom output: hydrodynamic force and torque of the last lattice step
   bigint coupling_steps_;

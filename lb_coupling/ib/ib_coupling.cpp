@@ -55,8 +55,9 @@ namespace IB {
       wn_[d] = n[d] + 2 * halo_;
     }
     const std::size_t size = static_cast<std::size_t>(wn_[0]) * wn_[1] * wn_[2];
-    for (auto &c : u_) c.assign(size, 0.0);
+    u_.assign(3 * size, 0.0);
     rho_.assign(size, 1.0);
+    half_inv_rho_.assign(size, 0.5);
   }
 
   int Coupler::own_index(int d, long g) const
@@ -87,27 +88,35 @@ namespace IB {
   void Coupler::add_boxes(int sphere, const Sphere &s)
   {
     std::vector<std::pair<int, int>> ranges[3];
+    std::vector<double> shifts[3];    // centre in local coordinates for each range
     const double reach = s.radius + kernel_support(options_.kernel) + 1.0;
     for (int d = 0; d < 3; d++) {
       const long a = static_cast<long>(std::floor(s.x[d] - reach - 0.5));
       const long b = static_cast<long>(std::ceil(s.x[d] + reach - 0.5));    // inclusive
       const long N = global_[d];
-      auto clip = [&](long first, long last) {
+      auto clip = [&](long first, long last, long shift) {
         const long f = std::max(first, static_cast<long>(lo_[d]));
         const long l = std::min(last, static_cast<long>(lo_[d] + n_[d] - 1));
-        if (f <= l) ranges[d].emplace_back(static_cast<int>(f - lo_[d]), static_cast<int>(l - lo_[d] + 1));
+        if (f <= l) {
+          ranges[d].emplace_back(static_cast<int>(f - lo_[d]), static_cast<int>(l - lo_[d] + 1));
+          shifts[d].push_back(s.x[d] + shift * N - lo_[d]);
+        }
       };
       if (!periodic_[d])
-        clip(std::max(a, 0L), std::min(b, N - 1));
+        clip(std::max(a, 0L), std::min(b, N - 1), 0);
       else if (b - a + 1 >= N)
-        clip(0, N - 1);
+        // the whole period: one range, no ball to restrict it (NaN centre)
+        clip(0, N - 1, 0), shifts[d].back() = NAN;
       else
-        for (long k = -2; k <= 2; k++) clip(a + k * N, b + k * N);
+        for (long k = -2; k <= 2; k++) clip(a + k * N, b + k * N, k);
     }
-    for (const auto &x : ranges[0])
-      for (const auto &y : ranges[1])
-        for (const auto &z : ranges[2])
-          boxes_.push_back({sphere, {x.first, y.first, z.first}, {x.second, y.second, z.second}});
+    for (std::size_t x = 0; x < ranges[0].size(); x++)
+      for (std::size_t y = 0; y < ranges[1].size(); y++)
+        for (std::size_t z = 0; z < ranges[2].size(); z++)
+          boxes_.push_back({sphere,
+                            {ranges[0][x].first, ranges[1][y].first, ranges[2][z].first},
+                            {ranges[0][x].second, ranges[1][y].second, ranges[2][z].second},
+                            {shifts[0][x], shifts[1][y], shifts[2][z]}});
   }
 
   void Coupler::begin(const std::vector<Sphere> &spheres, LB::FluidBlock &grid,
@@ -128,7 +137,7 @@ namespace IB {
         for (int j = b.lo[1]; j < b.hi[1]; j++) {
           rows[j + static_cast<std::size_t>(n_[1]) * k] = 0;
           for (int i = b.lo[0]; i < b.hi[0]; i++)
-            for (int c = 0; c < 3; c++) field[c][grid.field_index(i, j, k)] = 0.0;
+            for (int c = 0; c < 3; c++) field[c][findex(i, j, k)] = 0.0;
         }
 
     spheres_ = spheres;
@@ -143,19 +152,42 @@ namespace IB {
       relevant[s] = boxes_.size() > before;
     }
 
-    // u* at the local nodes of the boxes, from the streamed populations
-    for (const Box &b : boxes_)
+    // u* from the streamed populations, at the local nodes of each box within the ball that any
+    // kernel of its markers reaches (R - r_d + w sqrt(3)) or any cell inside the sphere touches
+    for (const Box &b : boxes_) {
+      const Sphere &sp = spheres[b.sphere];
+      const double ball = std::max(sp.radius - options_.retraction +
+                                       kernel_support(options_.kernel) * std::sqrt(3.0),
+                                   sp.radius + kHalfDiagonal) +
+          1e-9;
       for (int k = b.lo[2]; k < b.hi[2]; k++)
         for (int j = b.lo[1]; j < b.hi[1]; j++) {
           rows[j + static_cast<std::size_t>(n_[1]) * k] = 1;
-          for (int i = b.lo[0]; i < b.hi[0]; i++) {
-            double rho, mom[3];
-            grid.incoming_moments(i, j, k, rho, mom);
+          const double dy = j + 0.5 - b.centre[1], dz = k + 0.5 - b.centre[2];
+          const double left = ball * ball - dy * dy - dz * dz;
+          int i0 = b.lo[0], i1 = b.hi[0];
+          const bool whole = !(std::isfinite(b.centre[0]) && std::isfinite(b.centre[1]) &&
+                               std::isfinite(b.centre[2]));
+          if (!whole) {
+            if (left < 0.0) continue;
+            const double half = std::sqrt(left);
+            i0 = std::max(i0, static_cast<int>(std::floor(b.centre[0] - half - 0.5)));
+            i1 = std::min(i1, static_cast<int>(std::ceil(b.centre[0] + half - 0.5)) + 1);
+          }
+          if (i0 >= i1) continue;
+          span_rho_.resize(i1 - i0);
+          span_mom_.resize(3 * (i1 - i0));
+          grid.incoming_moments_span(i0, i1, j, k, span_rho_.data(), span_mom_.data());
+          for (int i = i0; i < i1; i++) {
+            const double rho = span_rho_[i - i0];
             const std::size_t w = windex(i, j, k);
             rho_[w] = rho;
-            for (int d = 0; d < 3; d++) u_[d][w] = (mom[d] + 0.5 * force_ext[d]) / rho;
+            half_inv_rho_[w] = 0.5 / rho;
+            for (int d = 0; d < 3; d++)
+              u_[3 * w + d] = (span_mom_[3 * (i - i0) + d] + 0.5 * force_ext[d]) / rho;
           }
         }
+    }
 
     // the markers whose stencil touches a local node
     for (std::size_t s = 0; s < spheres.size(); s++) {
@@ -228,7 +260,7 @@ namespace IB {
             const std::size_t n =
                 (static_cast<std::size_t>(mk.window[2][c]) * wn_[1] + mk.window[1][b]) * wn_[0] +
                 mk.window[0][a];
-            for (int d = 0; d < 3; d++) U[d] += w * u_[d][n];
+            for (int d = 0; d < 3; d++) U[d] += w * u_[3 * n + d];
           }
         }
       }
@@ -257,11 +289,11 @@ namespace IB {
             const int i = mk.own[0][a];
             if (i < 0) continue;
             const double w = wbc * mk.weight[0][a];
-            const std::size_t fi = grid.field_index(i, j, k), wi = windex(i, j, k);
+            const std::size_t fi = findex(i, j, k), wi = windex(i, j, k);
             for (int d = 0; d < 3; d++) {
               const double f = w * mk.dforce[d];
               field[d][fi] += f;
-              u_[d][wi] += 0.5 * f / rho_[wi];
+              u_[3 * wi + d] += f * half_inv_rho_[wi];
             }
           }
         }
@@ -300,7 +332,8 @@ namespace IB {
             const double alpha = solid_fraction(d, sp.radius);
             if (alpha == 0.0) continue;
             const std::size_t w = windex(i, j, k);
-            const double mom[3] = {rho_[w] * u_[0][w], rho_[w] * u_[1][w], rho_[w] * u_[2][w]};
+            const double mom[3] = {rho_[w] * u_[3 * w], rho_[w] * u_[3 * w + 1],
+                                   rho_[w] * u_[3 * w + 2]};
             const double r[3] = {-d[0], -d[1], -d[2]};
             double l[3];
             cross(r, mom, l);
@@ -368,7 +401,7 @@ namespace IB {
     for (int c = 0; c < 3; c++)
       for (int k = lo[2]; k < hi[2]; k++)
         for (int j = lo[1]; j < hi[1]; j++)
-          for (int i = lo[0]; i < hi[0]; i++) buffer[m++] = u_[c][windex(i, j, k)];
+          for (int i = lo[0]; i < hi[0]; i++) buffer[m++] = u_[3 * windex(i, j, k) + c];
   }
 
   void Coupler::unpack_halo(int dim, int side, const double *buffer)
@@ -381,7 +414,7 @@ namespace IB {
     for (int c = 0; c < 3; c++)
       for (int k = lo[2]; k < hi[2]; k++)
         for (int j = lo[1]; j < hi[1]; j++)
-          for (int i = lo[0]; i < hi[0]; i++) u_[c][windex(i, j, k)] = buffer[m++];
+          for (int i = lo[0]; i < hi[0]; i++) u_[3 * windex(i, j, k) + c] = buffer[m++];
   }
 
   void Coupler::copy_periodic(int dim)

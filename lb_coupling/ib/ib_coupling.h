@@ -102,12 +102,13 @@ namespace IB {
     std::size_t markers_local() const { return markers_.size(); }
 
     // velocity in the window at local node (i, j, k), -halo() <= i < n + halo()
-    double window_velocity(int i, int j, int k, int d) const { return u_[d][windex(i, j, k)]; }
+    double window_velocity(int i, int j, int k, int d) const { return u_[3 * windex(i, j, k) + d]; }
 
    private:
     struct Box {
       int sphere;
       int lo[3], hi[3];    // local own nodes, hi exclusive
+      double centre[3];    // the sphere's centre in local node coordinates (this image)
     };
     struct Marker {
       int sphere;
@@ -126,17 +127,23 @@ namespace IB {
     int global_[3], lo_[3], n_[3], halo_, points_;
     bool periodic_[3];
     int wn_[3];                        // window size per dimension
-    std::vector<double> u_[3], rho_;    // window fields
+    std::vector<double> u_, rho_, half_inv_rho_;    // window fields (u: 3 per node)
     std::vector<Box> boxes_, previous_boxes_;
     std::vector<Marker> markers_;
     std::vector<Sphere> spheres_;
     std::vector<ExactSum> sums_;
+    std::vector<double> span_rho_, span_mom_;
     std::map<int, std::vector<Point>> directions_;    // unit markers by count
     std::map<long, std::vector<double>> previous_;
     std::size_t marker_count_total_ = 0;
     double slip_ = 0.0;
     LB::FluidBlock *grid_ = nullptr;
 
+    // index in the block's force field (FluidBlock::field_index, with the block's size cached)
+    std::size_t findex(int i, int j, int k) const
+    {
+      return (static_cast<std::size_t>(k + 1) * (n_[1] + 2) + (j + 1)) * (n_[0] + 2) + (i + 1);
+    }
     std::size_t windex(int i, int j, int k) const
     {
       return (static_cast<std::size_t>(k + halo_) * wn_[1] + (j + halo_)) * wn_[0] + (i + halo_);

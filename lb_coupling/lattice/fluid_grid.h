@@ -59,6 +59,12 @@ namespace LB {
     // will collide at interior node (i, j, k), before any force: the streamed populations. Needs the
     // halos and walls of that step filled.
     virtual void incoming_moments(int i, int j, int k, double &rho, double mom[3]) const = 0;
+    // the same along the row (j, k) for i0 <= i < i1, into rho[i - i0] and mom[3 (i - i0) + d]
+    virtual void incoming_moments_span(int i0, int i1, int j, int k, double *rho,
+                                       double *mom) const
+    {
+      for (int i = i0; i < i1; i++) incoming_moments(i, j, k, rho[i - i0], mom + 3 * (i - i0));
+    }
 
    protected:
     std::vector<double> field_[3];
@@ -95,6 +101,8 @@ namespace LB {
     }
     void *state() override { return f_.data(); }
     void incoming_moments(int i, int j, int k, double &rho, double mom[3]) const override;
+    void incoming_moments_span(int i0, int i1, int j, int k, double *rho,
+                               double *mom) const override;
 
     // every interior node at equilibrium with density rho and velocity u
     void set_equilibrium(double rho, const double u[3]) override;

@@ -150,7 +150,7 @@ def settling(lmp, full):
     runs = [(6, 1), (8, 1), (6, 4)] if full else [(6, 1)]
     results = {}
     for width, nevery in runs:
-        row = run(lmp, "in.ib_settling", {"WD": width, "nevery": nevery, "time": 1.5}, np_=2)
+        row = run(lmp, "in.ib_settling", {"WD": width, "nevery": nevery, "time": 2.5}, np_=2)
         history = row["_history"]
         u_end = -history[-1][2]
         u_before = -history[int(0.8 * (len(history) - 1))][2]
