@@ -4,6 +4,8 @@
 
 #include "fix_lb_ibm.h"
 
+#include "fix_wet_stereo_collide.h"
+
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -46,7 +48,7 @@ const char *const kFaces[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
 constexpr double kMinDiameter = 4.0;
 constexpr double kWarnDiameter = 8.0;
 // per sphere in the restart companion file: ID, 7 inner-fluid sums, 12 held loads, 6 accelerations,
-// 6 velocities
+// 6 velocity changes by impulses not yet seen by a lattice step
 constexpr int kRestartValues = 32;
 }    // namespace
 
@@ -530,24 +532,27 @@ void FixLbIbm::couple()
                 MPI_SUM, world);
   for (std::size_t k = 0; k < sums.size(); k++)
     sums[k] = WETLB::IB::ExactSum::from_limbs(&limbs_sum_[L * k]);
-  // velocity changes since the last lattice step that the held accelerations do not explain: the
-  // impulses of the collision law (lattice units)
+  // the velocity changes the collision law's impulses made since the last lattice step (lattice
+  // units), taken from its internal fix (every rank holds them all)
+  std::map<tagint, std::array<double, 6>> taken;
+  taken.swap(pending_jumps_);
+  const int icollide = modify->find_fix(FixWetStereoCollide::kId);
+  if (icollide >= 0) {
+    auto &source = static_cast<FixWetStereoCollide *>(modify->fix[icollide])->impulse_jumps;
+    for (const auto &entry : source) {
+      std::array<double, 6> &t = taken[entry.first];
+      for (int d = 0; d < 6; d++) t[d] += entry.second[d];
+    }
+    source.clear();
+  }
   std::vector<double> jumps(6 * spheres_.size(), 0.0);
   for (std::size_t s = 0; s < spheres_.size(); s++) {
-    const WETLB::IB::Sphere &sp = spheres_[s];
-    std::array<double, 6> now;
+    auto found = taken.find(spheres_[s].tag);
+    if (found == taken.end()) continue;
     for (int d = 0; d < 3; d++) {
-      now[d] = sp.v[d] * velocity_scale_;
-      now[3 + d] = sp.omega[d] / dt_lb_;
+      jumps[6 * s + d] = found->second[d] / velocity_scale_;
+      jumps[6 * s + 3 + d] = found->second[3 + d] * dt_lb_;
     }
-    auto last = last_velocity_.find(sp.tag);
-    auto a = acceleration_.find(sp.tag);
-    if (last != last_velocity_.end() && a != acceleration_.end())
-      for (int d = 0; d < 3; d++) {
-        jumps[6 * s + d] = (now[d] - last->second[d] - dt_lb_ * a->second[d]) / velocity_scale_;
-        jumps[6 * s + 3 + d] = (now[3 + d] - last->second[3 + d] - dt_lb_ * a->second[3 + d]) * dt_lb_;
-      }
-    last_velocity_[sp.tag] = now;
   }
   std::vector<double> hforce, htorque;
   coupler_->loads(hforce, htorque, &jumps);
@@ -888,9 +893,16 @@ void FixLbIbm::write_restart_file(const char *file)
       for (int d = 0; d < 12; d++) spheres.push_back(held == loads_.end() ? 0.0 : held->second[d]);
       auto a = acceleration_.find(entry.first);
       for (int d = 0; d < 6; d++) spheres.push_back(a == acceleration_.end() ? 0.0 : a->second[d]);
-      auto last = last_velocity_.find(entry.first);
-      for (int d = 0; d < 6; d++)
-        spheres.push_back(last == last_velocity_.end() ? NAN : last->second[d]);
+      // impulses not yet seen by a lattice step
+      const std::array<double, 6> none{};
+      const std::array<double, 6> *jump = &none;
+      const int icollide = modify->find_fix(FixWetStereoCollide::kId);
+      if (icollide >= 0) {
+        auto &source = static_cast<FixWetStereoCollide *>(modify->fix[icollide])->impulse_jumps;
+        auto found = source.find(entry.first);
+        if (found != source.end()) jump = &found->second;
+      }
+      for (int d = 0; d < 6; d++) spheres.push_back((*jump)[d]);
     }
   const int nspheres = static_cast<int>(spheres.size() / kRestartValues);
   fwrite(&nspheres, sizeof(int), 1, fp);
@@ -946,7 +958,7 @@ void FixLbIbm::read_fluid_state()
   pending_inner_.clear();
   loads_.clear();
   acceleration_.clear();
-  last_velocity_.clear();
+  pending_jumps_.clear();
   for (int s = 0; s < nspheres; s++) {
     const double *v = &spheres[kRestartValues * s];
     const tagint tag = static_cast<tagint>(v[0]);
@@ -955,9 +967,11 @@ void FixLbIbm::read_fluid_state()
     for (int d = 0; d < 12; d++) held[d] = v[8 + d];
     std::array<double, 6> &a = acceleration_[tag];
     for (int d = 0; d < 6; d++) a[d] = v[20 + d];
-    if (!std::isnan(v[26])) {
-      std::array<double, 6> &last = last_velocity_[tag];
-      for (int d = 0; d < 6; d++) last[d] = v[26 + d];
+    bool any = false;
+    for (int d = 0; d < 6; d++) any |= v[26 + d] != 0.0;
+    if (any) {
+      std::array<double, 6> &jump = pending_jumps_[tag];
+      for (int d = 0; d < 6; d++) jump[d] = v[26 + d];
     }
   }
   lattice_steps_ = steps;

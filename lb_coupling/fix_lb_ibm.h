@@ -91,7 +91,8 @@ class FixLbIbm : public Fix {
   std::map<tagint, std::array<double, 12>> loads_;
   // linear and angular acceleration of the last lattice step (virtual-mass scheme), by atom ID
   std::map<tagint, std::array<double, 6>> acceleration_;
-  std::map<tagint, std::array<double, 6>> last_velocity_;    // v, omega at the last lattice step
+  // velocity changes by the collision law's impulses read from a restart file, not yet seen
+  std::map<tagint, std::array<double, 6>> pending_jumps_;
   std::map<tagint, double> sphere_mass_;
   std::map<tagint, int> sphere_mask_;
   double virtual_mass_;    // C_v of Schwarz, Kempe & Froehlich (2015)

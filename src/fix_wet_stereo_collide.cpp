@@ -492,6 +492,15 @@ void FixWetStereoCollide::resolve(bool check_overlap)
                                 imp.normal_approach_velocity, atom->mask[it->second]});
     }
     for (size_t b = 0; b < bodies.size(); b++) {
+      const double *r = &all_bodies[index[body_tag[b]]];
+      const double change[6] = {bodies[b].v[0] - r[B_VX],     bodies[b].v[1] - r[B_VY],
+                                bodies[b].v[2] - r[B_VZ],     bodies[b].omega[0] - r[B_WX],
+                                bodies[b].omega[1] - r[B_WY], bodies[b].omega[2] - r[B_WZ]};
+      if (change[0] != 0.0 || change[1] != 0.0 || change[2] != 0.0 || change[3] != 0.0 ||
+          change[4] != 0.0 || change[5] != 0.0) {
+        auto inserted = impulse_jumps.emplace(body_tag[b], std::array<double, 6>{});
+        for (int d = 0; d < 6; d++) inserted.first->second[d] += change[d];
+      }
       const auto it = owned.find(body_tag[b]);
       if (it == owned.end()) continue;
       const int i = it->second;

@@ -14,6 +14,8 @@ FixStyle(WET_STEREO_COLLIDE,FixWetStereoCollide);
 #include "contact_solver.h"
 #include "fix.h"
 
+#include <array>
+#include <map>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -24,6 +26,10 @@ namespace LAMMPS_NS {
 class FixWetStereoCollide : public Fix {
  public:
   static constexpr const char *kId = "WET_STEREO_COLLIDE";
+
+  // velocity and angular velocity changes (v, omega) that the impulses gave each sphere since a
+  // consumer (fix lb/ibm) last took them; the same on every rank
+  std::map<tagint, std::array<double, 6>> impulse_jumps;
 
   // one row of local output per impact
   struct ImpactRow {
