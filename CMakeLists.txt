@@ -31,6 +31,7 @@ target_compile_options(wetlb_kernels PRIVATE -Wall -Wextra)
 add_library(wetlb_lb STATIC
   lb_coupling/lattice/collision.cpp
   lb_coupling/lattice/fluid_grid.cpp
+  lb_coupling/lattice/fluid_grid_aa.cpp
   lb_coupling/ib/markers.cpp)
 target_include_directories(wetlb_lb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling/lattice
                            ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling/ib)

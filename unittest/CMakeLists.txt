@@ -9,7 +9,7 @@ add_executable(test_collision
 target_link_libraries(test_collision PRIVATE wetlb_kernels GTest::gtest_main)
 gtest_discover_tests(test_collision TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
-add_executable(test_lb lb/test_d3q19.cpp lb/test_fluid_grid.cpp lb/test_ib.cpp)
+add_executable(test_lb lb/test_d3q19.cpp lb/test_fluid_grid.cpp lb/test_fluid_grid_aa.cpp lb/test_ib.cpp)
 target_link_libraries(test_lb PRIVATE wetlb_lb GTest::gtest_main)
 gtest_discover_tests(test_lb TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 

@@ -55,9 +55,32 @@ namespace LB {
     // halos and walls of that step filled.
     virtual void incoming_moments(int i, int j, int k, double &rho, double mom[3]) const = 0;
 
+    // Streaming scheme: "ab" (FluidGridT, two grids) or "aa" (FluidGridAA, one grid in place).
+    // The halo traffic around stream_collide is carried out by pack_face / unpack_halo /
+    // copy_periodic / fill_wall, which do what the block's current state calls for:
+    // exchange_before_step() says whether they must run before the next stream_collide,
+    // exchange_after_step() whether they must run after the one just taken (the caller checks both
+    // around every step); reverse_exchange() whether they now run in reverse, from the halo into the
+    // neighbour's interior with the dimensions in the order z, y, x and the walls last, rather than
+    // forward, from the interior into the neighbour's halo in the order x, y, z and the walls last.
+    // A/B: forward before every step. Either way, pack_face(dim, side) packs what the neighbour on
+    // side needs and unpack_halo(dim, side) stores what comes from the neighbour on side, face_values
+    // values each.
+    virtual const char *streaming() const { return "ab"; }
+    virtual bool exchange_before_step() const { return true; }
+    virtual bool exchange_after_step() const { return false; }
+    virtual bool reverse_exchange() const { return false; }
+    // where the storage is in its cycle: steps taken mod 2 for AA, 0 for A/B; saved with state() in
+    // restart files and given back with set_parity before the state is read into state()
+    virtual int parity() const { return 0; }
+    virtual void set_parity(int) {}
+    // populations and force field
+    virtual std::size_t memory_bytes() const = 0;
+
    protected:
     std::vector<double> field_[3];
     std::vector<unsigned char> rows_;
+    std::size_t field_bytes() const { return 3 * sizeof(double) * field_[0].size() + rows_.size(); }
   };
 
   // Storage: structure of arrays, population q of node n at f[q * nodes() + n], nodes in x-fastest
@@ -89,6 +112,7 @@ namespace LB {
       f_[q * nodes_ + node] = static_cast<Real>(value - kShift * D3Q19::w[q]);
     }
     void *state() override { return f_.data(); }
+    std::size_t memory_bytes() const override;
     void incoming_moments(int i, int j, int k, double &rho, double mom[3]) const override;
 
     // every interior node at equilibrium with density rho and velocity u

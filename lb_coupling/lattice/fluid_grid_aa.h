@@ -1,0 +1,134 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   WETLB - a block of D3Q19 lattice nodes with one halo layer and one population grid, streamed in
+   place by the AA pattern. Pure physics: no LAMMPS or MPI header may be included here.
+------------------------------------------------------------------------- */
+
+#ifndef WETLB_LB_FLUID_GRID_AA_H
+#define WETLB_LB_FLUID_GRID_AA_H
+
+#include "fluid_grid.h"
+
+namespace WETLB {
+namespace LB {
+
+  // The AA pattern (Bailey et al. 2009): one grid of 19 values per node, updated in place, the
+  // layout alternating from step to step. Storage, halo and precision as FluidGridT (structure of
+  // arrays, slot s of node n at f[s * nodes() + n], f - w_s in single precision); what the slots hold
+  // depends on the parity, the number of steps taken mod 2:
+  //   parity 0: slot opposite(q) of node x holds the post-collision population f*_q(x). The next step
+  //     ("odd", push) reads f_q(x) = f*_q(x - c_q) from slot opposite(q) of node x - c_q, collides and
+  //     writes f*_q(x) to slot q of node x + c_q;
+  //   parity 1: slot q of node x holds the streamed population f_q(x) = f*_q(x - c_q), which the next
+  //     step ("even", in place) reads, collides and writes back as f*_q(x) to slot opposite(q) of x.
+  // In both steps each location is read and then written by the same node, so the update is in place
+  // and its nodes are independent. A cell update moves 19 values in and 19 out, with no second grid
+  // to write-allocate. The collision is that of FluidGridT (same kernels), so the two schemes give
+  // the same populations bitwise.
+  // Halos: before the odd step the populations leaving a block must be in the neighbour's halo (a
+  // forward exchange, as for A/B: pack the interior layer, unpack into the halo, walls fill the
+  // halo); the odd step then pushes the populations leaving the block into its own halo, which go
+  // back into the neighbour's interior (a reverse exchange: pack the halo layer, unpack into the
+  // interior layer, dimensions z, y, x, then the walls bounce the populations pushed into them back
+  // into the interior nodes). The even step needs no halo. Starting at parity 0, a pair of steps
+  // costs one forward and one reverse exchange, each of the size of one A/B exchange.
+  template <typename Real> class FluidGridAA : public FluidBlock {
+   public:
+    static constexpr double kShift = std::is_same<Real, float>::value ? 1.0 : 0.0;
+
+    FluidGridAA(int nx, int ny, int nz);
+
+    int size(int dim) const override { return n_[dim]; }
+    std::size_t nodes() const override { return nodes_; }
+    std::size_t bytes_per_value() const override { return sizeof(Real); }
+    std::size_t interior_nodes() const { return static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]; }
+    std::size_t index(int i, int j, int k) const
+    {
+      return (static_cast<std::size_t>(k + 1) * (n_[1] + 2) + (j + 1)) * (n_[0] + 2) + (i + 1);
+    }
+    // the stored value of slot s of a node (weight added back in single precision)
+    double slot(int s, std::size_t node) const
+    {
+      return f_[s * nodes_ + node] + kShift * D3Q19::w[s];
+    }
+    void set_slot(int s, std::size_t node, double value)
+    {
+      f_[s * nodes_ + node] = static_cast<Real>(value - kShift * D3Q19::w[s]);
+    }
+    // post-collision population q of interior node (i, j, k) at the last step: what FluidGridT::f
+    // holds at that node (at parity 1 it sits in a neighbour, maybe a halo node)
+    double post_collision(int q, int i, int j, int k) const
+    {
+      return slot(post_slot(q), post_node(q, index(i, j, k)));
+    }
+    void set_post_collision(int q, int i, int j, int k, double value)
+    {
+      set_slot(post_slot(q), post_node(q, index(i, j, k)), value);
+    }
+    void *state() override { return f_.data(); }
+    std::size_t memory_bytes() const override;
+
+    const char *streaming() const override { return "aa"; }
+    bool exchange_before_step() const override { return parity_ == 0; }
+    bool exchange_after_step() const override { return parity_ == 1; }
+    bool reverse_exchange() const override { return parity_ == 1; }
+    int parity() const override { return parity_; }
+    void set_parity(int parity) override { parity_ = parity & 1; }
+
+    // every interior node at equilibrium (its post-collision populations). At parity 1 these are
+    // pushed into the neighbours: a reverse exchange must follow in a decomposed or periodic block.
+    void set_equilibrium(double rho, const double u[3]) override;
+    void set_equilibrium(int i, int j, int k, double rho, const double u[3]) override;
+
+    bool stream_collide(const CollisionParameters &p, const double force[3],
+                        double usq_limit = INFINITY) override;
+    void node_moments(int i, int j, int k, const double force[3], double &rho,
+                      double u[3]) const override;
+    double node_density(int i, int j, int k) const override;
+    void incoming_moments(int i, int j, int k, double &rho, double mom[3]) const override;
+
+    // Parity 0, forward: pack_face packs the interior layer at (dim, side) with the directions
+    // leaving through it, unpack_halo fills the halo at (dim, side) with those entering, fill_wall
+    // fills the wall's halo by halfway bounce-back (as FluidGridT). Parity 1, reverse: pack_face packs
+    // the halo layer at (dim, side) with the directions pushed into it (leaving through the face),
+    // unpack_halo stores them into the interior layer at (dim, side) (entering through it), and
+    // fill_wall gives the interior nodes next to the wall the populations they pushed into it,
+    // reversed: f_q(x) = f*_{-q}(x) + 6 w_q rho_w c_q . u_wall. The face ranges are those of
+    // FluidGridT, the order of the dimensions is reversed.
+    std::size_t face_values(int dim) const override;
+    void pack_face(int dim, int side, void *buffer) const override;
+    void unpack_halo(int dim, int side, const void *buffer) override;
+    void copy_periodic(int dim) override;
+    void fill_wall(int dim, int side, const double u_wall[3], double rho_wall = 1.0) override;
+
+   private:
+    int n_[3];
+    std::size_t nodes_;
+    std::vector<Real> f_;
+    std::vector<double> work_;
+    std::vector<Real> halo_buffer_;
+    long offset_[D3Q19::Q];    // index offset of the node x - c_q
+    int parity_ = 0;
+
+    // where f*_q(x) and f_q(x) (the streamed population) are stored at the current parity
+    int post_slot(int q) const { return parity_ == 0 ? D3Q19::opposite[q] : q; }
+    std::size_t post_node(int q, std::size_t n) const
+    {
+      return parity_ == 0 ? n : static_cast<std::size_t>(static_cast<long>(n) - offset_[q]);
+    }
+    int incoming_slot(int q) const { return parity_ == 0 ? D3Q19::opposite[q] : q; }
+    std::size_t incoming_node(int q, std::size_t n) const
+    {
+      return parity_ == 0 ? static_cast<std::size_t>(static_cast<long>(n) + offset_[q]) : n;
+    }
+    void face_range(int dim, int lo[3], int hi[3]) const;
+    template <CollisionOperator OP, bool FIELD, bool PUSH>
+    bool kernel(const CollisionParameters &p, const double force[3], double usq_limit);
+  };
+
+  using FluidGridAADouble = FluidGridAA<double>;
+  using FluidGridAASingle = FluidGridAA<float>;
+
+}    // namespace LB
+}    // namespace WETLB
+
+#endif
