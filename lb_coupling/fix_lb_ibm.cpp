@@ -3,6 +3,7 @@
 ------------------------------------------------------------------------- */
 
 #include "fix_lb_ibm.h"
+#include "fluid_grid_aa.h"
 
 #include "comm.h"
 #include "domain.h"
@@ -41,7 +42,7 @@ const char *const kFaces[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
 FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nevery_(1), op_(CollisionOperator::TRT), magic_(WETLB::LB::kMagicTRT),
     umax_(0.0), check_every_(1000), vtk_every_(0), shear_wave_(0.0), single_precision_(false),
-    lattice_steps_(0), mass0_(0.0), diagnostics_step_(-1)
+    streaming_aa_(false), lattice_steps_(0), mass0_(0.0), diagnostics_step_(-1)
 {
   if (narg < 6)
     error->all(FLERR, "Illegal fix lb/ibm command: expected rho_f mu dx [keyword value ...]");
@@ -139,6 +140,15 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
       else
         error->all(FLERR, "{}: precision must be double or single (got {})", kStyle, arg[iarg + 1]);
       iarg += 2;
+    } else if (strcmp(key, "streaming") == 0) {
+      need(1);
+      if (strcmp(arg[iarg + 1], "aa") == 0)
+        streaming_aa_ = true;
+      else if (strcmp(arg[iarg + 1], "ab") == 0)
+        streaming_aa_ = false;
+      else
+        error->all(FLERR, "{}: streaming must be aa or ab (got {})", kStyle, arg[iarg + 1]);
+      iarg += 2;
     } else if (strcmp(key, "read_fluid") == 0) {
       need(1);
       read_fluid_ = arg[iarg + 1];
@@ -209,6 +219,9 @@ void FixLbIbm::init()
         WETLB::LB::operator_name(op_), tau_, nu_lb);
     if (op_ == CollisionOperator::TRT)
       msg += fmt::format(", tau_minus = {:.6g} (magic {})", 1.0 / params_.omega_minus, magic_);
+    msg += fmt::format("\n  streaming {}: {} grid(s) of 19 {} values per node",
+                       streaming_aa_ ? "aa" : "ab", streaming_aa_ ? 1 : 2,
+                       single_precision_ ? "single" : "double");
     if (umax_ > 0.0)
       msg += fmt::format("\n  lattice Mach number of umax = {}: {:.4g}", umax_,
                          umax_ / velocity_scale_ / std::sqrt(D3Q19::cs2));
@@ -259,10 +272,15 @@ void FixLbIbm::build_lattice()
                "coarse for the processor grid ({} x {} x {})",
                kStyle, global_n_[0], global_n_[1], global_n_[2], comm->procgrid[0],
                comm->procgrid[1], comm->procgrid[2]);
-  if (single_precision_)
-    grid_ = std::make_unique<WETLB::LB::FluidGridSingle>(local_n_[0], local_n_[1], local_n_[2]);
+  const int *n = local_n_;
+  if (streaming_aa_ && single_precision_)
+    grid_ = std::make_unique<WETLB::LB::FluidGridAA<float>>(n[0], n[1], n[2]);
+  else if (streaming_aa_)
+    grid_ = std::make_unique<WETLB::LB::FluidGridAA<double>>(n[0], n[1], n[2]);
+  else if (single_precision_)
+    grid_ = std::make_unique<WETLB::LB::FluidGridSingle>(n[0], n[1], n[2]);
   else
-    grid_ = std::make_unique<FluidGrid>(local_n_[0], local_n_[1], local_n_[2]);
+    grid_ = std::make_unique<FluidGrid>(n[0], n[1], n[2]);
   // fluid at rest: the grid holds post-collision populations, whose momentum includes half of the
   // step's force (see FluidGrid::node_moments)
   const double rest[3] = {0.5 * force_lb_[0], 0.5 * force_lb_[1], 0.5 * force_lb_[2]};
@@ -303,10 +321,13 @@ void FixLbIbm::post_force(int /*vflag*/)
 }
 
 // Exchange faces in the order x, y, z (a face spans the halos of the dimensions before it, so
-// edges arrive with the later exchanges), then fill the halos of the walls.
+// edges arrive with the later exchanges), then fill the halos of the walls. In reverse (AA after
+// its push step: the halos go back into the neighbours' interiors) the order is z, y, x.
 void FixLbIbm::exchange_halos()
 {
-  for (int d = 0; d < 3; d++) {
+  const bool reverse = grid_->reverse_exchange();
+  for (int step = 0; step < 3; step++) {
+    const int d = reverse ? 2 - step : step;
     const bool periodic = domain->periodicity[d];
     if (comm->procgrid[d] == 1) {
       if (periodic) grid_->copy_periodic(d);
@@ -340,9 +361,10 @@ void FixLbIbm::exchange_halos()
 
 bool FixLbIbm::lattice_step()
 {
-  exchange_halos();
+  if (grid_->exchange_before_step()) exchange_halos();
   const double usq_limit = kMachLimit * kMachLimit * D3Q19::cs2;
   const bool ok = grid_->stream_collide(params_, force_lb_, usq_limit);
+  if (grid_->exchange_after_step()) exchange_halos();
   lattice_steps_++;
   return ok;
 }
@@ -507,10 +529,11 @@ void FixLbIbm::write_restart_file(const char *file)
   const std::string name = fmt::format("{}.lb.{}.{}", file, id, comm->me);
   FILE *fp = fopen(name.c_str(), "wb");
   if (!fp) error->one(FLERR, "{}: cannot open {} for writing", kStyle, name);
-  const int header[8] = {
-      comm->nprocs, global_n_[0], global_n_[1], global_n_[2],
-      local_n_[0],  local_n_[1],  local_n_[2],  static_cast<int>(grid_->bytes_per_value())};
-  fwrite(header, sizeof(int), 8, fp);
+  // the lattice, the storage (bytes per value, 1 for AA streaming) and the AA parity
+  const int bytes = static_cast<int>(grid_->bytes_per_value()), aa = streaming_aa_ ? 1 : 0;
+  const int header[10] = {comm->nprocs, global_n_[0], global_n_[1], global_n_[2], local_n_[0],
+                          local_n_[1],  local_n_[2],  bytes,        aa,           grid_->parity()};
+  fwrite(header, sizeof(int), 10, fp);
   fwrite(&lattice_steps_, sizeof(bigint), 1, fp);
   fwrite(&mass0_, sizeof(double), 1, fp);
   fwrite(grid_->state(), grid_->bytes_per_value(), D3Q19::Q * grid_->nodes(), fp);
@@ -530,18 +553,19 @@ void FixLbIbm::read_fluid_state()
                "with the same fix ID and number of ranks)",
                kStyle, read_fluid_, id);
   }
-  int header[8];
-  utils::sfread(FLERR, header, sizeof(int), 8, fp, name.c_str(), error);
-  const int expected[8] = {
-      comm->nprocs, global_n_[0], global_n_[1], global_n_[2],
-      local_n_[0],  local_n_[1],  local_n_[2],  static_cast<int>(grid_->bytes_per_value())};
-  int match = std::equal(header, header + 8, expected) ? 1 : 0, all_match = 0;
+  int header[10];
+  utils::sfread(FLERR, header, sizeof(int), 10, fp, name.c_str(), error);
+  const int bytes = static_cast<int>(grid_->bytes_per_value()), aa = streaming_aa_ ? 1 : 0;
+  const int expected[9] = {comm->nprocs, global_n_[0], global_n_[1],
+                           global_n_[2], local_n_[0],  local_n_[1],
+                           local_n_[2],  bytes,        aa};
+  int match = std::equal(header, header + 9, expected) ? 1 : 0, all_match = 0;
   MPI_Allreduce(&match, &all_match, 1, MPI_INT, MPI_MIN, world);
   if (!all_match) {
     fclose(fp);
     error->all(FLERR,
                "{}: the fluid state in {} was written for another lattice or processor "
-               "grid, or precision",
+               "grid, precision or streaming",
                kStyle, name);
   }
   bigint steps;
@@ -551,11 +575,12 @@ void FixLbIbm::read_fluid_state()
   utils::sfread(FLERR, grid_->state(), grid_->bytes_per_value(), D3Q19::Q * grid_->nodes(), fp,
                 name.c_str(), error);
   fclose(fp);
+  grid_->set_parity(header[9]);    // AA: where the layout is in its cycle
   lattice_steps_ = steps;
   mass0_ = mass0;
 }
 
 double FixLbIbm::memory_usage()
 {
-  return grid_ ? 2.0 * D3Q19::Q * grid_->nodes() * grid_->bytes_per_value() : 0.0;
+  return grid_ ? static_cast<double>(grid_->memory_bytes()) : 0.0;
 }

@@ -6,6 +6,8 @@ Each case in regression.json runs a LAMMPS input under mpirun and is judged by
   - physics checks on columns: bounds (max, min, abs_max) or the exact largest value (peak),
   - for "compare" cases, a dump written on 1 rank against the same dump written on N ranks,
   - for "restart" cases, a run of 2N steps against N steps, write_restart, read_restart, N steps,
+  - with "reference_case", against another case's reference log (the same flow by another scheme),
+  - with "baseline", against the thermo of the same input run with other arguments,
   - for error cases, the ERROR: message LAMMPS must stop with.
 
 Usage:
@@ -184,6 +186,25 @@ def compare_dumps(a, b):
     return worst, where
 
 
+def compare_rows(log, other):
+    """largest difference of the thermo rows two logs share (same step and columns), and their
+    number"""
+    rows = {}
+    for header, block in parse_thermo(other):
+        for row in block:
+            rows[row[0]] = (header, row)
+    worst, compared = 0.0, 0
+    for header, block in parse_thermo(log):
+        for row in block:
+            if row[0] not in rows or rows[row[0]][0] != header:
+                continue
+            compared += 1
+            for a, b in zip(row, rows[row[0]][1]):
+                d = abs(a - b)
+                worst = max(worst, d if math.isfinite(d) else math.inf)
+    return worst, compared
+
+
 def case_input(case):
     return os.path.join(HERE, case["input"])
 
@@ -212,18 +233,7 @@ def run_case(args, name, case):
         if kind == "restart_thermo":
             full_log, log = run_restart_modes()
             if not failures:
-                full = {}
-                for header, rows in parse_thermo(full_log):
-                    for row in rows:
-                        full[row[0]] = (header, row)
-                worst, compared = 0.0, 0
-                for header, rows in parse_thermo(log):
-                    for row in rows:
-                        if row[0] not in full or full[row[0]][0] != header:
-                            continue
-                        compared += 1
-                        for a, b in zip(row, full[row[0]][1]):
-                            worst = max(worst, abs(a - b))
+                worst, compared = compare_rows(log, full_log)
                 notes.append(f"restart: {compared} thermo rows, largest difference {worst:.3g}")
                 if compared == 0:
                     failures.append("restart: no common thermo rows")
@@ -271,10 +281,31 @@ def run_case(args, name, case):
                 notes.append(f"1 vs {np_} ranks: largest difference {diff:.3g} ({where or 'none'})")
                 if diff > case.get("max_difference", 0.0):
                     failures.append(f"1 vs {np_} ranks differ by {diff!r} at {where}")
+        if "baseline" in case:
+            # the same input with other arguments (another scheme), on baseline np ranks: the thermo
+            # rows both print must agree within baseline max_difference
+            base = case["baseline"]
+            bdir = os.path.join(workdir, "baseline")
+            os.makedirs(bdir)
+            rc, base_log, screen = run_lammps(args.lmp, case_input(case), base.get("np", np_), bdir,
+                                              base.get("args", []))
+            if rc != 0:
+                failures.append(f"lmp (baseline) exited with {rc}:\n{screen[-3000:]}")
+            else:
+                worst, compared = compare_rows(log, base_log)
+                notes.append(f"vs baseline {' '.join(base.get('args', []))} on "
+                             f"{base.get('np', np_)} rank(s): {compared} thermo rows, largest "
+                             f"difference {worst:.3g}")
+                if compared == 0:
+                    failures.append("baseline: no common thermo rows")
+                elif worst > base.get("max_difference", 0.0):
+                    failures.append(f"differs from the baseline by {worst!r}")
         ref_np = case.get("reference_np", np_)
-        ref = reference_log(name, ref_np)
-        if args.update and ref_np != np_:
-            notes.append(f"compared with the {ref_np}-rank reference, not written")
+        # a case may be judged by another case's reference log (the same flow by another scheme)
+        ref_name = case.get("reference_case", name)
+        ref = reference_log(ref_name, ref_np)
+        if args.update and (ref_np != np_ or ref_name != name):
+            notes.append(f"compared with the {ref_np}-rank reference of {ref_name}, not written")
         elif args.update:
             stamp = time.strftime("%d%b%y").lstrip("0")
             target = os.path.join(REFERENCE_DIR, f"log.{stamp}.{name}.g++.{np_}")
@@ -282,9 +313,12 @@ def run_case(args, name, case):
                 os.remove(ref)
             shutil.copy(os.path.join(workdir, "log.lammps"), target)
             notes.append(f"reference written: {os.path.relpath(target, HERE)}")
-        if ref is None and not (args.update and ref_np == np_):
-            failures.append(f"no reference log for {name} on {ref_np} rank(s) in {REFERENCE_DIR}")
-        elif ref is not None and not (args.update and ref_np == np_):
+        writes = args.update and ref_np == np_ and ref_name == name
+        if ref is None and "baseline" in case and "reference_case" not in case:
+            pass    # judged by its baseline alone
+        elif ref is None and not writes:
+            failures.append(f"no reference log for {ref_name} on {ref_np} rank(s) in {REFERENCE_DIR}")
+        elif ref is not None and not writes:
             f, worst = compare_thermo(blocks, parse_thermo(open(ref).read()),
                                       case.get("tolerance", {}))
             failures += f[:20]
