@@ -1,10 +1,14 @@
 #!/usr/bin/python3
 """Fluid-only throughput of fix lb/ibm through the built lmp, on 1 and 2 ranks, for 64^3,
 128x64x64 and 256x128x128 nodes, beside the STREAM-triad bandwidth measured in the same run (one
-process, and two at once for two cores) and the fraction of the D3Q19 bandwidth limit (a cell update
-reads and writes 19 doubles: 304 bytes).
+process, and two at once for two cores) and the fraction of the D3Q19 bandwidth limit.
+Memory traffic of a cell update: A/B reads 19 values and writes 19 into the second grid, whose
+lines the cache first reads (write-allocate): 3 x 19 values, 456 bytes in double precision; AA
+(in place) reads and writes the same 19 values: 2 x 19, 304 bytes. Storage: 2 x 19 values per node
+for A/B, 19 for AA.
   bench/lb_benchmark.py [--build build] [--steps N] [--operator trt|bgk|regularized]
-                        [--precision double|single] [--peer]
+                        [--precision double|single] [--streaming ab|aa] [--grids 128x64x64,...]
+                        [--repeat N] [--peer]
 --peer also builds LAMMPS's own fix lb/fluid (LATBOLTZ) from the Debian source package (about 5
 minutes, bench/build_lammps_peer.sh) and prints its figure on the same grids (D3Q19, fluid only).
 """
@@ -15,7 +19,10 @@ import subprocess
 import sys
 import tempfile
 
-BYTES = {"double": 2 * 19 * 8, "single": 2 * 19 * 4}
+VALUE_BYTES = {"double": 8, "single": 4}
+# values moved per cell update (with the write-allocate of A/B's second grid) and stored per node
+TRAFFIC_VALUES = {"ab": 3 * 19, "aa": 2 * 19}
+STORED_VALUES = {"ab": 2 * 19, "aa": 19}
 GRIDS = [(64, 64, 64), (128, 64, 64), (256, 128, 128)]
 
 
@@ -45,7 +52,7 @@ def loop_mlups(lmp, script, np_, updates):
     return updates / float(times[-1]) / 1e6
 
 
-def mlups(build, grid, np_, steps, operator, precision):
+def mlups(build, grid, np_, steps, operator, precision, streaming):
     nx, ny, nz = grid
     script = f"""units lj
 boundary p p p
@@ -53,7 +60,7 @@ atom_style sphere
 region box block 0 {nx} 0 {ny} 0 {nz}
 create_box 1 box
 timestep 1.0
-fix fluid all lb/ibm 1.0 0.03333333333 1.0 operator {operator} precision {precision} check 1000000
+fix fluid all lb/ibm 1.0 0.03333333333 1.0 operator {operator} precision {precision} streaming {streaming} check 1000000
 run 2
 run {steps}
 """
@@ -84,23 +91,35 @@ def main():
     parser.add_argument("--steps", type=int, default=0, help="lattice steps (default by grid size)")
     parser.add_argument("--operator", default="trt")
     parser.add_argument("--precision", default="double", choices=["double", "single"])
+    parser.add_argument("--streaming", default="ab", choices=["ab", "aa"])
+    parser.add_argument("--grids", default="", help="e.g. 128x64x64,64x64x64 (default: three)")
+    parser.add_argument("--repeat", type=int, default=1, help="runs of each case (all printed)")
     parser.add_argument("--peer", action="store_true", help="also LAMMPS's fix lb/fluid")
     args = parser.parse_args()
     args.build = os.path.abspath(args.build)
     bw = {1: stream(args.build, 1), 2: stream(args.build, 2)}
     print(f"STREAM triad: {bw[1]:.1f} GB/s on 1 core, {bw[2]:.1f} GB/s on 2 cores")
-    per_update = BYTES[args.precision]
-    print(f"D3Q19 {args.precision} precision: {per_update} bytes per cell update, storage 38 values "
-          f"per node; limit {bw[1] * 1e3 / per_update:.0f} MLUPS (1 core), "
-          f"{bw[2] * 1e3 / per_update:.0f} MLUPS (2 cores)")
-    print(f"{'grid':>16} {'ranks':>5} {'MLUPS':>8} {'of limit':>9}   (fix lb/ibm, {args.operator})")
-    for grid in GRIDS:
+    size = VALUE_BYTES[args.precision]
+    per_update = TRAFFIC_VALUES[args.streaming] * size
+    per_node = STORED_VALUES[args.streaming] * size
+    print(f"D3Q19 {args.precision} precision, streaming {args.streaming}: {per_update} bytes moved per "
+          f"cell update, {per_node} bytes stored per node; limit {bw[1] * 1e3 / per_update:.0f} MLUPS "
+          f"(1 core), {bw[2] * 1e3 / per_update:.0f} MLUPS (2 cores)")
+    print(f"{'grid':>16} {'ranks':>5} {'MLUPS':>8} {'of limit':>9} {'bytes/update':>12} "
+          f"{'bytes/node':>10}   (fix lb/ibm, {args.operator}, {args.streaming})")
+    grids = GRIDS
+    if args.grids:
+        grids = [tuple(int(v) for v in g.split("x")) for g in args.grids.split(",")]
+    for grid in grids:
         nodes = grid[0] * grid[1] * grid[2]
         steps = args.steps or max(5, int(3e7 / nodes))
         for np_ in (1, 2):
-            m = mlups(args.build, grid, np_, steps, args.operator, args.precision)
-            frac = m * per_update / (bw[np_] * 1e3)
-            print(f"{grid[0]:>5}x{grid[1]}x{grid[2]:<5} {np_:>5} {m:8.1f} {100 * frac:8.1f} %")
+            for _ in range(args.repeat):
+                m = mlups(args.build, grid, np_, steps, args.operator, args.precision,
+                          args.streaming)
+                frac = m * per_update / (bw[np_] * 1e3)
+                print(f"{grid[0]:>5}x{grid[1]}x{grid[2]:<5} {np_:>5} {m:8.1f} {100 * frac:8.1f} % "
+                      f"{per_update:>12} {per_node:>10}", flush=True)
     if args.peer:
         here = os.path.dirname(os.path.abspath(__file__))
         lmp = subprocess.run([os.path.join(here, "build_lammps_peer.sh")], check=True,

@@ -42,7 +42,7 @@ const char *const kFaces[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
 FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nevery_(1), op_(CollisionOperator::TRT), magic_(WETLB::LB::kMagicTRT),
     umax_(0.0), check_every_(1000), vtk_every_(0), shear_wave_(0.0), single_precision_(false),
-    streaming_aa_(false), lattice_steps_(0), mass0_(0.0), diagnostics_step_(-1)
+    streaming_aa_(true), lattice_steps_(0), mass0_(0.0), diagnostics_step_(-1)
 {
   if (narg < 6)
     error->all(FLERR, "Illegal fix lb/ibm command: expected rho_f mu dx [keyword value ...]");

@@ -58,7 +58,7 @@ class FixLbIbm : public Fix {
   double force_lb_[3], wall_lb_[3][2][3];
   std::unique_ptr<WETLB::LB::FluidBlock> grid_;
   bool single_precision_;
-  bool streaming_aa_;    // one grid streamed in place (FluidGridAA) instead of two (A/B)
+  bool streaming_aa_;    // one grid streamed in place (FluidGridAA, default) instead of two (A/B)
   std::vector<char> send_, recv_;    // halo exchange buffers
   bigint lattice_steps_;
   double mass0_;
