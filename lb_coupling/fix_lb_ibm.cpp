@@ -219,9 +219,10 @@ void FixLbIbm::init()
         WETLB::LB::operator_name(op_), tau_, nu_lb);
     if (op_ == CollisionOperator::TRT)
       msg += fmt::format(", tau_minus = {:.6g} (magic {})", 1.0 / params_.omega_minus, magic_);
-    msg += fmt::format("\n  streaming {}: {} grid(s) of 19 {} values per node",
-                       streaming_aa_ ? "aa" : "ab", streaming_aa_ ? 1 : 2,
-                       single_precision_ ? "single" : "double");
+    const int grids = streaming_aa_ ? 1 : 2, bytes = single_precision_ ? 4 : 8;
+    msg += fmt::format("\n  streaming {}: {} x 19 {} values per node ({} bytes)",
+                       streaming_aa_ ? "aa" : "ab", grids, single_precision_ ? "single" : "double",
+                       grids * D3Q19::Q * bytes);
     if (umax_ > 0.0)
       msg += fmt::format("\n  lattice Mach number of umax = {}: {:.4g}", umax_,
                          umax_ / velocity_scale_ / std::sqrt(D3Q19::cs2));
@@ -529,7 +530,7 @@ void FixLbIbm::write_restart_file(const char *file)
   const std::string name = fmt::format("{}.lb.{}.{}", file, id, comm->me);
   FILE *fp = fopen(name.c_str(), "wb");
   if (!fp) error->one(FLERR, "{}: cannot open {} for writing", kStyle, name);
-  // the lattice, the storage (bytes per value, 1 for AA streaming) and the AA parity
+  // the lattice, the bytes per value, the streaming (1 for AA) and the parity of the AA layout
   const int bytes = static_cast<int>(grid_->bytes_per_value()), aa = streaming_aa_ ? 1 : 0;
   const int header[10] = {comm->nprocs, global_n_[0], global_n_[1], global_n_[2], local_n_[0],
                           local_n_[1],  local_n_[2],  bytes,        aa,           grid_->parity()};
