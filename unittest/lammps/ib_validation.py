@@ -145,12 +145,12 @@ PVC_RE, GLYCERINE = 31.4648, {"rho": 1208.0, "mu": 0.05748, "d": 0.0127}
 def settling(lmp, full):
     failures = []
     u_abraham = PVC_RE * GLYCERINE["mu"] / (GLYCERINE["rho"] * GLYCERINE["d"])
-    print(f"PVC sphere settling in glycerine, d = 12 dx, box W x W x 12 d periodic; Abraham: "
+    print(f"PVC sphere settling in glycerine, d = 12 dx, box W x W x 24 d periodic; Abraham: "
           f"Re = {PVC_RE}, U = {u_abraham:.5f} m/s")
     runs = [(6, 1), (8, 1), (6, 4)] if full else [(6, 1)]
     results = {}
     for width, nevery in runs:
-        row = run(lmp, "in.ib_settling", {"WD": width, "nevery": nevery, "time": 2.5}, np_=2)
+        row = run(lmp, "in.ib_settling", {"WD": width, "nevery": nevery, "time": 2.0}, np_=2)
         history = row["_history"]
         u_end = -history[-1][2]
         u_before = -history[int(0.8 * (len(history) - 1))][2]
