@@ -85,6 +85,8 @@ namespace LB {
                       double u[3]) const override;
     double node_density(int i, int j, int k) const override;
     void incoming_moments(int i, int j, int k, double &rho, double mom[3]) const override;
+    void incoming_moments_span(int i0, int i1, int j, int k, double *rho,
+                               double *mom) const override;
 
     // Parity 0, forward: pack_face packs the interior layer at (dim, side) with the directions
     // leaving through it, unpack_halo fills the halo at (dim, side) with those entering, fill_wall

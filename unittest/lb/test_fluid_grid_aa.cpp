@@ -134,6 +134,23 @@ void expect_same_runs(const Box &box, int nx, int ny, int nz, int steps, bool fi
             ASSERT_EQ(r1, r2) << what << " " << operator_name(op) << " step " << s;
             for (int d = 0; d < 3; d++) ASSERT_EQ(m1[d], m2[d]);
           }
+      // the row version (the immersed boundary's) gives the same sums as node by node
+      for (int k = 0; k < nz; k++)
+        for (int j = 0; j < ny; j++) {
+          std::vector<double> r1(nx), r2(nx), m1(3 * nx), m2(3 * nx);
+          ab.incoming_moments_span(0, nx, j, k, r1.data(), m1.data());
+          aa.incoming_moments_span(0, nx, j, k, r2.data(), m2.data());
+          for (int i = 0; i < nx; i++) {
+            double r, m[3];
+            aa.incoming_moments(i, j, k, r, m);
+            ASSERT_NEAR(r1[i], r, 1e-15) << what << " step " << s;
+            ASSERT_EQ(r1[i], r2[i]) << what << " step " << s;
+            for (int d = 0; d < 3; d++) {
+              ASSERT_NEAR(m1[3 * i + d], m[d], 1e-15);
+              ASSERT_EQ(m1[3 * i + d], m2[3 * i + d]);
+            }
+          }
+        }
       ab.stream_collide(p, force);
       aa.stream_collide(p, force);
       if (aa.exchange_after_step()) fill_halos(aa, box);
