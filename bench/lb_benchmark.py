@@ -112,7 +112,8 @@ def main():
         grids = [tuple(int(v) for v in g.split("x")) for g in args.grids.split(",")]
     for grid in grids:
         nodes = grid[0] * grid[1] * grid[2]
-        steps = args.steps or max(5, int(3e7 / nodes))
+        # about a second per case at 100 MLUPS: shorter runs read low and scatter on this machine
+        steps = args.steps or max(10, int(1.5e8 / nodes))
         for np_ in (1, 2):
             for _ in range(args.repeat):
                 m = mlups(args.build, grid, np_, steps, args.operator, args.precision,
