@@ -149,27 +149,14 @@ namespace LB {
                                                double *mom) const
   {
     // the 19 pulled populations of a node in registers, as in the fused kernel
-    constexpr int Q = D3Q19::Q;
-    const int n = i1 - i0;
     const long first = static_cast<long>(index(i0, j, k));
-    const Real *__restrict src[Q];
-#pragma GCC unroll 19
-    for (int q = 0; q < Q; q++) src[q] = f_.data() + q * nodes_ + first + offset_[q];
-    for (int i = 0; i < n; i++) {
-      double r = 0.0, x = 0.0, y = 0.0, z = 0.0;
-#pragma GCC unroll 19
-      for (int q = 0; q < Q; q++) {
-        const double g = static_cast<double>(src[q][i]) + kShift * D3Q19::w[q];
-        r += g;
-        x += D3Q19::c[q][0] * g;
-        y += D3Q19::c[q][1] * g;
-        z += D3Q19::c[q][2] * g;
-      }
-      rho[i] = r;
-      mom[3 * i] = x;
-      mom[3 * i + 1] = y;
-      mom[3 * i + 2] = z;
+    const Real *src[D3Q19::Q];
+    double shift[D3Q19::Q];
+    for (int q = 0; q < D3Q19::Q; q++) {
+      src[q] = f_.data() + q * nodes_ + first + offset_[q];
+      shift[q] = kShift * D3Q19::w[q];
     }
+    detail::moments_row<Real>(i1 - i0, src, shift, rho, mom);
   }
 
   template <typename Real> double FluidGridT<Real>::node_density(int i, int j, int k) const

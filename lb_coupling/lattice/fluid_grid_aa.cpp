@@ -160,31 +160,15 @@ namespace LB {
                                                 double *mom) const
   {
     // the 19 incoming populations of a node in registers, along the row
-    constexpr int Q = D3Q19::Q;
-    const int n = i1 - i0;
     const std::size_t first = index(i0, j, k);
-    const Real *__restrict src[Q];
-    double shift[Q];
-    for (int q = 0; q < Q; q++) {
+    const Real *src[D3Q19::Q];
+    double shift[D3Q19::Q];
+    for (int q = 0; q < D3Q19::Q; q++) {
       const int s = incoming_slot(q);
       src[q] = f_.data() + s * nodes_ + incoming_node(q, first);
       shift[q] = kShift * D3Q19::w[s];
     }
-    for (int i = 0; i < n; i++) {
-      double r = 0.0, x = 0.0, y = 0.0, z = 0.0;
-#pragma GCC unroll 19
-      for (int q = 0; q < Q; q++) {
-        const double g = static_cast<double>(src[q][i]) + shift[q];
-        r += g;
-        x += D3Q19::c[q][0] * g;
-        y += D3Q19::c[q][1] * g;
-        z += D3Q19::c[q][2] * g;
-      }
-      rho[i] = r;
-      mom[3 * i] = x;
-      mom[3 * i + 1] = y;
-      mom[3 * i + 2] = z;
-    }
+    detail::moments_row<Real>(i1 - i0, src, shift, rho, mom);
   }
 
   template <typename Real> void FluidGridAA<Real>::face_range(int dim, int lo[3], int hi[3]) const

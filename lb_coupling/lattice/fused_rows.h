@@ -211,6 +211,30 @@ namespace LB {
       return bad == 0;
     }
 
+    // Density and momentum of the 19 populations src[q][i] (+ shift[q]) of each node of a row of n:
+    // the streamed populations the next collision sees, for the immersed boundary.
+    template <typename Real>
+    inline void moments_row(int n, const Real *const src[D3Q19::Q], const double shift[D3Q19::Q],
+                            double *rho, double *mom)
+    {
+      constexpr int Q = D3Q19::Q;
+      for (int i = 0; i < n; i++) {
+        double r = 0.0, x = 0.0, y = 0.0, z = 0.0;
+#pragma GCC unroll 19
+        for (int q = 0; q < Q; q++) {
+          const double g = static_cast<double>(src[q][i]) + shift[q];
+          r += g;
+          x += D3Q19::c[q][0] * g;
+          y += D3Q19::c[q][1] * g;
+          z += D3Q19::c[q][2] * g;
+        }
+        rho[i] = r;
+        mom[3 * i] = x;
+        mom[3 * i + 1] = y;
+        mom[3 * i + 2] = z;
+      }
+    }
+
   }    // namespace detail
 }    // namespace LB
 }    // namespace WETLB
