@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """Trajectories of the settling and the neutrally buoyant sphere (x-z plane, and z against time)
-from the dumps of in.settling_neutral, as in the seed paper's Fig. 4.
-  plot.py [material ...]   (reads output/spheres.MATERIAL.dump)"""
+from the dumps of in.settling_neutral, as in the seed paper's Fig. 4; with the argument dkt, the
+two spheres of in.dkt (drafting, kissing, tumbling: heights and vertical velocities, Fig. 6).
+  plot.py [material ...]   (reads output/spheres.MATERIAL.dump)
+  plot.py dkt              (reads output/spheres.dkt.dump, writes output/dkt.png)"""
 import os
 import sys
 
@@ -30,7 +32,30 @@ def read_dump(path):
     return frames
 
 
+def plot_dkt():
+    frames = read_dump(os.path.join(OUT, "spheres.dkt.dump"))
+    steps = sorted(frames)
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.5))
+    for k, label in ((0, "sphere 1 (lower at start)"), (1, "sphere 2 (upper)")):
+        s = np.array([frames[t][k] for t in steps])
+        ax.plot(100 * s[:, 3], 100 * s[:, 5], label=label)
+        bx.plot(steps, -100 * s[:, 8], label=label)
+    ax.set_xlim(0, 5.08)
+    ax.set_xlabel("x (cm)")
+    ax.set_ylabel("z (cm)")
+    ax.set_title("drafting, kissing, tumbling: trajectories")
+    ax.legend(fontsize=7)
+    bx.set_xlabel("step")
+    bx.set_ylabel("settling velocity (cm/s)")
+    bx.set_title("vertical velocities")
+    fig.tight_layout()
+    fig.savefig(os.path.join(OUT, "dkt.png"), dpi=120)
+
+
 def main():
+    if sys.argv[1:] == ["dkt"]:
+        plot_dkt()
+        return
     materials = sys.argv[1:] or ["pvc"]
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.5))
     for m in materials:
