@@ -468,7 +468,20 @@ void FixLbIbm::gather_spheres()
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit)) continue;
     mine.push_back(static_cast<double>(atom->tag[i]));
-    for (int d = 0; d < 3; d++) mine.push_back((atom->x[i][d] - domain->boxlo[d]) / dx_);
+    for (int d = 0; d < 3; d++) {
+      // the image in the box, wrapped exactly as Domain::pbc() does (and as write_restart saves
+      // it): between reneighborings an owned atom may sit just outside a periodic box, and the
+      // markers must not depend on which of the two representations the run has
+      double x = atom->x[i][d];
+      if (domain->periodicity[d]) {
+        if (x < domain->boxlo[d]) x += domain->prd[d];
+        if (x >= domain->boxhi[d]) {
+          x -= domain->prd[d];
+          x = std::max(x, domain->boxlo[d]);
+        }
+      }
+      mine.push_back((x - domain->boxlo[d]) / dx_);
+    }
     for (int d = 0; d < 3; d++) mine.push_back(atom->v[i][d] / velocity_scale_);
     for (int d = 0; d < 3; d++) mine.push_back(atom->omega[i][d] * dt_lb_);
     mine.push_back(atom->radius[i] / dx_);
