@@ -54,7 +54,7 @@ namespace IB {
   //              velocity halo (pack_face / unpack_halo / copy_periodic, width halo()).
   //  accumulate: the sums above over the markers homed here (the nearest node is local) and the
   //              local nodes, with the solid volume fraction alpha of each node's cell from the signed
-  //              distance at its 8 corners (Kempe & Froehlich 2012, Eq. 31).
+  //              distance at its 8 corners (the level-set estimate of Kempe & Froehlich 2012).
   //  loads:      after the reduction, force = -sum F_m dV_m + d/dt sum alpha rho u and torque alike
   //              (the inner-fluid correction: the fluid inside the sphere keeps its own momentum, which
   //              makes density ratios down to 1 stable).
