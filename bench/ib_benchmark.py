@@ -2,7 +2,9 @@
 """Cost of the immersed-boundary coupling of fix lb/ibm through the built lmp: a closed box of
 96^3 nodes with 64 spheres of d = 12 dx (4 x 4 x 4, the size of the paper's sedimentation scene)
 against the same lattice without spheres, on 1 and 2 ranks. Prints the throughput of both (million
-lattice updates per second), the coupling's share, and the time per sphere per lattice step.
+lattice updates per second), the coupling's share, the time per sphere per lattice step, and the
+fluid's own part of a coupled lattice step against a plain one (the kernel reads the force field on
+the rows the spheres touch), from the timing line fix lb/ibm prints after each run.
   bench/ib_benchmark.py [--build build] [--steps N] [--diameter D]
 """
 import argparse
@@ -39,6 +41,7 @@ def mpirun(np_):
 
 
 def loop_time(lmp, np_, script):
+    """loop time of the last run, and the fix's split of it: (loop, lattice steps, coupling)"""
     with tempfile.TemporaryDirectory() as work:
         path = os.path.join(work, "in.bench")
         with open(path, "w") as fh:
@@ -48,7 +51,10 @@ def loop_time(lmp, np_, script):
     if out.returncode != 0:
         sys.exit(out.stdout[-3000:] + out.stderr[-2000:])
     times = re.findall(r"Loop time of ([0-9.eE+-]+) on", out.stdout)
-    return float(times[-1])
+    split = re.findall(r"([0-9.eE+-]+) s in lattice steps, of which ([0-9.eE+-]+) s in the",
+                       out.stdout)
+    lattice, coupling = map(float, split[-1])
+    return float(times[-1]), lattice, coupling
 
 
 def main():
@@ -74,17 +80,19 @@ def main():
     print(f"lattice {n}^3 = {nodes} nodes, 64 spheres of d = {args.diameter:g} dx, "
           f"{args.steps} lattice steps")
     print(f"{'ranks':>5} {'fluid MLUPS':>12} {'coupled MLUPS':>14} {'coupling share':>15} "
-          f"{'us/sphere/step':>15}")
+          f"{'us/sphere/step':>15} {'forced/plain LB step':>21}")
     for np_ in (1, 2):
-        fluid = loop_time(lmp, np_, SCRIPT.format(n=n, atoms="\n".join(atoms), group="empty",
-                                                  steps=args.steps))
-        coupled = loop_time(lmp, np_, SCRIPT.format(n=n, atoms="\n".join(atoms), group="type 1",
-                                                    steps=args.steps))
+        fluid, plain, _ = loop_time(lmp, np_, SCRIPT.format(n=n, atoms="\n".join(atoms),
+                                                            group="empty", steps=args.steps))
+        coupled, lattice, coupling = loop_time(lmp, np_, SCRIPT.format(
+            n=n, atoms="\n".join(atoms), group="type 1", steps=args.steps))
+        # the fluid's own part of a coupled step (the kernel reads the force field on forced rows)
+        forced = (lattice - coupling) / plain
         mf = nodes * args.steps / fluid / 1e6
         mc = nodes * args.steps / coupled / 1e6
         per_sphere = (coupled - fluid) / (64 * args.steps) * 1e6
         print(f"{np_:5d} {mf:12.1f} {mc:14.1f} {100 * (1 - fluid / coupled):14.1f}% "
-              f"{per_sphere:15.1f}")
+              f"{per_sphere:15.1f} {forced:21.2f}")
 
 
 if __name__ == "__main__":

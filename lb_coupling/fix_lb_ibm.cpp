@@ -495,13 +495,17 @@ void FixLbIbm::gather_spheres()
   std::vector<double> all(displs.back() + counts.back());
   MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(),
                  MPI_DOUBLE, world);
-  spheres_.resize(all.size() / kValues);
-  sphere_mass_.clear();
-  sphere_mask_.clear();
-  for (std::size_t s = 0; s < spheres_.size(); s++) {
-    const double *v = &all[kValues * s];
-    sphere_mass_[static_cast<tagint>(v[0])] = v[11];
-    sphere_mask_[static_cast<tagint>(v[0])] = static_cast<int>(v[12]);
+  // in atom-ID order
+  const std::size_t n = all.size() / kValues;
+  std::vector<std::size_t> order(n);
+  for (std::size_t s = 0; s < n; s++) order[s] = s;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return all[kValues * a] < all[kValues * b]; });
+  spheres_.resize(n);
+  sphere_mass_.resize(n);
+  sphere_mask_.resize(n);
+  for (std::size_t s = 0; s < n; s++) {
+    const double *v = &all[kValues * order[s]];
     WETLB::IB::Sphere &sp = spheres_[s];
     sp.tag = static_cast<long>(v[0]);
     for (int d = 0; d < 3; d++) {
@@ -510,9 +514,9 @@ void FixLbIbm::gather_spheres()
       sp.omega[d] = v[7 + d];
     }
     sp.radius = v[10];
+    sphere_mass_[s] = v[11];
+    sphere_mask_[s] = static_cast<int>(v[12]);
   }
-  std::sort(spheres_.begin(), spheres_.end(),
-            [](const WETLB::IB::Sphere &a, const WETLB::IB::Sphere &b) { return a.tag < b.tag; });
 }
 
 // the velocity window of the coupling, halo() layers, in the order x, y, z like the populations
@@ -596,12 +600,12 @@ void FixLbIbm::couple()
   const double volume_factor = 4.0 / 3.0 * kPi;
   for (std::size_t s = 0; s < spheres_.size(); s++) {
     const WETLB::IB::Sphere &sp = spheres_[s];
-    const double r = sp.radius * dx_, m = sphere_mass_[sp.tag];
+    const double r = sp.radius * dx_, m = sphere_mass_[s];
     const double displaced = rho_f_ * volume_factor * r * r * r;
     const double mv = virtual_mass_ * displaced, inertia = 0.4 * m * r * r,
                  inertia_v = 0.4 * mv * r * r;
     double weight[3], buoyancy[3];
-    gravity_on(sphere_mask_[sp.tag], m, displaced, weight, buoyancy);
+    gravity_on(sphere_mask_[s], m, displaced, weight, buoyancy);
     std::array<double, 12> &l = loads_[sp.tag];
     std::array<double, 6> &a = acceleration_[sp.tag];    // zero for a new sphere
     for (int d = 0; d < 3; d++) {

@@ -94,8 +94,8 @@ class FixLbIbm : public Fix {
   std::map<tagint, std::array<double, 6>> acceleration_;
   // velocity changes by the collision law's impulses read from a restart file, not yet seen
   std::map<tagint, std::array<double, 6>> pending_jumps_;
-  std::map<tagint, double> sphere_mass_;
-  std::map<tagint, int> sphere_mask_;
+  std::vector<double> sphere_mass_;    // mass and group mask of spheres_[s]
+  std::vector<int> sphere_mask_;
   double virtual_mass_;    // C_v of Schwarz, Kempe & Froehlich (2015)
   std::vector<double> window_send_, window_recv_;
   std::vector<std::int64_t> limbs_, limbs_sum_;

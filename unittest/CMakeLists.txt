@@ -68,7 +68,7 @@ add_test(NAME examples.fluid_channel
                  ${CMAKE_SOURCE_DIR}/examples/fluid/run.sh 2 $<TARGET_FILE:lmp> --check 6.25e-4)
 set_tests_properties(examples.fluid_channel PROPERTIES PROCESSORS 2 TIMEOUT 300)
 # validation of the immersed-boundary coupling against published and analytic numbers
-foreach(_case zick_homsy torque shear settling)
+foreach(_case zick_homsy torque shear stability settling)
   add_test(NAME ib.${_case}
            COMMAND ${WETLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/ib_validation.py
                    --lmp $<TARGET_FILE:lmp> ${_case})

@@ -144,7 +144,6 @@ namespace IB {
     boxes_.clear();
     markers_.clear();
     sums_.assign(kSums * spheres.size(), ExactSum());
-    marker_count_total_ = 0;
     std::vector<char> relevant(spheres.size(), 0);
     for (std::size_t s = 0; s < spheres.size(); s++) {
       const std::size_t before = boxes_.size();
@@ -193,9 +192,9 @@ namespace IB {
     for (std::size_t s = 0; s < spheres.size(); s++) {
       const Sphere &sp = spheres[s];
       const double rm = sp.radius - options_.retraction;
-      const int count = marker_count(sp.radius, 1.0, options_.retraction);
-      marker_count_total_ += count;
       if (!relevant[s]) continue;
+      const int count = marker_count(sp.radius, 1.0, options_.retraction);
+      const double dv = 4.0 * kPi * rm * rm / count;
       auto found = directions_.find(count);
       if (found == directions_.end())
         found = directions_.emplace(count, unit_sphere_markers(count)).first;
@@ -203,6 +202,7 @@ namespace IB {
       for (int m = 0; m < count; m++) {
         Marker mk;
         mk.sphere = static_cast<int>(s);
+        mk.dv = dv;
         bool touches = true, home = true;
         double x[3];
         for (int d = 0; d < 3; d++) {
@@ -275,16 +275,13 @@ namespace IB {
     // spread this pass's forces to the local nodes, and correct their velocity
     double *field[3] = {grid.force_field(0), grid.force_field(1), grid.force_field(2)};
     for (const Marker &mk : markers_) {
-      const Sphere &sp = spheres_[mk.sphere];
-      const double rm = sp.radius - options_.retraction;
-      const double dv = 4.0 * kPi * rm * rm / marker_count(sp.radius, 1.0, options_.retraction);
       for (int c = 0; c < P; c++) {
         const int k = mk.own[2][c];
         if (k < 0) continue;
         for (int b = 0; b < P; b++) {
           const int j = mk.own[1][b];
           if (j < 0) continue;
-          const double wbc = mk.weight[2][c] * mk.weight[1][b] * dv;
+          const double wbc = mk.weight[2][c] * mk.weight[1][b] * mk.dv;
           for (int a = 0; a < P; a++) {
             const int i = mk.own[0][a];
             if (i < 0) continue;
@@ -305,11 +302,8 @@ namespace IB {
   {
     for (const Marker &mk : markers_) {
       if (!mk.home) continue;
-      const Sphere &sp = spheres_[mk.sphere];
-      const double rm = sp.radius - options_.retraction;
-      const double dv = 4.0 * kPi * rm * rm / marker_count(sp.radius, 1.0, options_.retraction);
       double f[3], t[3];
-      for (int d = 0; d < 3; d++) f[d] = -mk.force[d] * dv;
+      for (int d = 0; d < 3; d++) f[d] = -mk.force[d] * mk.dv;
       cross(mk.r, f, t);
       ExactSum *s = &sums_[kSums * mk.sphere];
       for (int d = 0; d < 3; d++) {

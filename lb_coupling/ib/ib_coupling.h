@@ -70,7 +70,6 @@ namespace IB {
     // halo width of the velocity window: a marker whose stencil touches a local node reads nodes up
     // to this far outside (2 for Roma3, 3 for Peskin4)
     int halo() const { return halo_; }
-    const CouplingOptions &options() const { return options_; }
 
     void begin(const std::vector<Sphere> &spheres, LB::FluidBlock &grid, const double force_ext[3]);
     void iterate(LB::FluidBlock &grid);
@@ -96,13 +95,8 @@ namespace IB {
 
     // inner integrals of the last step by tag, for restart files (7 values: momentum, angular, volume)
     std::map<long, std::vector<double>> &previous_inner() { return previous_; }
-    std::size_t markers_total() const { return marker_count_total_; }
     // largest |U_b - U_m| over the local markers at the start of the last pass (lattice velocity)
     double last_slip() const { return slip_; }
-    std::size_t markers_local() const { return markers_.size(); }
-
-    // velocity in the window at local node (i, j, k), -halo() <= i < n + halo()
-    double window_velocity(int i, int j, int k, int d) const { return u_[3 * windex(i, j, k) + d]; }
 
    private:
     struct Box {
@@ -113,6 +107,7 @@ namespace IB {
     struct Marker {
       int sphere;
       bool home;
+      double dv;                       // volume of the marker, 4 pi (R - r_d)^2 / N_m
       double r[3];                     // offset from the centre
       double ub[3];                    // rigid-body velocity of the surface
       double force[3];                 // accumulated force density
@@ -135,7 +130,6 @@ namespace IB {
     std::vector<double> span_rho_, span_mom_;
     std::map<int, std::vector<Point>> directions_;    // unit markers by count
     std::map<long, std::vector<double>> previous_;
-    std::size_t marker_count_total_ = 0;
     double slip_ = 0.0;
     LB::FluidBlock *grid_ = nullptr;
 

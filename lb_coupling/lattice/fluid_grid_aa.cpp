@@ -8,8 +8,6 @@
 namespace WETLB {
 namespace LB {
 
-  using detail::collide_row_fused;
-  using detail::collide_row_regularized;
   using detail::crossing;
 
   template <typename Real> FluidGridAA<Real>::FluidGridAA(int nx, int ny, int nz) : n_{nx, ny, nz}
@@ -75,21 +73,8 @@ namespace LB {
         const bool forced = FIELD && rows_[j + static_cast<std::size_t>(n_[1]) * k];
         if (forced)
           for (int c = 0; c < 3; c++) field[c] = field_[c].data() + row;
-        if constexpr (OP == CollisionOperator::Regularized) {
-          if (forced)
-            ok &= collide_row_regularized<true, Real>(nx, src, dst, force, field, p.omega_plus,
-                                                      work_.data(), usq_limit);
-          else
-            ok &= collide_row_regularized<false, Real>(nx, src, dst, force, field, p.omega_plus,
-                                                       work_.data(), usq_limit);
-        } else {
-          if (forced)
-            ok &= collide_row_fused<OP, true, Real>(nx, src, dst, force, field, p.omega_plus, wm,
-                                                    usq_limit);
-          else
-            ok &= collide_row_fused<OP, false, Real>(nx, src, dst, force, field, p.omega_plus, wm,
-                                                     usq_limit);
-        }
+        ok &= detail::collide_row<OP, Real>(nx, src, dst, force, field, forced, p.omega_plus, wm,
+                                            work_.data(), usq_limit);
       }
     return ok;
   }

@@ -211,6 +211,27 @@ namespace LB {
       return bad == 0;
     }
 
+    // One row of the kernel of either grid: the operator OP, with the row's per-node force field
+    // when the row is flagged (forced), else the uniform force only. wm: the odd rate (TRT).
+    template <CollisionOperator OP, typename Real>
+    inline bool collide_row(int nx, const Real *const src[D3Q19::Q], Real *const dst[D3Q19::Q],
+                            const double force[3], const double *const field[3], bool forced,
+                            double wp, double wm, double *work, double usq_limit)
+    {
+      if constexpr (OP == CollisionOperator::Regularized) {
+        return forced ? collide_row_regularized<true, Real>(nx, src, dst, force, field, wp, work,
+                                                            usq_limit)
+                      : collide_row_regularized<false, Real>(nx, src, dst, force, field, wp, work,
+                                                             usq_limit);
+      } else {
+        (void) work;
+        return forced ? collide_row_fused<OP, true, Real>(nx, src, dst, force, field, wp, wm,
+                                                          usq_limit)
+                      : collide_row_fused<OP, false, Real>(nx, src, dst, force, field, wp, wm,
+                                                           usq_limit);
+      }
+    }
+
     // Density and momentum of the 19 populations src[q][i] (+ shift[q]) of each node of a row of n:
     // the streamed populations the next collision sees, for the immersed boundary.
     template <typename Real>

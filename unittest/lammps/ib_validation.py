@@ -10,6 +10,9 @@ published or analytic numbers, with stated tolerances. Prints every measured fig
                                                        extrapolated to L -> infinity
   ib_validation.py --lmp build/lmp shear [--full]        free neutrally buoyant sphere in simple
                                                        shear: Omega / (gamma / 2), H/d 3 (--full: 3, 4)
+  ib_validation.py --lmp build/lmp stability             light spheres (d = 8 dx, density ratio 1
+                                                       and 2) with virtual-mass coefficients 0 to 2:
+                                                       the default (2) must be stable
   ib_validation.py --lmp build/lmp settling [--full]     terminal velocity of the Table 1 PVC sphere
                                                        (d = 12 dx) against Abraham's drag law, in a
                                                        periodic box of width 6 d (--full: 6 and 8 d,
@@ -138,6 +141,27 @@ def shear(lmp, full):
     return failures
 
 
+def stability(lmp, full):
+    failures = []
+    print("Two light spheres, d = 8 dx, set moving in fluid at rest (in.ib_stability), 300 steps:")
+    for ratio in (2.0, 1.0):
+        for cv in (0.0, 0.5, 1.0, 2.0):
+            with tempfile.TemporaryDirectory() as work:
+                cmd = mpirun(1) + [lmp, "-in", os.path.join(INPUTS, "in.ib_stability"), "-log",
+                                   "none", "-var", "ratio", str(ratio), "-var", "cv", str(cv)]
+                out = subprocess.run(cmd, cwd=work, capture_output=True, text=True).stdout
+            error = [line for line in out.splitlines() if line.startswith("ERROR")]
+            if error:
+                step = error[0].split(" at step ")[1].split()[0] if " at step " in error[0] else "?"
+                verdict = f"diverges (Mach guard at step {step})"
+            else:
+                verdict = "stable"
+            print(f"  density ratio {ratio:g}, C_v = {cv:g}: {verdict}")
+            if cv == 2.0 and error:
+                failures.append(f"density ratio {ratio:g}: the default C_v = 2 diverges")
+    return failures
+
+
 # Table 1 (seed paper) via ../shared/reference: PVC, unbounded terminal Re from Abraham's law
 PVC_RE, GLYCERINE = 31.4648, {"rho": 1208.0, "mu": 0.05748, "d": 0.0127}
 
@@ -187,11 +211,11 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--lmp", required=True)
-    parser.add_argument("case", choices=["zick_homsy", "torque", "shear", "settling"])
+    parser.add_argument("case", choices=["zick_homsy", "torque", "shear", "stability", "settling"])
     parser.add_argument("--full", action="store_true", help="the full resolution study")
     args = parser.parse_args()
     failures = {"zick_homsy": zick_homsy, "torque": torque, "shear": shear,
-                "settling": settling}[args.case](
+                "stability": stability, "settling": settling}[args.case](
         os.path.abspath(args.lmp), args.full)
     for f in failures:
         print("FAIL:", f)
