@@ -179,6 +179,33 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, "{}: retraction (in dx) must be in [0, 1] (got {})", kStyle,
                    ib_options_.retraction);
       iarg += 2;
+    } else if (strcmp(key, "impulse_flow") == 0) {
+      need(1);
+      const char *kind = arg[iarg + 1];
+      if (strcmp(kind, "potential") == 0)
+        ib_options_.impulse_flow = WETLB::IB::ImpulseFlow::Potential;
+      else if (strcmp(kind, "rigid") == 0)
+        ib_options_.impulse_flow = WETLB::IB::ImpulseFlow::Rigid;
+      else if (strcmp(kind, "forced") == 0)
+        ib_options_.impulse_flow = WETLB::IB::ImpulseFlow::Forced;
+      else
+        error->all(FLERR, "{}: impulse_flow must be potential, rigid or forced (got {})", kStyle,
+                   kind);
+      iarg += 2;
+    } else if (strcmp(key, "impulse_reach") == 0) {
+      need(1);
+      ib_options_.impulse_reach = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (ib_options_.impulse_reach < 1.0 || ib_options_.impulse_reach > 10.0)
+        error->all(FLERR, "{}: impulse_reach (in sphere radii) must be in [1, 10] (got {})",
+                   kStyle, ib_options_.impulse_reach);
+      iarg += 2;
+    } else if (strcmp(key, "impulse_shell") == 0) {
+      need(1);
+      ib_options_.impulse_shell = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (ib_options_.impulse_shell < 0.0 || ib_options_.impulse_shell > 3.0)
+        error->all(FLERR, "{}: impulse_shell (in dx) must be in [0, 3] (got {})", kStyle,
+                   ib_options_.impulse_shell);
+      iarg += 2;
     } else if (strcmp(key, "virtual_mass") == 0) {
       need(1);
       virtual_mass_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
@@ -366,11 +393,15 @@ void FixLbIbm::make_coupler()
   if (comm->me == 0)
     utils::logmesg(lmp,
                    "{}: immersed boundary on the spheres of group {}: kernel {}, {} direct-forcing "
-                   "pass(es), markers retracted by {} dx, virtual mass C_v = {}, buoyancy {}; "
-                   "sphere diameters {:.4g} to {:.4g} dx\n",
+                   "pass(es), markers retracted by {} dx, virtual mass C_v = {}, impulse flow {}, "
+                   "buoyancy {}; sphere diameters {:.4g} to {:.4g} dx\n",
                    kStyle, group->names[igroup],
                    ib_options_.kernel == WETLB::IB::DeltaKernel::Roma3 ? "roma3" : "peskin4",
                    ib_options_.iterations, ib_options_.retraction, virtual_mass_,
+                   ib_options_.impulse_flow == WETLB::IB::ImpulseFlow::Potential
+                       ? fmt::format("potential (out to {} R)", ib_options_.impulse_reach)
+                       : (ib_options_.impulse_flow == WETLB::IB::ImpulseFlow::Rigid ? "rigid"
+                                                                                  : "forced"),
                    buoyancy_ ? (gravity_.empty() ? "on (no fix gravity)" : "on") : "off",
                    2.0 * all_min / dx_, 2.0 * all_max / dx_);
 }
@@ -553,21 +584,6 @@ void FixLbIbm::couple()
 {
   const double start = MPI_Wtime();
   gather_spheres();
-  coupler_->begin(spheres_, *grid_, force_lb_);
-  for (int it = 0; it < ib_options_.iterations; it++) {
-    exchange_window();
-    coupler_->iterate(*grid_);
-  }
-  coupler_->accumulate();
-  auto &sums = coupler_->sums();
-  constexpr int L = WETLB::IB::ExactSum::kLimbs;
-  limbs_.resize(L * sums.size());
-  limbs_sum_.resize(limbs_.size());
-  for (std::size_t k = 0; k < sums.size(); k++) sums[k].to_limbs(&limbs_[L * k]);
-  MPI_Allreduce(limbs_.data(), limbs_sum_.data(), static_cast<int>(limbs_.size()), MPI_INT64_T,
-                MPI_SUM, world);
-  for (std::size_t k = 0; k < sums.size(); k++)
-    sums[k] = WETLB::IB::ExactSum::from_limbs(&limbs_sum_[L * k]);
   // the velocity changes the collision law's impulses made since the last lattice step (lattice
   // units), taken from its internal fix (every rank holds them all)
   std::map<tagint, std::array<double, 6>> taken;
@@ -590,6 +606,22 @@ void FixLbIbm::couple()
       jumps[6 * s + 3 + d] = found->second[3 + d] * dt_lb_;
     }
   }
+  coupler_->begin(spheres_, *grid_, force_lb_);
+  coupler_->impulse_flow(jumps, *grid_);
+  for (int it = 0; it < ib_options_.iterations; it++) {
+    exchange_window();
+    coupler_->iterate(*grid_);
+  }
+  coupler_->accumulate();
+  auto &sums = coupler_->sums();
+  constexpr int L = WETLB::IB::ExactSum::kLimbs;
+  limbs_.resize(L * sums.size());
+  limbs_sum_.resize(limbs_.size());
+  for (std::size_t k = 0; k < sums.size(); k++) sums[k].to_limbs(&limbs_[L * k]);
+  MPI_Allreduce(limbs_.data(), limbs_sum_.data(), static_cast<int>(limbs_.size()), MPI_INT64_T,
+                MPI_SUM, world);
+  for (std::size_t k = 0; k < sums.size(); k++)
+    sums[k] = WETLB::IB::ExactSum::from_limbs(&limbs_sum_[L * k]);
   std::vector<double> hforce, htorque;
   coupler_->loads(hforce, htorque, &jumps);
   // lattice force (density x cell volume) to LAMMPS force; torque has one more length dx

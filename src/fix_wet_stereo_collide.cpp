@@ -44,6 +44,7 @@ enum ContactField {
   C_EDRY,
   C_FRIC,
   C_MODEL,
+  C_APPROACH,
   C_SIZE
 };
 enum BodyField { B_TAG, B_VX, B_VY, B_VZ, B_WX, B_WY, B_WZ, B_INVM, B_RAD, B_HEIGHT, B_SIZE };
@@ -166,6 +167,9 @@ void FixWetStereoCollide::setup(int /*vflag*/)
     iterations = std::max(iterations, wall->user_settings().iterations);
   }
   iterations_ = iterations > 0 ? iterations : WetStereoSettings::kDefaultIterations;
+  track_approach_ = false;
+  for (const auto &m : models_) track_approach_ |= m.approach_gap != 0.0;
+  if (!track_approach_) approach_.clear();
   if (comm->me == 0) {
     auto describe = [](const WETLB::Collision::ImpactModel &m) {
       std::string law = m.law.name();
@@ -237,8 +241,10 @@ int FixWetStereoCollide::find_contacts(double near_margin, std::vector<double> &
   };
   auto push_contact = [&](double tag1, double key2, const Vec3 &n, double gap, double rstar,
                           double e_dry, double friction, int model) {
-    const double rec[C_SIZE] = {tag1, key2,  n.x(), n.y(),    n.z(),
-                                gap,  rstar, e_dry, friction, static_cast<double>(model)};
+    const auto found = approach_.find({tag1, key2});
+    const double approach = found == approach_.end() ? 0.0 : found->second;
+    const double rec[C_SIZE] = {tag1,     key2, n.x(), n.y(), n.z(), gap, rstar, e_dry,
+                                friction, static_cast<double>(model), approach};
     contacts.insert(contacts.end(), rec, rec + C_SIZE);
   };
 
@@ -312,6 +318,79 @@ int FixWetStereoCollide::find_contacts(double near_margin, std::vector<double> &
   return active;
 }
 
+double FixWetStereoCollide::approach_gap(const WETLB::Collision::ImpactModel &model, double r1,
+                                         double r2) const
+{
+  return model.approach_gap < 0.0 ? -model.approach_gap * std::min(r1, r2) : model.approach_gap;
+}
+
+// Follow the normal approach velocity of the pairs within their approach gap (see approach_): every
+// rank reports the pairs of its atoms (as find_contacts does, from the drift velocities before
+// this step's impulses), and every rank keeps the velocity a pair had when it first came within
+// the gap approaching; pairs no longer reported (separated beyond the gap) are forgotten.
+void FixWetStereoCollide::track_approaches()
+{
+  double **x = atom->x;
+  double *radius = atom->radius;
+  double *rmass = atom->rmass;
+  tagint *tag = atom->tag;
+  int *mask = atom->mask;
+  std::vector<double> mine, all;
+  auto body_of = [&](int i) {
+    return Body::sphere(Vec3(vdrift_[i][0], vdrift_[i][1], vdrift_[i][2]),
+                        Vec3(wdrift_[i][0], wdrift_[i][1], wdrift_[i][2]), rmass[i], radius[i]);
+  };
+  if (pair_ && pair_->list && models_[0].approach_gap != 0.0) {
+    NeighList *list = pair_->list;
+    for (int ii = 0; ii < list->inum; ii++) {
+      const int i = list->ilist[ii];
+      const int *jlist = list->firstneigh[i];
+      for (int jj = 0; jj < list->numneigh[i]; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        if (tag[i] >= tag[j]) continue;
+        const Vec3 d(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
+        const double dist = d.norm();
+        const double gap = dist - radius[i] - radius[j];
+        if (gap >= approach_gap(models_[0], radius[i], radius[j])) continue;
+        const Vec3 n = d / dist;
+        const double c0 = WETLB::Collision::contact_velocity(body_of(i), body_of(j), n).dot(n);
+        const double rec[3] = {static_cast<double>(tag[i]), static_cast<double>(tag[j]), c0};
+        mine.insert(mine.end(), rec, rec + 3);
+      }
+    }
+  }
+  for (int k = 0; k < static_cast<int>(walls_.size()); k++) {
+    const FixWallWetStereo *wall = walls_[k];
+    const auto &model = models_[1 + k];
+    if (model.approach_gap == 0.0) continue;
+    const auto &planes = wall->planes();
+    for (int i = 0; i < atom->nlocal; i++) {
+      if (!(mask[i] & wall->groupbit)) continue;
+      for (int p = 0; p < static_cast<int>(planes.size()); p++) {
+        const auto &plane = planes[p];
+        Vec3 n = Vec3::Zero();
+        n[plane.dim] = plane.side;
+        const double gap = plane.side * (plane.position - x[i][plane.dim]) - radius[i];
+        if (gap >= approach_gap(model, radius[i], radius[i])) continue;
+        const double c0 = WETLB::Collision::contact_velocity(body_of(i), Body::wall(), n).dot(n);
+        const double rec[3] = {static_cast<double>(tag[i]), -(1.0 + 8.0 * k + p), c0};
+        mine.insert(mine.end(), rec, rec + 3);
+      }
+    }
+  }
+  allgather(world, comm->nprocs, mine, all);
+  std::map<std::pair<double, double>, double> next;
+  for (std::size_t r = 0; r < all.size(); r += 3) {
+    const std::pair<double, double> key(all[r], all[r + 1]);
+    const auto found = approach_.find(key);
+    if (found != approach_.end())
+      next.emplace(key, found->second);
+    else if (all[r + 2] > 0.0)
+      next.emplace(key, all[r + 2]);
+  }
+  approach_.swap(next);
+}
+
 void FixWetStereoCollide::resolve(bool check_overlap)
 {
   for (double &s : step_) s = 0.0;
@@ -379,6 +458,11 @@ void FixWetStereoCollide::resolve(bool check_overlap)
       if (fabs(acc[k]) > fabs(acc[d])) d = k;
     up_axis_ = d;
     up_sign_ = acc[d] < 0.0 ? 1.0 : -1.0;
+  }
+
+  if (track_approach_) {
+    comm->forward_comm_fix(this);
+    track_approaches();
   }
 
   std::unordered_map<tagint, int> owned;    // atom ID -> local index, built when first needed
@@ -463,6 +547,7 @@ void FixWetStereoCollide::resolve(bool check_overlap)
       sc.contact = Contact{Vec3(r[C_NX], r[C_NY], r[C_NZ]), r[C_RSTAR], r[C_EDRY], r[C_FRIC]};
       sc.gap = r[C_GAP];
       sc.model = models_[static_cast<int>(r[C_MODEL])];
+      sc.approach_velocity = r[C_APPROACH];
     }
 
     WETLB::Collision::SolverOptions options;
@@ -481,6 +566,11 @@ void FixWetStereoCollide::resolve(bool check_overlap)
     if (owned.empty())
       for (int i = 0; i < nlocal; i++) owned[tag[i]] = i;
 
+    // a pair that had its impact approaches anew from the velocity it has then
+    for (const auto &impact : result.impacts) {
+      const double *r = &all_contacts[order[impact.contact] * C_SIZE];
+      approach_.erase({r[C_TAG1], r[C_KEY2]});
+    }
     for (const auto &impact : result.impacts) {
       const double *r = &all_contacts[order[impact.contact] * C_SIZE];
       const auto it = owned.find(static_cast<tagint>(r[C_TAG1]));
@@ -489,7 +579,9 @@ void FixWetStereoCollide::resolve(bool check_overlap)
       rows_.push_back(ImpactRow{r[C_TAG1], r[C_KEY2] > 0.0 ? r[C_KEY2] : 0.0, imp.stokes,
                                 imp.restitution, static_cast<double>(imp.regime),
                                 imp.normal_impulse, imp.tangential_impulse,
-                                imp.normal_approach_velocity, atom->mask[it->second]});
+                                imp.reference_velocity > 0.0 ? imp.reference_velocity
+                                                             : imp.normal_approach_velocity,
+                                atom->mask[it->second]});
     }
     for (size_t b = 0; b < bodies.size(); b++) {
       const double *r = &all_bodies[index[body_tag[b]]];
@@ -548,14 +640,20 @@ double FixWetStereoCollide::compute_vector(int n)
   return step_[n];
 }
 
+// the totals, then the approach velocities: count, (atom ID, key, velocity) each
 void FixWetStereoCollide::write_restart(FILE *fp)
 {
-  const double list[5] = {impacts_total_, energy_total_, unresolved_total_, max_overlap_total_,
-                          shock_total_};
+  std::vector<double> list = {impacts_total_, energy_total_, unresolved_total_, max_overlap_total_,
+                              shock_total_, static_cast<double>(approach_.size())};
+  for (const auto &entry : approach_) {
+    list.push_back(entry.first.first);
+    list.push_back(entry.first.second);
+    list.push_back(entry.second);
+  }
   if (comm->me == 0) {
-    int size = 5 * sizeof(double);
+    int size = static_cast<int>(list.size() * sizeof(double));
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 5, fp);
+    fwrite(list.data(), sizeof(double), list.size(), fp);
   }
 }
 
@@ -567,6 +665,10 @@ void FixWetStereoCollide::restart(char *buf)
   unresolved_total_ = list[2];
   max_overlap_total_ = list[3];
   shock_total_ = list[4];
+  approach_.clear();
+  const auto count = static_cast<std::size_t>(list[5]);
+  for (std::size_t k = 0; k < count; k++)
+    approach_[{list[6 + 3 * k], list[7 + 3 * k]}] = list[8 + 3 * k];
 }
 
 int FixWetStereoCollide::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/,

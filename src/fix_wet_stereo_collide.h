@@ -93,6 +93,15 @@ class FixWetStereoCollide : public Fix {
 
   std::vector<ImpactRow> rows_;
 
+  // Normal approach velocity of each pair (atom ID, key of the second body as in the contact
+  // records) when its gap fell below the approach gap of its model, while it stays within it and
+  // has not had an impact since: stereomechanical_impact's approach_velocity. The same on every
+  // rank; saved in restart files.
+  std::map<std::pair<double, double>, double> approach_;
+  bool track_approach_ = false;
+  double approach_gap(const WETLB::Collision::ImpactModel &model, double r1, double r2) const;
+  void track_approaches();
+
   void resolve(bool check_overlap);
   int find_contacts(double near_margin, std::vector<double> &contacts, std::vector<double> &bodies,
                     double &max_overlap);

@@ -150,8 +150,12 @@ double PairWetStereo::init_one(int i, int j)
   e_dry_[j][i] = e_dry_[i][j];
   friction_[j][i] = friction_[i][j];
   // pairs are candidates once their surfaces are within the detection gap; the neighbor skin
-  // covers the motion of one step (the predicted-overlap test of Sec. 2.3)
-  return maxrad_[i] + maxrad_[j] + model_.gap_threshold;
+  // covers the motion of one step (the predicted-overlap test of Sec. 2.3). Pairs within the
+  // approach gap are followed for their approach velocity.
+  const double approach = model_.approach_gap < 0.0
+      ? -model_.approach_gap * MIN(maxrad_[i], maxrad_[j])
+      : model_.approach_gap;
+  return maxrad_[i] + maxrad_[j] + MAX(model_.gap_threshold, approach);
 }
 
 void PairWetStereo::write_restart(FILE *fp)

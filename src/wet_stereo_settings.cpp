@@ -55,6 +55,21 @@ int WetStereoSettings::parse(LAMMPS *lmp, const char *style, int narg, char **ar
     if (gap < 0.0) error->all(FLERR, "{}: gap must be >= 0 (got {})", style, gap);
     return 2;
   }
+  if (strcmp(key, "approach") == 0) {
+    need(1);
+    const char *value = arg[iarg + 1];
+    if (strcmp(value, "none") == 0)
+      approach = 0.0;
+    else if (strcmp(value, "radius") == 0)
+      approach = -1.0;
+    else {
+      approach = utils::numeric(FLERR, value, false, lmp);
+      if (!(approach > 0.0))
+        error->all(FLERR, "{}: approach must be none, radius or a gap > 0 (got {})", style,
+                   value);
+    }
+    return 2;
+  }
   if (strcmp(key, "iterations") == 0) {
     need(1);
     iterations = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
@@ -94,6 +109,7 @@ WetStereoSettings WetStereoSettings::merged(const WetStereoSettings &fallback) c
   if (out.gap < 0.0) out.gap = fallback.gap;
   if (out.law < 0) out.law = fallback.law;
   if (out.iterations < 0) out.iterations = fallback.iterations;
+  if (out.approach == kUnset) out.approach = fallback.approach;
   return out;
 }
 
@@ -142,26 +158,30 @@ ImpactModel WetStereoSettings::model(LAMMPS *lmp, const char *style) const
   }
   // Sec. 2.3: in a resolved fluid, a gap below one grid spacing triggers the collision correction
   m.gap_threshold = gap >= 0.0 ? gap : (fluid ? fluid->lattice_spacing() : 0.0);
+  // in a resolved fluid the lattice slows the approach before the hand-off; the measured e(St) is
+  // relative to the velocity before that (stereomechanical_impact), taken at a gap of one radius
+  m.approach_gap = approach != kUnset ? approach : (fluid ? -1.0 : 0.0);
   return m;
 }
 
 void WetStereoSettings::write(FILE *fp) const
 {
-  const double values[7] = {mu,
+  const double values[8] = {mu,
                             critical_stokes,
                             exponent,
                             gap,
                             static_cast<double>(law),
                             static_cast<double>(iterations),
-                            mu_from_fluid ? 1.0 : 0.0};
-  fwrite(values, sizeof(double), 7, fp);
+                            mu_from_fluid ? 1.0 : 0.0,
+                            approach};
+  fwrite(values, sizeof(double), 8, fp);
 }
 
 void WetStereoSettings::read(LAMMPS *lmp, FILE *fp)
 {
-  double values[7];
-  if (lmp->comm->me == 0) utils::sfread(FLERR, values, sizeof(double), 7, fp, nullptr, lmp->error);
-  MPI_Bcast(values, 7, MPI_DOUBLE, 0, lmp->world);
+  double values[8];
+  if (lmp->comm->me == 0) utils::sfread(FLERR, values, sizeof(double), 8, fp, nullptr, lmp->error);
+  MPI_Bcast(values, 8, MPI_DOUBLE, 0, lmp->world);
   mu = values[0];
   critical_stokes = values[1];
   exponent = values[2];
@@ -169,4 +189,5 @@ void WetStereoSettings::read(LAMMPS *lmp, FILE *fp)
   law = static_cast<int>(values[4]);
   iterations = static_cast<int>(values[5]);
   mu_from_fluid = values[6] != 0.0;
+  approach = values[7];
 }

@@ -20,6 +20,12 @@ struct WetStereoSettings {
   double gap = -1.0;                // detection gap of Sec. 2.3 (distance units)
   int law = -1;                     // WETLB::Collision::RestitutionLaw::Kind, -1 if not given
   int iterations = -1;              // Gauss-Seidel sweeps before shock propagation; cap on rounds
+  // gap at which the approach velocity for St and e is taken (ImpactModel::approach_gap): 0 none
+  // (the velocity at the impact), < 0 that many times the smaller radius, > 0 a distance;
+  // kUnset if not given (then: one radius with a fix lb/ibm, none without)
+  double approach = kUnset;
+
+  static constexpr double kUnset = -1e300;
 
   static constexpr int kDefaultIterations = 50;
 

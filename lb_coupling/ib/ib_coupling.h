@@ -27,10 +27,22 @@ namespace IB {
     double x[3], v[3], omega[3], radius;
   };
 
+  // What the fluid near a sphere does when the collision law changes the sphere's velocity by an
+  // impulse (see Coupler::impulse_flow):
+  enum class ImpulseFlow {
+    Forced,       // nothing at once: the direct forcing turns the fluid around over the next steps,
+                  // and the sphere pays for the inner fluid and a kernel-wide shell (the old scheme)
+    Rigid,        // the fluid inside the sphere takes the rigid-body jump at once, at no cost
+    Potential     // and the fluid outside the impulsive potential flow (a dipole, imaged in walls)
+  };
+
   struct CouplingOptions {
     DeltaKernel kernel = DeltaKernel::Roma3;
     int iterations = 2;         // direct-forcing passes per lattice step (Breugem 2012)
     double retraction = 0.3;    // markers at radius R - retraction (dx)
+    ImpulseFlow impulse_flow = ImpulseFlow::Potential;
+    double impulse_reach = 3.0;    // the potential flow is set out to this many radii
+    double impulse_shell = 1.0;    // the rigid jump reaches this far (dx) outside the surface
   };
 
   // Per-sphere sums that the caller reduces over ranks (exactly, see ExactSum), in this order:
@@ -40,7 +52,9 @@ namespace IB {
     kInnerMomentum = 6,    // sum_nodes alpha rho u       (3)
     kInnerAngular = 9,     // sum_nodes alpha d x rho u   (3)
     kInnerVolume = 12,     // sum_nodes alpha             (1)
-    kSums = 13
+    kJumpMomentum = 13,    // sum_nodes alpha rho du of impulse_flow   (3)
+    kJumpAngular = 16,     // sum_nodes alpha d x rho du               (3)
+    kSums = 19
   };
 
   // One step of the coupling (Uhlmann 2005, Breugem 2012, in lattice-Boltzmann form):
@@ -72,6 +86,22 @@ namespace IB {
     int halo() const { return halo_; }
 
     void begin(const std::vector<Sphere> &spheres, LB::FluidBlock &grid, const double force_ext[3]);
+    // The impulsive flow of the collision law's jumps (6 per sphere in the order of begin's list:
+    // velocity and angular velocity changes since the last step that were not hydrodynamic, lattice
+    // units), after begin and before iterate. A sphere whose velocity jumps by dV in a liquid sets
+    // the liquid into the impulsive potential flow of the new velocity at once (Lamb 1932, Sec. 92;
+    // the liquid's share of the impulse, its added mass, is inside the measured e of the law). With
+    // ImpulseFlow::Potential the streamed populations at the nodes near the sphere get, at fixed
+    // density (FluidBlock::shift_incoming),
+    //   du = dV + dOmega x d                                  inside (node centre at d, |d| < R)
+    //   du = (R^3 / 2 r^3) (3 (dV . e_r) e_r - dV)            outside, out to impulse_reach R,
+    // plus the mirror image of the dipole in every wall within reach (zero normal flow there),
+    // blended by the node's solid fraction alpha. The dipole carries no momentum over a sphere
+    // around the centre; the inner part is the inner fluid of the correction, whose change here
+    // is excluded from the d/dt term of loads. The direct forcing then has only the tangential
+    // slip of the surface left to correct instead of the whole inner fluid and a kernel-wide
+    // shell, which took back up to half the law's rebound within a lattice step.
+    void impulse_flow(const std::vector<double> &jumps, LB::FluidBlock &grid);
     void iterate(LB::FluidBlock &grid);
     void accumulate();
     // per-sphere sums, kSums per sphere in the order of the list given to begin
@@ -79,10 +109,12 @@ namespace IB {
     // force and torque of each sphere (lattice units) from the reduced sums; remembers the inner
     // integrals for the next step (a sphere seen for the first time has no inner-fluid term).
     // jumps (optional, 6 per sphere): velocity and angular velocity changes since the last step that
-    // were not hydrodynamic (the impulses of the collision law). The fluid inside a sphere follows
-    // such a jump over the next steps; the inner integral of the last step is shifted by the rigid
-    // motion of that fluid (momentum V dU, angular momentum 2/5 V R^2 dOmega, density 1) so that
-    // the follow-up is not taken for a hydrodynamic force on the sphere.
+    // were not hydrodynamic (the impulses of the collision law). With ImpulseFlow::Forced the fluid
+    // inside a sphere follows such a jump over the next steps; the inner integral of the last step
+    // is shifted by the rigid motion of that fluid (momentum V dU, angular momentum 2/5 V R^2
+    // dOmega, density 1) so that the follow-up is not taken for a hydrodynamic force on the sphere.
+    // Otherwise impulse_flow moved the inner fluid at once and the shift is what it added
+    // (kJumpMomentum, kJumpAngular).
     void loads(std::vector<double> &force, std::vector<double> &torque,
                const std::vector<double> *jumps = nullptr);
 
@@ -145,6 +177,9 @@ namespace IB {
     int own_index(int d, long g) const;       // local own index of global node g, or -1
     int window_index(int d, long g) const;    // local window index of global node g, or -1 if none
     void add_boxes(int sphere, const Sphere &s);
+    void offset(const Sphere &s, const long g[3], double d[3]) const;
+    void impulse_velocity(const Sphere &s, const double d[3], const double dv[3],
+                          double du[3]) const;
     void face_range(int dim, int lo[3], int hi[3]) const;
   };
 

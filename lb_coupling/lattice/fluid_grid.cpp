@@ -130,6 +130,19 @@ namespace LB {
   }
 
   template <typename Real>
+  void FluidGridT<Real>::shift_incoming(int i, int j, int k, const double du[3])
+  {
+    double rho, mom[3];
+    incoming_moments(i, j, k, rho, mom);
+    const double u[3] = {mom[0] / rho, mom[1] / rho, mom[2] / rho};
+    const long n = static_cast<long>(index(i, j, k));
+    for (int q = 0; q < D3Q19::Q; q++) {
+      const auto src = static_cast<std::size_t>(n + offset_[q]);
+      set_f(q, src, f(q, src) + equilibrium_shift(q, rho, u, du));
+    }
+  }
+
+  template <typename Real>
   void FluidGridT<Real>::incoming_moments_span(int i0, int i1, int j, int k, double *rho,
                                                double *mom) const
   {

@@ -59,6 +59,12 @@ namespace LB {
     // will collide at interior node (i, j, k), before any force: the streamed populations. Needs the
     // halos and walls of that step filled.
     virtual void incoming_moments(int i, int j, int k, double &rho, double mom[3]) const = 0;
+    // Give the streamed populations of interior node (i, j, k) the velocity change du at fixed
+    // density: f_q += f_eq(rho, u + du) - f_eq(rho, u) with rho, u = sum c_q f_q / rho those of
+    // the incoming populations (their non-equilibrium part is kept). The next collision sees the
+    // momentum rho du more; mass and the other nodes are untouched. For the immersed boundary's
+    // impulsive flow (IB::Coupler::impulse_flow).
+    virtual void shift_incoming(int i, int j, int k, const double du[3]) = 0;
     // the same along the row (j, k) for i0 <= i < i1, into rho[i - i0] and mom[3 (i - i0) + d]
     virtual void incoming_moments_span(int i0, int i1, int j, int k, double *rho,
                                        double *mom) const
@@ -127,6 +133,7 @@ namespace LB {
     void incoming_moments(int i, int j, int k, double &rho, double mom[3]) const override;
     void incoming_moments_span(int i0, int i1, int j, int k, double *rho,
                                double *mom) const override;
+    void shift_incoming(int i, int j, int k, const double du[3]) override;
 
     // every interior node at equilibrium with density rho and velocity u
     void set_equilibrium(double rho, const double u[3]) override;
@@ -171,6 +178,16 @@ namespace LB {
     template <CollisionOperator OP, bool FIELD>
     bool kernel(const CollisionParameters &p, const double force[3], double usq_limit);
   };
+
+  // f_eq(rho, u + du) - f_eq(rho, u) for direction q (second-order equilibrium)
+  inline double equilibrium_shift(int q, double rho, const double u[3], const double du[3])
+  {
+    const double cu = D3Q19::c[q][0] * u[0] + D3Q19::c[q][1] * u[1] + D3Q19::c[q][2] * u[2];
+    const double cd = D3Q19::c[q][0] * du[0] + D3Q19::c[q][1] * du[1] + D3Q19::c[q][2] * du[2];
+    const double ud = u[0] * du[0] + u[1] * du[1] + u[2] * du[2];
+    const double dd = du[0] * du[0] + du[1] * du[1] + du[2] * du[2];
+    return D3Q19::w[q] * rho * (3.0 * cd + 4.5 * (2.0 * cu * cd + cd * cd) - 1.5 * (2.0 * ud + dd));
+  }
 
   using FluidGrid = FluidGridT<double>;
   using FluidGridSingle = FluidGridT<float>;

@@ -141,6 +141,20 @@ namespace LB {
   }
 
   template <typename Real>
+  void FluidGridAA<Real>::shift_incoming(int i, int j, int k, const double du[3])
+  {
+    double rho, mom[3];
+    incoming_moments(i, j, k, rho, mom);
+    const double u[3] = {mom[0] / rho, mom[1] / rho, mom[2] / rho};
+    const std::size_t n = index(i, j, k);
+    for (int q = 0; q < D3Q19::Q; q++) {
+      const int s = incoming_slot(q);
+      const std::size_t node = incoming_node(q, n);
+      set_slot(s, node, slot(s, node) + equilibrium_shift(q, rho, u, du));
+    }
+  }
+
+  template <typename Real>
   void FluidGridAA<Real>::incoming_moments_span(int i0, int i1, int j, int k, double *rho,
                                                 double *mom) const
   {

@@ -85,6 +85,7 @@ namespace LB {
                       double u[3]) const override;
     double node_density(int i, int j, int k) const override;
     void incoming_moments(int i, int j, int k, double &rho, double mom[3]) const override;
+    void shift_incoming(int i, int j, int k, const double du[3]) override;
     void incoming_moments_span(int i0, int i1, int j, int k, double *rho,
                                double *mom) const override;
 

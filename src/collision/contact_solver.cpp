@@ -283,6 +283,11 @@ namespace Collision {
       return needs_correction(c.gap, approach(c, b1, b2), dt, c.model.gap_threshold, tolerance);
     };
 
+    // the approach velocity of Sec. 2.3's film is that of the first impact of a contact
+    std::vector<double> approach_velocity(contacts.size());
+    for (std::size_t k = 0; k < contacts.size(); ++k)
+      approach_velocity[k] = contacts[k].approach_velocity;
+
     // Gauss-Seidel passes; with shock propagation, only while some contact approaches fast
     bool fast = true;
     while (fast && result.sweeps < options.max_sweeps) {
@@ -296,7 +301,9 @@ namespace Collision {
         const double energy_before = b1.kinetic_energy() + b2.kinetic_energy();
         ResolvedImpact r;
         r.contact = k;
-        r.impact = stereomechanical_impact(b1, b2, c.contact, c.model.law, c.model.mu);
+        r.impact = stereomechanical_impact(b1, b2, c.contact, c.model.law, c.model.mu,
+                                           approach_velocity[k]);
+        approach_velocity[k] = 0.0;
         apply_impulse(b1, b2, c.contact.normal, r.impact.impulse);
         r.energy_loss = energy_before - (b1.kinetic_energy() + b2.kinetic_energy());
         result.energy_dissipated += r.energy_loss;

@@ -18,6 +18,10 @@ namespace Collision {
     RestitutionLaw law;            // e(St)
     double mu = 1.0;               // fluid dynamic viscosity in St (Eq. 3)
     double gap_threshold = 0.0;    // detection gap of Sec. 2.3 (one lattice spacing in a fluid)
+    // gap below which the normal approach velocity is taken for St and e (the velocity before the
+    // film, see stereomechanical_impact): 0, the velocity at the impact itself (Sec. 2.3); < 0,
+    // -approach_gap times the smaller radius of the pair (for a wall, the sphere's)
+    double approach_gap = 0.0;
   };
 
   // A contact between bodies[body1] and bodies[body2], or bodies[body1] and a wall (body2 < 0).
@@ -28,6 +32,9 @@ namespace Collision {
     Contact contact;     // normal from body 1 to body 2 (towards the wall), R*, e_dry, f
     double gap = 0.0;    // surface separation h0 of Sec. 2.3, negative when overlapping
     ImpactModel model;
+    // normal approach velocity before the film (stereomechanical_impact's approach_velocity), for
+    // the first impact of this contact in the solve; 0: none
+    double approach_velocity = 0.0;
   };
 
   // Sec. 2.3: a pair is corrected when it approaches (C0 > tolerance) and either its gap is below the

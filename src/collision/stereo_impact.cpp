@@ -48,7 +48,7 @@ namespace Collision {
   }
 
   Impact stereomechanical_impact(const Body &b1, const Body &b2, const Contact &contact,
-                                 const RestitutionLaw &law, double mu)
+                                 const RestitutionLaw &law, double mu, double approach_velocity)
   {
     Impact out;
     const Vec3 &n = contact.normal;
@@ -61,11 +61,17 @@ namespace Collision {
     if (!(c0 > 0.0)) return out;    // separating or resting: untouched
 
     const double reduced_mass = 1.0 / (b1.inv_mass + b2.inv_mass);               // m1 m2/(m1 + m2)
-    out.stokes = stokes_number(reduced_mass, c0, contact.reduced_radius, mu);    // Eq. 3
+    const bool reference = approach_velocity > c0;
+    const double ca = reference ? approach_velocity : c0;
+    out.stokes = stokes_number(reduced_mass, ca, contact.reduced_radius, mu);    // Eq. 3
     out.restitution = law(contact.e_dry, out.stokes);                            // Eq. 2
+    out.reference_velocity = reference ? ca : 0.0;
+    out.applied_restitution =
+        reference ? std::min(1.0, out.restitution * ca / c0) : out.restitution;
+    const double e = out.applied_restitution;
 
     // Eqs. 26, 31, 44: normal impulse at the termination of the impact, AK' = m* C0 (1 + e)
-    const double normal_impulse = reduced_mass * c0 * (1.0 + out.restitution);
+    const double normal_impulse = reduced_mass * c0 * (1.0 + e);
     // Eq. 24: AG, the tangential impulse that stops the slip
     const double sticking_impulse = kStickingImpulseFactor * reduced_mass * s0;
     // Eq. 27: f >= tan(gamma) = AG/AK' means friction can stop the slip (sticking)

@@ -54,6 +54,8 @@ namespace Collision {
     double slip_speed = 0;                  // S0 of Eq. 17
     double stokes = 0;                      // St of Eq. 3
     double restitution = 0;                 // e from the restitution law
+    double reference_velocity = 0;          // C_a > C0 the law was applied to (0: C0 itself)
+    double applied_restitution = 0;         // e C_a / C0, the ratio of the impulse (= e if C_a = 0)
     double normal_impulse = 0;              // P . n = m* C0 (1 + e)
     double tangential_impulse = 0;          // |P - (P . n) n|
     Regime regime = Regime::Separating;
@@ -73,8 +75,17 @@ namespace Collision {
   // written as P_t = min((2/7) m* S0, f P_z) t0, which is continuous at f = tan(gamma) and finite for
   // head-on (S0 = 0) and grazing (C0 -> 0+) impacts. Separating pairs (C0 <= 0) get no impulse.
   // mu is the fluid's dynamic viscosity for St (Eq. 3); law turns St into e (Eq. 2 and variants).
+  //
+  // approach_velocity: the normal approach velocity C_a the pair had before the fluid film between
+  // the surfaces slowed it (in a resolved fluid: when the gap fell below the approach gap). The
+  // measured e(St) of a wet impact (Joseph et al. 2001, Gondret et al. 2002, Legendre et al. 2006,
+  // the seed's Eq. 2) is the ratio of the rebound to that velocity and already contains what the
+  // film took during the approach; if C_a > C0, St comes from C_a and the impact restores
+  // e(St(C_a)) C_a: Eqs. 26-58 with the restitution e' = min(1, e C_a / C0). 0 (the default) or
+  // C_a <= C0: C0 itself, as in Sec. 2.3.
   Impact stereomechanical_impact(const Body &b1, const Body &b2, const Contact &contact,
-                                 const RestitutionLaw &law, double mu);
+                                 const RestitutionLaw &law, double mu,
+                                 double approach_velocity = 0.0);
 
   // Apply the impulse P (on body 2, -P on body 1) at the contact point: Eqs. 5-16 in vector form,
   //   dv1 = -P/m1, domega1 = -(R1 n x P)/I1, dv2 = P/m2, domega2 = -(R2 n x P)/I2.
