@@ -512,3 +512,41 @@ TEST(StereoImpact, TangentialRestitutionOfSticking)
   EXPECT_NEAR(b.v.z(), 0.5, 1e-14);
   EXPECT_NEAR(b.omega.y() * 0.1, b.v.x(), 1e-14) << "rolling on a floor below: v_x = R omega_y";
 }
+
+// The approach velocity before the film (stereomechanical_impact's approach_velocity, used in a
+// resolved fluid): St and e come from C_a, and the pair leaves with the normal velocity e C_a
+// (e C_a / C0 at most 1); momentum is conserved as in every impact; C_a <= C0 changes nothing.
+TEST(StereoImpact, ApproachVelocityGivesTheRestitutionOfTheVelocityBeforeTheFilm)
+{
+  Random rng(21);
+  const auto law = RestitutionLaw::linear(10.0);
+  for (int trial = 0; trial < 1000; ++trial) {
+    Pair p = random_pair(rng);
+    const double mu = rng.log_uniform(1e-4, 1.0);
+    const Vec3 &n = p.contact.normal;
+    const double c0 = contact_velocity(p.b1, p.b2, n).dot(n);
+    const double ca = c0 * rng.uniform(1.0, 1.5);
+    const double m = reduced(mass(p.b1), mass(p.b2));
+    Pair q = p;
+    const Vec3 momentum = (p.b1.is_wall() ? Vec3::Zero() : Vec3(mass(p.b1) * p.b1.v)) +
+        (p.b2.is_wall() ? Vec3::Zero() : Vec3(mass(p.b2) * p.b2.v));
+    const Impact imp = stereomechanical_impact(p.b1, p.b2, p.contact, law, mu, ca);
+    apply_impulse(p.b1, p.b2, n, imp.impulse);
+    const double st = stokes_number(m, ca, p.contact.reduced_radius, mu);
+    ASSERT_NEAR(imp.stokes, st, 1e-14 * st);
+    ASSERT_EQ(imp.restitution, law(p.contact.e_dry, st));
+    ASSERT_EQ(imp.reference_velocity, ca);
+    const double expected = std::min(1.0, imp.restitution * ca / c0);
+    ASSERT_EQ(imp.applied_restitution, expected);
+    ASSERT_NEAR(contact_velocity(p.b1, p.b2, n).dot(n), -expected * c0, 1e-13 * velocity_scale(q));
+    if (!p.b1.is_wall() && !p.b2.is_wall()) {
+      const Vec3 after = mass(p.b1) * p.b1.v + mass(p.b2) * p.b2.v;
+      ASSERT_NEAR((after - momentum).norm(), 0.0, 1e-12 * momentum.norm() + 1e-300);
+    }
+    // a reference no faster than C0: the impact of Sec. 2.3 unchanged, to the bit
+    const Impact same = stereomechanical_impact(q.b1, q.b2, q.contact, law, mu, 0.5 * c0);
+    const Impact plain = stereomechanical_impact(q.b1, q.b2, q.contact, law, mu);
+    ASSERT_EQ(same.impulse, plain.impulse);
+    ASSERT_EQ(same.applied_restitution, plain.restitution);
+  }
+}

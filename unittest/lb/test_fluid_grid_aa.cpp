@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -446,4 +447,41 @@ TEST(FluidGridAA, HalfTheMemoryOfAB)
   EXPECT_EQ(ab.memory_bytes(), 2 * aa.memory_bytes());
   EXPECT_STREQ(aa.streaming(), "aa");
   EXPECT_STREQ(ab.streaming(), "ab");
+}
+
+// FluidBlock::shift_incoming (the immersed boundary's impulsive flow): the streamed populations of
+// a node get exactly the momentum rho du at the same density; AA and A/B stay bitwise equal when
+// shifted at either parity, with walls (the shifted values may sit in the wall halo).
+TEST(FluidGridAA, ShiftIncomingAddsMomentumAtFixedDensityAndEqualsAB)
+{
+  Box box;
+  box.periodic[2] = false;
+  box.u_top[2][0] = 0.02;
+  const auto p = CollisionParameters::make(CollisionOperator::TRT, 0.7);
+  FluidGridT<double> ab(6, 5, 4);
+  FluidGridAA<double> aa(6, 5, 4);
+  random_state(ab, aa, 5);
+  const double du[3] = {0.013, -0.007, 0.021};
+  for (int s = 0; s < 6; s++) {
+    if (ab.exchange_before_step()) fill_halos(ab, box);
+    if (aa.exchange_before_step()) fill_halos(aa, box);
+    // a corner node next to the lower z wall and an interior node
+    for (const auto &node : {std::array<int, 3>{0, 0, 0}, std::array<int, 3>{3, 2, 1}}) {
+      FluidBlock *grids[2] = {&ab, &aa};
+      for (FluidBlock *g : grids) {
+        double rho0, m0[3], rho1, m1[3];
+        g->incoming_moments(node[0], node[1], node[2], rho0, m0);
+        g->shift_incoming(node[0], node[1], node[2], du);
+        g->incoming_moments(node[0], node[1], node[2], rho1, m1);
+        EXPECT_NEAR(rho1, rho0, 1e-15) << "step " << s;
+        for (int d = 0; d < 3; d++) EXPECT_NEAR(m1[d] - m0[d], rho0 * du[d], 1e-15);
+      }
+    }
+    ab.stream_collide(p, kZero);
+    aa.stream_collide(p, kZero);
+    if (ab.exchange_after_step()) fill_halos(ab, box);
+    if (aa.exchange_after_step()) fill_halos(aa, box);
+    ASSERT_EQ(difference(ab, aa, kZero), 0.0) << "after step " << s << " (AA parity "
+                                               << aa.parity() << ")";
+  }
 }

@@ -115,14 +115,21 @@ void exchange_window(std::vector<Block> &blocks)
 // one coupled lattice step on all blocks; the loads (reduced exactly over the blocks)
 void coupled_step(std::vector<Block> &blocks, const std::vector<Sphere> &spheres,
                   const CouplingOptions &options, std::vector<double> &force,
-                  std::vector<double> &torque)
+                  std::vector<double> &torque, const std::vector<double> *jumps = nullptr,
+                  double *first_slip = nullptr)
 {
   const double zero[3] = {0, 0, 0};
   exchange_grid(blocks);
   for (Block &b : blocks) b.coupler->begin(spheres, *b.grid, zero);
+  if (jumps)
+    for (Block &b : blocks) b.coupler->impulse_flow(*jumps, *b.grid);
   for (int it = 0; it < options.iterations; it++) {
     exchange_window(blocks);
     for (Block &b : blocks) b.coupler->iterate(*b.grid);
+    if (first_slip && it == 0) {
+      *first_slip = 0.0;
+      for (Block &b : blocks) *first_slip = std::max(*first_slip, b.coupler->last_slip());
+    }
   }
   std::vector<std::int64_t> total(ExactSum::kLimbs * kSums * spheres.size(), 0), limbs(4);
   for (Block &b : blocks) {
@@ -137,7 +144,7 @@ void coupled_step(std::vector<Block> &blocks, const std::vector<Sphere> &spheres
     auto &sums = b.coupler->sums();
     for (std::size_t k = 0; k < sums.size(); k++)
       sums[k] = ExactSum::from_limbs(&total[ExactSum::kLimbs * k]);
-    b.coupler->loads(force, torque);
+    b.coupler->loads(force, torque, jumps);
   }
   const auto p = CollisionParameters::make(CollisionOperator::TRT, 0.8);
   for (Block &b : blocks) b.grid->stream_collide(p, zero);
@@ -251,10 +258,14 @@ TEST(Coupler, TwoBlocksGiveTheSameBitsAsOne)
         {7, {0.6, 15.2, 3.1}, {-0.003, 0.002, 0.001}, {0.0, 0.002, -0.001}, 4.0}};
     auto one = make_blocks(global, 0, options);
     auto two = make_blocks(global, 12, options);
+    // at step 1 both spheres jump (an impulse of the collision law): the impulsive flow reaches
+    // across the cut and the periodic boundary
+    const std::vector<double> jumps = {0.01, -0.004, 0.006, 0.002, 0.0, -0.001,
+                                       -0.008, 0.003, 0.0, 0.0, 0.001, 0.0};
     for (int step = 0; step < 3; step++) {
       std::vector<double> f1, t1, f2, t2;
-      coupled_step(one, spheres, options, f1, t1);
-      coupled_step(two, spheres, options, f2, t2);
+      coupled_step(one, spheres, options, f1, t1, step == 1 ? &jumps : nullptr);
+      coupled_step(two, spheres, options, f2, t2, step == 1 ? &jumps : nullptr);
       for (std::size_t k = 0; k < f1.size(); k++) {
         ASSERT_EQ(f1[k], f2[k]) << "step " << step << " force " << k;
         ASSERT_EQ(t1[k], t2[k]) << "step " << step << " torque " << k;
@@ -267,4 +278,72 @@ TEST(Coupler, TwoBlocksGiveTheSameBitsAsOne)
             ASSERT_EQ(global_population(one, q, i, j, k), global_population(two, q, i, j, k))
                 << "q " << q << " node " << i << " " << j << " " << k;
   }
+}
+
+// The impulsive flow of a velocity jump (Coupler::impulse_flow): in fluid at rest, the populations
+// near a sphere whose velocity jumped by dV are given the rigid jump inside the body (radius +
+// shell) and the potential dipole outside. The fluid's momentum grows by the body's volume times
+// dV (the dipole carries none over a sphere around the centre), the markers find almost no slip,
+// and the sphere is not charged for turning the fluid around, as it is with ImpulseFlow::Forced.
+TEST(Coupler, ImpulseFlowLeavesTheMarkersLittleSlipAndTheSphereLittleLoad)
+{
+  const int global[3] = {40, 40, 40};
+  const double dv = 0.02;
+  const std::vector<Sphere> before = {{1, {20.3, 20.1, 19.8}, {0, 0, 0}, {0, 0, 0}, 6.0}};
+  std::vector<Sphere> after = before;
+  after[0].v[2] = dv;
+  const std::vector<double> jumps = {0, 0, dv, 0, 0, 0};
+  double slip[3], load[3], momentum[3];
+  const ImpulseFlow flows[3] = {ImpulseFlow::Forced, ImpulseFlow::Rigid, ImpulseFlow::Potential};
+  for (int f = 0; f < 3; f++) {
+    CouplingOptions options;
+    options.impulse_flow = flows[f];
+    auto blocks = make_blocks(global, 0, options);
+    const double zero[3] = {0, 0, 0};
+    for (int k = 0; k < global[2]; k++)
+      for (int j = 0; j < global[1]; j++)
+        for (int i = 0; i < global[0]; i++) blocks[0].grid->set_equilibrium(i, j, k, 1.0, zero);
+    std::vector<double> force, torque;
+    coupled_step(blocks, before, options, force, torque);    // at rest: the inner integrals
+    auto total_z = [&]() {
+      double m = 0.0, rho, mom[3];
+      for (int k = 0; k < global[2]; k++)
+        for (int j = 0; j < global[1]; j++)
+          for (int i = 0; i < global[0]; i++) {
+            blocks[0].grid->incoming_moments(i, j, k, rho, mom);
+            m += mom[2];
+          }
+      return m;
+    };
+    exchange_grid(blocks);
+    const double m0 = total_z();
+    blocks[0].coupler->begin(after, *blocks[0].grid, zero);
+    blocks[0].coupler->impulse_flow(jumps, *blocks[0].grid);
+    momentum[f] = total_z() - m0;
+    // the rest of the step as coupled_step does it
+    std::vector<Block> &b = blocks;
+    for (int it = 0; it < options.iterations; it++) {
+      exchange_window(b);
+      b[0].coupler->iterate(*b[0].grid);
+      if (it == 0) slip[f] = b[0].coupler->last_slip();
+    }
+    b[0].coupler->accumulate();
+    b[0].coupler->loads(force, torque, &jumps);
+    load[f] = force[2];
+  }
+  const double body = 4.0 / 3.0 * kPi * std::pow(6.0 + CouplingOptions().impulse_shell, 3);
+  std::printf("  first-pass slip / dV: forced %.3f, rigid %.3f, potential %.3f\n", slip[0] / dv,
+              slip[1] / dv, slip[2] / dv);
+  std::printf("  load on the sphere / (rho V dV): forced %.3f, rigid %.3f, potential %.3f\n",
+              load[0] / (4.0 / 3.0 * kPi * 216 * dv), load[1] / (4.0 / 3.0 * kPi * 216 * dv),
+              load[2] / (4.0 / 3.0 * kPi * 216 * dv));
+  std::printf("  fluid momentum given / (V_body dV): rigid %.4f, potential %.4f\n",
+              momentum[1] / (body * dv), momentum[2] / (body * dv));
+  EXPECT_EQ(momentum[0], 0.0);
+  EXPECT_NEAR(momentum[1] / (body * dv), 1.0, 0.05);
+  EXPECT_NEAR(momentum[2] / (body * dv), 1.0, 0.05);
+  EXPECT_GT(slip[0], 0.5 * dv);
+  EXPECT_LT(slip[2], 0.2 * slip[0]);
+  EXPECT_LT(std::fabs(load[2]), 0.2 * std::fabs(load[0]));
+  EXPECT_LT(load[0], 0.0);    // forced: the fluid turned around holds the sphere back
 }
