@@ -63,7 +63,7 @@ int WetStereoSettings::parse(LAMMPS *lmp, const char *style, int narg, char **ar
     else if (strcmp(value, "radius") == 0)
       approach = -1.0;
     else {
-      approach = utils::numeric(FLERR, value, false, lmp);
+      approach = utils::is_double(value) ? utils::numeric(FLERR, value, false, lmp) : -1.0;
       if (!(approach > 0.0))
         error->all(FLERR, "{}: approach must be none, radius or a gap > 0 (got {})", style,
                    value);

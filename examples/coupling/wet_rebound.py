@@ -12,20 +12,23 @@ A sphere sent at a wall (in.wet_rebound_wall), or two equal spheres sent at each
           and a plane, or for two equal spheres (Brenner's free-surface series, equal to Jeffrey
           1982 / Cooley & O'Neill 1969 at small gaps), F = 6 pi mu a V lambda(h), with the sphere's
           mass plus half the displaced fluid's
-  +far    the same plus the far-field drag beyond Stokes the held sphere had at its release (the
-          finite-Re and box effects), scaled with the speed as in Schiller-Naumann
+  +far    the same plus the far-field drag beyond Stokes the held sphere had before its release
+          (finite Re and the box), scaled with the speed as in Schiller-Naumann
   e_3     mean rebound speed over the first 3 lattice steps after the impulse / V_a: what the
           impulse and the fluid's impulsive flow give before the history force acts
   e_eff   mean normal speed over the first 0.05 d of rise after contact / V_a
   e_law   e(St) of the law (Eq. 2 or Legendre et al. 2006)
+  e_hist  e_eff of a sphere that leaves at e_law V_a and then feels only the Basset history force
+          of its velocity change (what the definition of e_eff takes away by physics)
 and plots e_eff against the law curves (wet_rebound.png) and gap and speed around contact for one
 case (wet_rebound_trajectory.png).
   wet_rebound.py [--lmp LMP] [--np N] [--out DIR] [--set quick|full|test] [--case NAME ...]
-                 [--flow potential|rigid|forced]
+                 [--flow potential|rigid|forced] [--reuse]
 The test set (ctest examples.wet_rebound) checks |e_eff/e_law - 1| and the approach loss against
 Brenner, with the tolerances below.
 """
 import argparse
+import json
 import math
 import os
 import subprocess
@@ -99,15 +102,15 @@ def _brenner(l_over_a, free):
 def model_loss(c, h_hand, far_field):
     """speed lost from gap d/2 to h_hand under F = 6 pi mu a V (lambda(h) + excess), per unit of
     the approach speed, integrated in the gap (V_a from the run). excess: 0 (Stokes), or the
-    far-field drag beyond Stokes the held sphere had at its release 1.5 d away, F_rel / (6 pi mu a
-    V0 lambda(1.5 d)) - 1, scaled with the speed like Schiller-Naumann's 0.15 Re^0.687."""
+    far-field drag beyond Stokes the held sphere had before its release (gap 2.5 d to 1.5 d),
+    F / (6 pi mu a V0) - lambda(h), scaled with the speed like Schiller-Naumann's 0.15 Re^0.687."""
     a, nu, d = 0.5 * c["d"], c["nu"], c["d"]
     m_eff = (c["ratio"] + 0.5) * math.pi / 6.0 * d ** 3    # sphere + half the displaced fluid
     pair = c["geom"] == "pair"
     lam = lam_pair if pair else lam_wall
     v = c["v_a"]    # relative speed for the pair
     held = 0.5 * V0 if pair else V0    # speed of one sphere while held
-    excess0 = c["f_release"] / (6 * math.pi * nu * a * held * lam(1.5 * d / a)) - 1.0
+    excess0 = c["excess"]
     steps = 4000
     h0 = 0.5 * d
     dh = (h0 - h_hand) / steps
@@ -121,7 +124,37 @@ def model_loss(c, h_hand, far_field):
     return 1.0 - v / c["v_a"]
 
 
-def run(lmp, np_, c, work, flow):
+def history_estimate(c, e, v_a):
+    """e_eff if the sphere left at e V_a and then only felt the Basset history force of its
+    impulsive velocity change (1 + e) V_a, F = 6 a^2 sqrt(pi rho mu) dV / sqrt(t) (unbounded
+    fluid; the speed lost by t is (9 / (ratio + 1/2)) sqrt(nu t / (pi a^2)) dV): the mean speed
+    over the first 0.05 d of rise / V_a. A pair: each sphere, relative speeds."""
+    a, nu, d = 0.5 * c["d"], c["nu"], c["d"]
+    k = 9.0 / (c["ratio"] + 0.5) * math.sqrt(nu / (math.pi * a * a)) * (1.0 + e) * v_a
+    rise, t, dt = 0.0, 0.0, 0.05
+    while rise < 0.05 * d:
+        v = e * v_a - k * math.sqrt(t + 0.5 * dt)
+        if v <= 0.0:
+            return 0.0
+        rise += v * dt
+        t += dt
+    return 0.05 * d / t / v_a
+
+
+def run(lmp, np_, c, work, flow, reuse=False):
+    """the thermo rows (step, gap, impacts, hydrodynamic force) of one case, also kept in
+    work/NAME.FLOW.json for --reuse"""
+    cache = os.path.join(work, f"{c['name']}.{flow}.json")
+    if reuse and os.path.exists(cache):
+        with open(cache) as f:
+            return json.load(f)
+    rows = _run(lmp, np_, c, work, flow)
+    with open(cache, "w") as f:
+        json.dump(rows, f)
+    return rows
+
+
+def _run(lmp, np_, c, work, flow):
     cmd = ["mpirun", "-np", str(np_)]
     if os.geteuid() == 0:
         cmd.append("--allow-run-as-root")
@@ -160,8 +193,15 @@ def analyse(c, rows):
     d = c["d"]
     gap = [r[1] for r in rows]
     impacts = [r[2] for r in rows]
+    # the far-field drag beyond Stokes while held, F / (6 pi mu a V) - lambda(h), averaged over the
+    # last third of the held phase (the start launches sound waves that ring between the walls)
     release = int(round(3 * d / V0))    # the step the sphere is let go
-    c["f_release"] = abs(next(r[3] for r in rows if r[0] == release))
+    a = 0.5 * d
+    held = 0.5 * V0 if c["geom"] == "pair" else V0
+    lam = lam_pair if c["geom"] == "pair" else lam_wall
+    window = [r for r in rows if 2 * release / 3 <= r[0] <= release]
+    c["excess"] = sum(abs(r[3]) / (6 * math.pi * c["nu"] * a * held) - lam(r[1] / a)
+                      for r in window) / len(window)
     speed = [gap[k] - gap[k + 1] for k in range(len(gap) - 1)]    # approach speed per step
     # approach speed at a gap of d/2: the step that crosses it, interpolated between neighbours
     k = next(k for k in range(len(gap) - 1) if gap[k + 1] <= 0.5 * d)
@@ -183,6 +223,7 @@ def analyse(c, rows):
     # the rebound the fluid leaves in the first 3 steps (what the impulse and the fluid's
     # impulsive flow give together, before the history force and the film act)
     res["e_3"] = (gap[ev + 3] - gap[ev]) / 3.0 / v_a
+    res["e_hist"] = history_estimate(c, res["e_law"], v_a) if res["e_law"] > 0 else 0.0
     res["h_hand"] = h_hand
     # rise: from the smallest gap after the impact until the gap is 0.05 d larger
     k_min = min(range(ev, len(gap)), key=lambda k: gap[k])
@@ -210,24 +251,27 @@ def main():
     parser.add_argument("--case", nargs="*", help="only these case names")
     parser.add_argument("--flow", default="potential", choices=["potential", "rigid", "forced"])
     parser.add_argument("--no-plot", action="store_true")
+    parser.add_argument("--reuse", action="store_true",
+                        help="analyse the rows kept in --out by an earlier run instead of running")
     args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
     cases = [c for c in SETS[args.set] if not args.case or c["name"] in args.case]
     print(f"impulse_flow {args.flow}, {args.np} rank(s); loss and model losses from gap d/2 to "
           "the hand-off")
     print(f"{'case':<24} {'nu':>8} {'St':>7} {'h_hand':>6} {'loss':>6} {'brenner':>7} "
-          f"{'+far':>6} {'e_3':>6} {'e_eff':>6} {'e_law':>6} {'ratio':>6}")
+          f"{'+far':>6} {'e_3':>6} {'e_eff':>6} {'e_law':>6} {'ratio':>6} {'e_hist':>6}")
     results = []
     failures = []
     for c in cases:
-        r = analyse(c, run(os.path.abspath(args.lmp), args.np, c, args.out, args.flow))
+        r = analyse(c, run(os.path.abspath(args.lmp), args.np, c, args.out, args.flow,
+                           args.reuse))
         results.append((c, r))
         ratio = r["e_eff"] / r["e_law"] if r["e_law"] > 0 else float("nan")
         print(f"{c['name']:<24} {c['nu']:8.5f} {r['St']:7.1f} {r.get('h_hand', float('nan')):6.3f} "
               f"{r['loss']:6.3f} {r.get('brenner', float('nan')):7.3f} "
               f"{r.get('brenner_sn', float('nan')):6.3f} {r.get('e_3', float('nan')):6.3f} "
               f"{r['e_eff']:6.3f} {r['e_law']:6.3f} "
-              f"{ratio:6.3f}" + (f"  no rebound: smallest gap {r['gap_min']:.3f}, last "
+              f"{ratio:6.3f} {r.get('e_hist', float('nan')):6.3f}" + (f"  no rebound: smallest gap {r['gap_min']:.3f}, last "
                                  f"{r['gap_end']:.3f} dx" if "gap_end" in r else ""),
               flush=True)
         if args.set == "test":
