@@ -9,6 +9,7 @@
 #include "comm.h"
 #include "error.h"
 #include "fix_wall_wet_stereo.h"
+#include "fix_wet_stereo_collide_last.h"
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
@@ -109,7 +110,7 @@ void FixWetStereoCollide::ensure(LAMMPS *lmp)
 
 int FixWetStereoCollide::setmask()
 {
-  return END_OF_STEP;
+  return 0;    // start_run() and end_of_step() are called by WET_STEREO_COLLIDE_LAST
 }
 
 void FixWetStereoCollide::init()
@@ -120,34 +121,14 @@ void FixWetStereoCollide::init()
                "and torque (atom style sphere)");
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "Wet stereomechanical collisions do not support run_style respa");
-  move_to_end_of_fix_list();
-}
-
-// The impulses must see the complete force of the step (fix gravity, the fluid's force, ...) in
-// setup() and end_of_step(), so this fix runs after every other one. It may have been created
-// before fixes the user defined later (by fix wall/wet/stereo); then it moves itself to the end of
-// the fix list here, inside Modify::init()'s loop over fix init() and before that loop builds the
-// per-stage lists. The fix that takes its place would be skipped by the loop, so it is
-// initialised here.
-void FixWetStereoCollide::move_to_end_of_fix_list()
-{
-  const int me = modify->find_fix(id);
-  const int last = modify->nfix - 1;
-  if (me < 0 || me == last) return;
-  const int mymask = modify->fmask[me];
-  for (int i = me + 1; i <= last; i++) {
-    modify->fix[i - 1] = modify->fix[i];
-    modify->fmask[i - 1] = modify->fmask[i];
-  }
-  atom->update_callback(me);    // per-atom callbacks of the fixes that moved down by one
-  modify->fix[last] = this;
-  modify->fmask[last] = mymask;
-  modify->fix[me]->init();
+  // the impulses must see the complete force of the step (fix gravity, the fluid, ...) at the start
+  // of the run and at the end of every step, so they are run by a fix at the end of the list
+  FixWetStereoCollideLast::keep_last(lmp);
 }
 
 // Collect the pair and wall models here rather than in init(): fix wall/wet/stereo may be defined
 // after this fix and so be initialised after it.
-void FixWetStereoCollide::setup(int /*vflag*/)
+void FixWetStereoCollide::start_run()
 {
   pair_ = dynamic_cast<PairWetStereo *>(force->pair_match("wet/stereo", 1));
   walls_.clear();

@@ -22,7 +22,9 @@ namespace LAMMPS_NS {
 
 // Internal fix, created by pair_style wet/stereo and fix wall/wet/stereo: at the end of every step it
 // finds the sphere-sphere and sphere-wall contacts that need an impulse (Sec. 2.3) and resolves them
-// by repeated impacts in the order of atom IDs, identically on every rank.
+// by repeated impacts in the order of atom IDs, identically on every rank. Its start_run() and
+// end_of_step() are called by the internal fix WET_STEREO_COLLIDE_LAST, the last fix of the list
+// (fix_wet_stereo_collide_last.h); this one stays where it was created.
 class FixWetStereoCollide : public Fix {
  public:
   static constexpr const char *kId = "WET_STEREO_COLLIDE";
@@ -59,7 +61,7 @@ class FixWetStereoCollide : public Fix {
   ~FixWetStereoCollide() override;
   int setmask() override;
   void init() override;
-  void setup(int) override;
+  void start_run();    // the impulses of the start of a run (setup)
   void end_of_step() override;
   double compute_vector(int) override;
   void write_restart(FILE *) override;
@@ -97,7 +99,6 @@ class FixWetStereoCollide : public Fix {
   int find_contacts(double near_margin, std::vector<double> &contacts, std::vector<double> &bodies,
                     double &max_overlap);
   void grow_arrays();
-  void move_to_end_of_fix_list();
 };
 
 }    // namespace LAMMPS_NS

@@ -9,6 +9,7 @@
 #include "comm.h"
 #include "error.h"
 #include "fix_wet_stereo_collide.h"
+#include "fix_wet_stereo_collide_last.h"
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
@@ -138,6 +139,9 @@ void PairWetStereo::init_style()
   delete[] local;
 
   FixWetStereoCollide::ensure(lmp);
+  // init_style runs in Force::init, before Modify::init and so before computes and fixes look up
+  // fix indices: the fix that runs the impulses can be re-created at the end of the list here
+  FixWetStereoCollideLast::place_last(lmp);
 }
 
 double PairWetStereo::init_one(int i, int j)

@@ -57,8 +57,8 @@ TEST(Plugin, RegistersEveryStyleAndTheyRun)
   (*init)(lmp, handle, reinterpret_cast<void *>(&register_plugin));
 
   const std::set<std::string> expected = {"pair wet/stereo", "fix wall/wet/stereo",
-                                          "fix WET_STEREO_COLLIDE", "compute wet/stereo",
-                                          "fix lb/ibm"};
+                                          "fix WET_STEREO_COLLIDE", "fix WET_STEREO_COLLIDE_LAST",
+                                          "compute wet/stereo", "fix lb/ibm"};
   EXPECT_EQ(registered, expected);
 
   // a steel sphere dropped on a wall in glycerine through the plugin's styles: one impact whose
