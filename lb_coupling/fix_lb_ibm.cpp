@@ -5,8 +5,6 @@
 #include "fix_lb_ibm.h"
 #include "fluid_grid_aa.h"
 
-#include "fix_wet_stereo_collide.h"
-
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -34,6 +32,9 @@ using WETLB::LB::D3Q19;
 using WETLB::LB::FluidGrid;
 
 static const char *const kStyle = "Fix lb/ibm";
+// ID of the internal fix of pair_style wet/stereo and fix wall/wet/stereo that holds the velocity
+// changes of their impulses (FixWetStereoCollide::kId)
+static const char *const kCollisionFix = "WET_STEREO_COLLIDE";
 
 namespace {
 // a box length within this relative tolerance of a whole number of dx is accepted
@@ -572,9 +573,8 @@ void FixLbIbm::couple()
   // units), taken from its internal fix (every rank holds them all)
   std::map<tagint, std::array<double, 6>> taken;
   taken.swap(pending_jumps_);
-  const int icollide = modify->find_fix(FixWetStereoCollide::kId);
-  if (icollide >= 0) {
-    auto &source = static_cast<FixWetStereoCollide *>(modify->fix[icollide])->impulse_jumps;
+  if (auto *collision_source = collision_jumps()) {
+    auto &source = *collision_source;
     for (const auto &entry : source) {
       std::array<double, 6> &t = taken[entry.first];
       for (int d = 0; d < 6; d++) t[d] += entry.second[d];
@@ -833,6 +833,29 @@ double FixLbIbm::compute_vector(int n)
   return diagnostics_[n];
 }
 
+// "dx": the lattice spacing, "viscosity": the dynamic viscosity mu (distance and viscosity units,
+// scalars); read by pair_style wet/stereo and fix wall/wet/stereo for the detection gap and mu fluid
+void *FixLbIbm::extract(const char *name, int &dim)
+{
+  dim = 0;
+  if (strcmp(name, "dx") == 0) return &dx_;
+  if (strcmp(name, "viscosity") == 0) return &mu_;
+  return nullptr;
+}
+
+// the velocity changes by the impulses of the wet collision styles not yet taken by a lattice step,
+// held by their internal fix WET_STEREO_COLLIDE (Fix::extract "impulse_jumps"); nullptr without it
+std::map<tagint, std::array<double, 6>> *FixLbIbm::collision_jumps() const
+{
+  const int icollide = modify->find_fix(kCollisionFix);
+  if (icollide < 0) return nullptr;
+  int dim = -1;
+  void *jumps = modify->fix[icollide]->extract("impulse_jumps", dim);
+  if (!jumps || dim != 0)
+    error->all(FLERR, "{}: fix {} does not provide its impulse_jumps", kStyle, kCollisionFix);
+  return static_cast<std::map<tagint, std::array<double, 6>> *>(jumps);
+}
+
 // VTK XML image data: one piece per rank (.vti) and a .pvti that ParaView opens. A lattice node is a
 // VTK cell (the nodes sit at cell centres), so the values are cell data and the image's points are
 // the cell corners, from boxlo with spacing dx; velocity and density in LAMMPS units.
@@ -937,9 +960,8 @@ void FixLbIbm::write_restart_file(const char *file)
       // impulses not yet seen by a lattice step
       const std::array<double, 6> none{};
       const std::array<double, 6> *jump = &none;
-      const int icollide = modify->find_fix(FixWetStereoCollide::kId);
-      if (icollide >= 0) {
-        auto &source = static_cast<FixWetStereoCollide *>(modify->fix[icollide])->impulse_jumps;
+      if (auto *collision_source = collision_jumps()) {
+        auto &source = *collision_source;
         auto found = source.find(entry.first);
         if (found != source.end()) jump = &found->second;
       }

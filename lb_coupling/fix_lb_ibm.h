@@ -41,9 +41,7 @@ class FixLbIbm : public Fix {
   double compute_vector(int) override;
   void write_restart_file(const char *) override;
   double memory_usage() override;
-
-  double lattice_spacing() const { return dx_; }
-  double viscosity() const { return mu_; }
+  void *extract(const char *, int &) override;
 
  private:
   double rho_f_, mu_, dx_;
@@ -108,6 +106,7 @@ class FixLbIbm : public Fix {
   double **hydro_;    // per-atom output: hydrodynamic force and torque of the last lattice step
   bigint coupling_steps_;
 
+  std::map<tagint, std::array<double, 6>> *collision_jumps() const;
   void make_coupler();
   void gather_spheres();
   void couple();

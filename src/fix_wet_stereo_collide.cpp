@@ -575,3 +575,12 @@ double FixWetStereoCollide::memory_usage()
 {
   return 6.0 * nmax_ * sizeof(double);
 }
+
+// "impulse_jumps": &impulse_jumps, a std::map<tagint, std::array<double, 6>> (dim 0), for fix
+// lb/ibm, which takes the velocity changes out of it
+void *FixWetStereoCollide::extract(const char *name, int &dim)
+{
+  dim = 0;
+  if (strcmp(name, "impulse_jumps") == 0) return &impulse_jumps;
+  return nullptr;
+}

@@ -69,6 +69,7 @@ class FixWetStereoCollide : public Fix {
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
   double memory_usage() override;
+  void *extract(const char *, int &) override;
 
   const std::vector<ImpactRow> &impacts() const { return rows_; }
 

@@ -6,11 +6,12 @@
 
 #include "comm.h"
 #include "error.h"
-#include "fix_lb_ibm.h"
+#include "fix.h"
 #include "modify.h"
 #include "utils.h"
 
 #include <cstring>
+#include <optional>
 
 using namespace LAMMPS_NS;
 using WETLB::Collision::ImpactModel;
@@ -98,18 +99,34 @@ WetStereoSettings WetStereoSettings::merged(const WetStereoSettings &fallback) c
 }
 
 namespace {
-// the fluid, if a fix lb/ibm is defined
-FixLbIbm *find_fluid(LAMMPS *lmp)
+// lattice spacing and dynamic viscosity of the fluid
+struct Fluid {
+  double dx, mu;
+  double lattice_spacing() const { return dx; }
+  double viscosity() const { return mu; }
+};
+
+// the fluid, if a fix lb/ibm is defined, read through Fix::extract
+std::optional<Fluid> find_fluid(LAMMPS *lmp)
 {
   const int ifix = lmp->modify->find_fix_by_style("^lb/ibm");
-  return ifix < 0 ? nullptr : dynamic_cast<FixLbIbm *>(lmp->modify->fix[ifix]);
+  if (ifix < 0) return std::nullopt;
+  Fix *fix = lmp->modify->fix[ifix];
+  int dim = -1;
+  const auto *dx = static_cast<const double *>(fix->extract("dx", dim));
+  const bool dx_ok = dx && dim == 0;
+  const auto *mu = static_cast<const double *>(fix->extract("viscosity", dim));
+  if (!dx_ok || !mu || dim != 0)
+    lmp->error->all(FLERR, "Fix {} (style {}) does not provide dx and viscosity", fix->id,
+                    fix->style);
+  return Fluid{*dx, *mu};
 }
 }    // namespace
 
 ImpactModel WetStereoSettings::model(LAMMPS *lmp, const char *style) const
 {
   ImpactModel m;
-  FixLbIbm *fluid = find_fluid(lmp);
+  const auto fluid = find_fluid(lmp);
   double mu = this->mu;
   if (mu_from_fluid) {
     if (!fluid)
