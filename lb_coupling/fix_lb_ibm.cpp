@@ -13,6 +13,8 @@
 #include "group.h"
 #include "memory.h"
 #include "modify.h"
+#include "neighbor.h"
+#include "pair.h"
 #include "update.h"
 #include "utils.h"
 
@@ -228,6 +230,7 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
 FixLbIbm::~FixLbIbm()
 {
   memory->destroy(hydro_);
+  if (ghost_cutoff_ > 0.0 && comm->cutghostuser == ghost_cutoff_) comm->cutghostuser = 0.0;
 }
 
 int FixLbIbm::setmask()
@@ -319,6 +322,27 @@ void FixLbIbm::init()
   for (int i = 0; i < modify->nfix; i++)
     if (utils::strmatch(modify->fix[i]->style, "^gravity")) gravity_.push_back(modify->fix[i]);
   if (group->count(igroup) > 0 || !pending_inner_.empty()) make_coupler();
+  set_ghost_cutoff();
+}
+
+// Without a pair style (and a comm_modify cutoff) LAMMPS's communication cutoff is 0, and Comm warns
+// that no ghost atoms are made and atoms may get lost. This fix needs no ghost atoms (the coupling
+// gathers the owned spheres on every rank), and atoms still migrate to the neighbouring subdomains
+// when LAMMPS reneighbors. It sets the cutoff a pair style of touching spheres would have: the largest
+// sphere diameter plus the neighbor skin (one dx plus the skin without spheres). Its value is taken
+// back when a pair style or the user sets a cutoff, and when the fix is deleted.
+void FixLbIbm::set_ghost_cutoff()
+{
+  if (ghost_cutoff_ > 0.0 && comm->cutghostuser == ghost_cutoff_) comm->cutghostuser = 0.0;
+  ghost_cutoff_ = 0.0;
+  if (comm->mode != Comm::SINGLE || comm->cutghostuser > 0.0) return;
+  if (force->pair && force->pair->cutforce > 0.0) return;
+  double rmax = 0.0, all_rmax = 0.0;
+  if (atom->radius_flag)
+    for (int i = 0; i < atom->nlocal; i++) rmax = std::max(rmax, atom->radius[i]);
+  MPI_Allreduce(&rmax, &all_rmax, 1, MPI_DOUBLE, MPI_MAX, world);
+  ghost_cutoff_ = std::max(2.0 * all_rmax, dx_) + neighbor->skin;
+  comm->cutghostuser = ghost_cutoff_;
 }
 
 void FixLbIbm::make_coupler()

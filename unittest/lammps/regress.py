@@ -8,6 +8,7 @@ Each case in regression.json runs a LAMMPS input under mpirun and is judged by
   - for "restart" cases, a run of 2N steps against N steps, write_restart, read_restart, N steps,
   - with "reference_case", against another case's reference log (the same flow by another scheme),
   - with "baseline", against the thermo of the same input run with other arguments,
+  - with "forbid", strings (e.g. warnings) that must not appear in the output of the run,
   - for error cases, the ERROR: message LAMMPS must stop with.
 
 Usage:
@@ -258,6 +259,10 @@ def run_case(args, name, case):
                 failures.append(f"lmp exited with {rc}:\n{screen[-3000:]}")
             if "nan" in log.lower().split() or re.search(r"\bnan\b", log, re.I):
                 failures.append("the log contains NaN")
+            for text in case.get("forbid", []):
+                found = [line for line in (screen + log).splitlines() if text in line]
+                if found:
+                    failures.append(f"the output contains {text!r}: {found[0]}")
         elapsed = time.time() - start
         if failures:
             return failures, notes
