@@ -107,7 +107,8 @@ class FixLbIbm : public Fix {
   bigint coupling_steps_;
 
   std::map<tagint, std::array<double, 6>> *collision_jumps() const;
-  double ghost_cutoff_ = 0.0;    // communication cutoff this fix set (0: none), see set_ghost_cutoff
+  // the communication cutoff this fix set (0: none), see set_ghost_cutoff()
+  double ghost_cutoff_ = 0.0;
   void set_ghost_cutoff();
   void make_coupler();
   void gather_spheres();
