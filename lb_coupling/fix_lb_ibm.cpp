@@ -5,8 +5,6 @@
 #include "fix_lb_ibm.h"
 #include "fluid_grid_aa.h"
 
-#include "fix_wet_stereo_collide.h"
-
 #include "atom.h"
 #include "comm.h"
 #include "domain.h"
@@ -15,6 +13,8 @@
 #include "group.h"
 #include "memory.h"
 #include "modify.h"
+#include "neighbor.h"
+#include "pair.h"
 #include "update.h"
 #include "utils.h"
 
@@ -34,6 +34,9 @@ using WETLB::LB::D3Q19;
 using WETLB::LB::FluidGrid;
 
 static const char *const kStyle = "Fix lb/ibm";
+// ID of the internal fix of pair_style wet/stereo and fix wall/wet/stereo that holds the velocity
+// changes of their impulses (FixWetStereoCollide::kId)
+static const char *const kCollisionFix = "WET_STEREO_COLLIDE";
 
 namespace {
 // a box length within this relative tolerance of a whole number of dx is accepted
@@ -254,6 +257,7 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
 FixLbIbm::~FixLbIbm()
 {
   memory->destroy(hydro_);
+  if (ghost_cutoff_ > 0.0 && comm->cutghostuser == ghost_cutoff_) comm->cutghostuser = 0.0;
 }
 
 int FixLbIbm::setmask()
@@ -345,6 +349,27 @@ void FixLbIbm::init()
   for (int i = 0; i < modify->nfix; i++)
     if (utils::strmatch(modify->fix[i]->style, "^gravity")) gravity_.push_back(modify->fix[i]);
   if (group->count(igroup) > 0 || !pending_inner_.empty()) make_coupler();
+  set_ghost_cutoff();
+}
+
+// Without a pair style (and a comm_modify cutoff) LAMMPS's communication cutoff is 0, and Comm warns
+// that no ghost atoms are made and atoms may get lost. This fix needs no ghost atoms (the coupling
+// gathers the owned spheres on every rank), and atoms still migrate to the neighbouring subdomains
+// when LAMMPS reneighbors. It sets the cutoff a pair style of touching spheres would have: the largest
+// sphere diameter plus the neighbor skin (one dx plus the skin without spheres). Its value is taken
+// back when a pair style or the user sets a cutoff, and when the fix is deleted.
+void FixLbIbm::set_ghost_cutoff()
+{
+  if (ghost_cutoff_ > 0.0 && comm->cutghostuser == ghost_cutoff_) comm->cutghostuser = 0.0;
+  ghost_cutoff_ = 0.0;
+  if (comm->mode != Comm::SINGLE || comm->cutghostuser > 0.0) return;
+  if (force->pair && force->pair->cutforce > 0.0) return;
+  double rmax = 0.0, all_rmax = 0.0;
+  if (atom->radius_flag)
+    for (int i = 0; i < atom->nlocal; i++) rmax = std::max(rmax, atom->radius[i]);
+  MPI_Allreduce(&rmax, &all_rmax, 1, MPI_DOUBLE, MPI_MAX, world);
+  ghost_cutoff_ = std::max(2.0 * all_rmax, dx_) + neighbor->skin;
+  comm->cutghostuser = ghost_cutoff_;
 }
 
 void FixLbIbm::make_coupler()
@@ -588,9 +613,8 @@ void FixLbIbm::couple()
   // units), taken from its internal fix (every rank holds them all)
   std::map<tagint, std::array<double, 6>> taken;
   taken.swap(pending_jumps_);
-  const int icollide = modify->find_fix(FixWetStereoCollide::kId);
-  if (icollide >= 0) {
-    auto &source = static_cast<FixWetStereoCollide *>(modify->fix[icollide])->impulse_jumps;
+  if (auto *collision_source = collision_jumps()) {
+    auto &source = *collision_source;
     for (const auto &entry : source) {
       std::array<double, 6> &t = taken[entry.first];
       for (int d = 0; d < 6; d++) t[d] += entry.second[d];
@@ -865,6 +889,29 @@ double FixLbIbm::compute_vector(int n)
   return diagnostics_[n];
 }
 
+// "dx": the lattice spacing, "viscosity": the dynamic viscosity mu (distance and viscosity units,
+// scalars); read by pair_style wet/stereo and fix wall/wet/stereo for the detection gap and mu fluid
+void *FixLbIbm::extract(const char *name, int &dim)
+{
+  dim = 0;
+  if (strcmp(name, "dx") == 0) return &dx_;
+  if (strcmp(name, "viscosity") == 0) return &mu_;
+  return nullptr;
+}
+
+// the velocity changes by the impulses of the wet collision styles not yet taken by a lattice step,
+// held by their internal fix WET_STEREO_COLLIDE (Fix::extract "impulse_jumps"); nullptr without it
+std::map<tagint, std::array<double, 6>> *FixLbIbm::collision_jumps() const
+{
+  const int icollide = modify->find_fix(kCollisionFix);
+  if (icollide < 0) return nullptr;
+  int dim = -1;
+  void *jumps = modify->fix[icollide]->extract("impulse_jumps", dim);
+  if (!jumps || dim != 0)
+    error->all(FLERR, "{}: fix {} does not provide its impulse_jumps", kStyle, kCollisionFix);
+  return static_cast<std::map<tagint, std::array<double, 6>> *>(jumps);
+}
+
 // VTK XML image data: one piece per rank (.vti) and a .pvti that ParaView opens. A lattice node is a
 // VTK cell (the nodes sit at cell centres), so the values are cell data and the image's points are
 // the cell corners, from boxlo with spacing dx; velocity and density in LAMMPS units.
@@ -969,9 +1016,8 @@ void FixLbIbm::write_restart_file(const char *file)
       // impulses not yet seen by a lattice step
       const std::array<double, 6> none{};
       const std::array<double, 6> *jump = &none;
-      const int icollide = modify->find_fix(FixWetStereoCollide::kId);
-      if (icollide >= 0) {
-        auto &source = static_cast<FixWetStereoCollide *>(modify->fix[icollide])->impulse_jumps;
+      if (auto *collision_source = collision_jumps()) {
+        auto &source = *collision_source;
         auto found = source.find(entry.first);
         if (found != source.end()) jump = &found->second;
       }
