@@ -251,6 +251,7 @@ def main():
     parser.add_argument("--case", nargs="*", help="only these case names")
     parser.add_argument("--flow", default="potential", choices=["potential", "rigid", "forced"])
     parser.add_argument("--no-plot", action="store_true")
+    parser.add_argument("--rst", help="also write the table as an RST list-table to this file")
     parser.add_argument("--reuse", action="store_true",
                         help="analyse the rows kept in --out by an earlier run instead of running")
     args = parser.parse_args()
@@ -283,12 +284,30 @@ def main():
                                 f"{model:.4f}")
     if not args.no_plot:
         plot(results, args.out)
+    if args.rst:
+        write_rst(results, args.rst)
     if failures:
         print("FAILED:\n  " + "\n  ".join(failures))
         sys.exit(1)
     if args.set == "test":
         print(f"all within {E_TOLERANCE:.0%} of e(St) and {LOSS_TOLERANCE:.0%} of the approach "
               "loss")
+
+
+def write_rst(results, path):
+    cols = ["case", "St", "loss", "Brenner + far", "e_3", "e_eff", "e(St)", "e_eff / e(St)",
+            "Basset only"]
+    lines = [".. list-table::", "   :header-rows: 1", ""]
+    lines.append("   * - " + "\n     - ".join(cols))
+    for c, r in results:
+        nan = float("nan")
+        ratio = r["e_eff"] / r["e_law"] if r["e_law"] > 0 else nan
+        vals = [c["name"], f"{r['St']:.1f}", f"{r['loss']:.3f}", f"{r.get('brenner_sn', nan):.3f}",
+                f"{r.get('e_3', nan):.3f}", f"{r['e_eff']:.3f}", f"{r['e_law']:.3f}",
+                f"{ratio:.3f}", f"{r.get('e_hist', nan):.3f}"]
+        lines.append("   * - " + "\n     - ".join(v.replace("nan", "-") for v in vals))
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
 
 
 def plot(results, out):
