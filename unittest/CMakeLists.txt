@@ -67,6 +67,12 @@ add_test(NAME examples.fluid_channel
          COMMAND ${CMAKE_COMMAND} -E env WETLB_OUTPUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/fluid_channel
                  ${CMAKE_SOURCE_DIR}/examples/fluid/run.sh 2 $<TARGET_FILE:lmp> --check 6.25e-4)
 set_tests_properties(examples.fluid_channel PROPERTIES PROCESSORS 2 TIMEOUT 300)
+# wet collisions inside the fluid: rebound against the law and approach against Brenner
+add_test(NAME examples.wet_rebound
+         COMMAND ${WETLB_PYTHON} ${CMAKE_SOURCE_DIR}/examples/coupling/wet_rebound.py
+                 --lmp $<TARGET_FILE:lmp> --set test --no-plot
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/wet_rebound)
+set_tests_properties(examples.wet_rebound PROPERTIES PROCESSORS 2 TIMEOUT 900)
 # validation of the immersed-boundary coupling against published and analytic numbers
 foreach(_case zick_homsy torque shear stability settling)
   add_test(NAME ib.${_case}

@@ -24,8 +24,9 @@ and plots e_eff against the law curves (wet_rebound.png) and gap and speed aroun
 case (wet_rebound_trajectory.png).
   wet_rebound.py [--lmp LMP] [--np N] [--out DIR] [--set quick|full|test] [--case NAME ...]
                  [--flow potential|rigid|forced] [--reuse]
-The test set (ctest examples.wet_rebound) checks |e_eff/e_law - 1| and the approach loss against
-Brenner, with the tolerances below.
+The test set (ctest examples.wet_rebound) checks |e_eff/e_law - 1| <= 0.10 (the issue's 10 %; the
+measured ratios of these cases are 0.94-0.97), the wall's approach loss within 20 % of Brenner +
+far field (measured 4-7 %), and below St_c no rebound with the gap held at 1 dx.
 """
 import argparse
 import json
@@ -50,7 +51,8 @@ def case(geom, d, ratio, st, law="linear"):
 
 
 SETS = {
-    "test": [case("wall", 12, 8, 30), case("wall", 12, 8, 120), case("pair", 12, 8, 60)],
+    "test": [case("wall", 12, 8, 30), case("wall", 12, 8, 120), case("pair", 12, 8, 60),
+             case("wall", 12, 8, 5)],
     "quick": [case("wall", 12, 8, s) for s in (5, 15, 30, 60, 120, 250, 500)] +
              [case("wall", 12, 2, s) for s in (15, 60)] +
              [case("wall", d, 8, 60) for d in (8, 16)] +
@@ -276,11 +278,17 @@ def main():
                                  f"{r['gap_end']:.3f} dx" if "gap_end" in r else ""),
               flush=True)
         if args.set == "test":
-            if r["e_law"] > 0 and abs(ratio - 1.0) > E_TOLERANCE:
+            if r["e_law"] > 0 and not abs(ratio - 1.0) <= E_TOLERANCE:
                 failures.append(f"{c['name']}: e_eff/e_law = {ratio:.3f}")
+            if r["e_law"] == 0 and not (r["e_eff"] == 0 or math.isnan(r["e_eff"])):
+                failures.append(f"{c['name']}: a rebound ({r['e_eff']:.3f}) below St_c")
+            if "gap_min" in r and not (r["gap_min"] > 0.9 and abs(r["gap_end"] - 1.0) < 0.05):
+                failures.append(f"{c['name']}: at rest below St_c the gap must stay ~1 dx "
+                                f"(smallest {r['gap_min']:.3f}, last {r['gap_end']:.3f})")
             model = r.get("brenner_sn", float("nan"))
-            if not abs(r["loss"] / model - 1.0) <= LOSS_TOLERANCE:
-                failures.append(f"{c['name']}: approach loss {r['loss']:.4f}, Brenner + SN "
+            if c["geom"] == "wall" and r["e_law"] > 0 and \
+                    not abs(r["loss"] / model - 1.0) <= LOSS_TOLERANCE:
+                failures.append(f"{c['name']}: approach loss {r['loss']:.4f}, Brenner + far "
                                 f"{model:.4f}")
     if not args.no_plot:
         plot(results, args.out)
@@ -335,6 +343,9 @@ def plot(results, out):
         ax.plot(r["St"], r["e_eff"], m, color=col, mfc="none" if c["ratio"] != 8 else col,
                 label=None if lab in seen else lab)
         seen.add(lab)
+        ax.plot(r["St"], r["e_3"], "x", color="0.3", ms=5,
+                label=None if "e3" in seen else "first 3 steps after the impulse")
+        seen.add("e3")
     ax.set_xscale("log")
     ax.set_xlabel("St of the approach velocity at a gap of d/2")
     ax.set_ylabel("e_eff = rebound over 0.05 d / approach at d/2")
