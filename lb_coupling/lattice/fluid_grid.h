@@ -163,7 +163,6 @@ namespace LB {
     int n_[3];
     std::size_t nodes_;
     std::vector<Real> f_, next_;
-    std::vector<double> work_;         // moments of one row
     std::vector<Real> halo_buffer_;    // one face, for copy_periodic
     long offset_[D3Q19::Q];            // index offset of the source node x - c_q
 

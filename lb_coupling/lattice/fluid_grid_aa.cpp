@@ -51,7 +51,6 @@ namespace LB {
     constexpr int Q = D3Q19::Q;
     const std::size_t stride = nodes_;
     const int nx = n_[0];
-    if (OP == CollisionOperator::Regularized) work_.resize(16 * static_cast<std::size_t>(nx));
     const double wm = OP == CollisionOperator::TRT ? p.omega_minus : p.omega_plus;
     Real *f = f_.data();
     const Real *src[Q];
@@ -74,7 +73,7 @@ namespace LB {
         if (forced)
           for (int c = 0; c < 3; c++) field[c] = field_[c].data() + row;
         ok &= detail::collide_row<OP, Real>(nx, src, dst, force, field, forced, p.omega_plus, wm,
-                                            work_.data(), usq_limit);
+                                            usq_limit);
       }
     return ok;
   }

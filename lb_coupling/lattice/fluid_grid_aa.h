@@ -106,7 +106,6 @@ namespace LB {
     int n_[3];
     std::size_t nodes_;
     std::vector<Real> f_;
-    std::vector<double> work_;
     std::vector<Real> halo_buffer_;
     long offset_[D3Q19::Q];    // index offset of the node x - c_q
     int parity_ = 0;

@@ -9,6 +9,8 @@
 
 #include "fluid_grid.h"
 
+#include <utility>
+
 namespace WETLB {
 namespace LB {
   namespace detail {
@@ -103,110 +105,201 @@ namespace LB {
       return bad == 0;
     }
 
-    // The regularized operator along a row in two passes: the moments up to second order of the
-    // pulled populations (every direction in registers), then each pair of opposite directions from
-    // the equilibrium, the Hermite projection of the non-equilibrium part and the source.
+    // Compile-time sums over the components of a lattice velocity (coefficients -1, 0 or 1): the
+    // terms with a zero coefficient are left out of the code, as the compiler may not drop a
+    // product by 0.0 itself (0 * x is not 0 for an infinite or NaN x).
+    template <int C> [[gnu::always_inline]] inline void acc(double &s, double x)
+    {
+      static_assert(C >= -1 && C <= 1, "coefficient -1, 0 or 1");
+      if constexpr (C > 0) s += x;
+      else if constexpr (C < 0) s -= x;
+    }
+    // s + A x + B y + C z
+    template <int A, int B, int C>
+    [[gnu::always_inline]] inline double add_dot(double s, double x, double y, double z)
+    {
+      acc<A>(s, x);
+      acc<B>(s, y);
+      acc<C>(s, z);
+      return s;
+    }
+    // A x + B y + C z, not all of A, B, C zero
+    template <int A, int B, int C> [[gnu::always_inline]] inline double dot(double x, double y, double z)
+    {
+      static_assert(A != 0 || B != 0 || C != 0, "a moving direction");
+      if constexpr (A != 0) return add_dot<0, B, C>(A * x, x, y, z);
+      else if constexpr (B != 0) return add_dot<0, 0, C>(B * y, x, y, z);
+      else return C * z;
+    }
+
+    // What the regularized operator needs of a node to write a pair of opposite directions
+    struct RegularizedNode {
+      double a;                  // rho (1 - 3/2 u.u) - 3 (1 - omega/2) u.F - shift
+      double h;                  // 9/2 rho
+      double ux, uy, uz;         // velocity (with the half-force shift)
+      double fx, fy, fz;         // force
+      double jx, jy, jz;         // j + F
+      double xf, yf, zf;         // (1 - omega) 9/2 Q_q : Pi_neq for the faces (c = x, y, z) ...
+      double xye, xze, yze;      // ... the diagonal part for the edges (xy, xz, yz) ...
+      double xy2, xz2, yz2;      // ... and (1 - omega) 9/2 2 Pi_neq_ab for their off-diagonal part
+    };
+
+    // (1 - omega) 9/2 Q_q : Pi_neq = (1 - omega) 9/2 (sum_ab c_a c_b Pi_ab - cs2 tr Pi) of the
+    // direction c = (X, Y, Z)
+    template <int X, int Y, int Z>
+    [[gnu::always_inline]] inline double qpi(const RegularizedNode &n)
+    {
+      constexpr int xx = X * X, yy = Y * Y, zz = Z * Z;
+      double diag;
+      if constexpr (xx && yy && !zz) diag = n.xye;
+      else if constexpr (xx && zz && !yy) diag = n.xze;
+      else if constexpr (yy && zz && !xx) diag = n.yze;
+      else if constexpr (xx && !yy && !zz) diag = n.xf;
+      else if constexpr (yy && !xx && !zz) diag = n.yf;
+      else {
+        static_assert(zz && !xx && !yy, "a D3Q19 direction");
+        diag = n.zf;
+      }
+      return add_dot<X * Y, X * Z, Y * Z>(diag, n.xy2, n.xz2, n.yz2);
+    }
+
+    // Directions q and q + 1 (opposite) of the regularized operator, split into parts even and odd
+    // in c. collide<Regularized> (collision.h) writes
+    //   f*_q = f_eq + (1 - omega) w_q (9/2 Q_q : Pi_neq - 3/2 c_q . F) + (1 - omega/2) S_q,
+    //   S_q = w_q [3 (c_q - u) + 9 (c_q . u) c_q] . F;
+    // its even part is w_q [rho (1 - 3/2 u.u) - 3 (1 - omega/2) u.F + 9/2 rho (c.u)^2
+    //   + 9 (1 - omega/2) (c.u)(c.F) + (1 - omega) 9/2 Q_q : Pi_neq],
+    // its odd part w_q [3 rho c.u + (3 (1 - omega/2) - 3/2 (1 - omega)) c.F] = 3 w_q c.(j + F)
+    // (rho u = j + F/2): the momentum changes by exactly F.
+    template <int q>
+    [[gnu::always_inline]] inline void regularized_pair(const RegularizedNode &n, double k9,
+                                                       double out[D3Q19::Q])
+    {
+      constexpr int cx = D3Q19::c[q][0], cy = D3Q19::c[q][1], cz = D3Q19::c[q][2];
+      static_assert(D3Q19::opposite[q] == q + 1, "pairs q, q + 1");
+      constexpr double w = D3Q19::w[q], w3 = 3.0 * D3Q19::w[q];
+      const double cu = dot<cx, cy, cz>(n.ux, n.uy, n.uz);
+      const double cf = dot<cx, cy, cz>(n.fx, n.fy, n.fz);
+      const double cj = dot<cx, cy, cz>(n.jx, n.jy, n.jz);
+      const double even = w * (n.a + cu * (n.h * cu + k9 * cf) + qpi<cx, cy, cz>(n));
+      const double odd = w3 * cj;
+      out[q] = even + odd;
+      out[q + 1] = even - odd;
+    }
+
+    template <std::size_t... k>
+    [[gnu::always_inline]] inline void regularized_pairs(const RegularizedNode &n, double k9,
+                                                        double out[D3Q19::Q],
+                                                        std::index_sequence<k...>)
+    {
+      (regularized_pair<2 * k + 1>(n, k9, out), ...);
+    }
+
+    // Moments up to second order of the 19 populations f, from the sums fp and differences fm of
+    // the 9 pairs of opposite directions: rho, j, and Pi = sum_q f_q c_q c_q (xx yy zz xy xz yz)
+    template <std::size_t... k>
+    [[gnu::always_inline]] inline void pair_moments(const double f[D3Q19::Q], double &rho,
+                                                    double j[3], double pi[6],
+                                                    std::index_sequence<k...>)
+    {
+      const double fp[] = {(f[2 * k + 1] + f[2 * k + 2])...};
+      const double fm[] = {(f[2 * k + 1] - f[2 * k + 2])...};
+      // each sum starts from -0.0, which the compiler drops (-0.0 + x is x for every x)
+      rho = f[0];
+      j[0] = j[1] = j[2] = -0.0;
+      for (int d = 0; d < 6; d++) pi[d] = -0.0;
+      ((rho += fp[k]), ...);
+      (acc<D3Q19::c[2 * k + 1][0]>(j[0], fm[k]), ...);
+      (acc<D3Q19::c[2 * k + 1][1]>(j[1], fm[k]), ...);
+      (acc<D3Q19::c[2 * k + 1][2]>(j[2], fm[k]), ...);
+      (acc<D3Q19::c[2 * k + 1][0] * D3Q19::c[2 * k + 1][0]>(pi[0], fp[k]), ...);
+      (acc<D3Q19::c[2 * k + 1][1] * D3Q19::c[2 * k + 1][1]>(pi[1], fp[k]), ...);
+      (acc<D3Q19::c[2 * k + 1][2] * D3Q19::c[2 * k + 1][2]>(pi[2], fp[k]), ...);
+      (acc<D3Q19::c[2 * k + 1][0] * D3Q19::c[2 * k + 1][1]>(pi[3], fp[k]), ...);
+      (acc<D3Q19::c[2 * k + 1][0] * D3Q19::c[2 * k + 1][2]>(pi[4], fp[k]), ...);
+      (acc<D3Q19::c[2 * k + 1][1] * D3Q19::c[2 * k + 1][2]>(pi[5], fp[k]), ...);
+    }
+
+    // The regularized operator along a row in one pass, as collide_row_fused: the 19 pulled
+    // populations of a node in registers, their moments up to second order from the sums and
+    // differences of opposite pairs, the non-equilibrium stress Pi_neq = Pi - rho (cs2 I + u u)
+    // (the second moment of the second-order equilibrium, exact on D3Q19, with the velocity
+    // u = (j + F/2)/rho of Guo's forcing, as collide<Regularized>), then each pair of opposite
+    // directions from its even and odd parts. The terms of every sum over the components of a
+    // lattice velocity are chosen at compile time. FIELD: the row's nodes add their own force
+    // density field[c][i] to the uniform force.
     template <bool FIELD, typename Real>
-    bool collide_row_regularized(int nx, const Real *const src[D3Q19::Q], Real *const dst[D3Q19::Q],
-                                 const double force[3], const double *const field[3],
-                                 double omega, double *work, double usq_limit)
+    inline bool collide_row_regularized(int nx, const Real *const src[D3Q19::Q],
+                                        Real *const dst[D3Q19::Q], const double force[3],
+                                        const double *const field[3], double omega,
+                                        double usq_limit)
     {
       int bad = 0;
       constexpr int Q = D3Q19::Q;
       constexpr double shift = FluidGridT<Real>::kShift;
+      constexpr double cs2 = D3Q19::cs2, w0 = D3Q19::w[0];
+      const double *__restrict gx = field[0];
+      const double *__restrict gy = field[1];
+      const double *__restrict gz = field[2];
       const double sp = 1.0 - 0.5 * omega;
-      double *__restrict rho = work;
-      double *__restrict ux = rho + nx;
-      double *__restrict uy = ux + nx;
-      double *__restrict uz = uy + nx;
-      double *__restrict pxx = uz + nx;
-      double *__restrict pyy = pxx + nx;
-      double *__restrict pzz = pyy + nx;
-      double *__restrict pxy = pzz + nx;
-      double *__restrict pxz = pxy + nx;
-      double *__restrict pyz = pxz + nx;
-      double *__restrict usq = pyz + nx;
-      double *__restrict uf = usq + nx;
-      double *__restrict trace = uf + nx;
-      double *__restrict gx = trace + nx;    // the force of each node
-      double *__restrict gy = gx + nx;
-      double *__restrict gz = gy + nx;
-      for (int i = 0; i < nx; i++) {
-        gx[i] = FIELD ? force[0] + field[0][i] : force[0];
-        gy[i] = FIELD ? force[1] + field[1][i] : force[1];
-        gz[i] = FIELD ? force[2] + field[2][i] : force[2];
-      }
+      const double k3 = 3.0 * sp, k9 = 9.0 * sp;
+      // w_q / (2 cs^4) = 9/2 w_q
+      const double m = 4.5 * (1.0 - omega), m2 = 2.0 * m, mt = -cs2 * m;
       const Real *__restrict s[Q];
-      for (int q = 0; q < Q; q++) s[q] = src[q];
+      Real *__restrict d[Q];
+#pragma GCC unroll 19
+      for (int q = 0; q < Q; q++) {
+        s[q] = src[q];
+        d[q] = dst[q];
+      }
+#pragma GCC ivdep
       for (int i = 0; i < nx; i++) {
-        double r = 0.0, x = 0.0, y = 0.0, z = 0.0, xx = 0.0, yy = 0.0, zz = 0.0, xy = 0.0, xz = 0.0,
-               yz = 0.0;
+        double f[Q], out[Q], rho, j[3], pi[6];
+        RegularizedNode n;
+        n.fx = FIELD ? force[0] + gx[i] : force[0];
+        n.fy = FIELD ? force[1] + gy[i] : force[1];
+        n.fz = FIELD ? force[2] + gz[i] : force[2];
 #pragma GCC unroll 19
         for (int q = 0; q < Q; q++) {
-          const double g = static_cast<double>(s[q][i]) + shift * D3Q19::w[q];
-          const int cx = D3Q19::c[q][0], cy = D3Q19::c[q][1], cz = D3Q19::c[q][2];
-          r += g;
-          x += cx * g;
-          y += cy * g;
-          z += cz * g;
-          xx += cx * cx * g;
-          yy += cy * cy * g;
-          zz += cz * cz * g;
-          xy += cx * cy * g;
-          xz += cx * cz * g;
-          yz += cy * cz * g;
+          f[q] = static_cast<double>(s[q][i]);
+          if constexpr (shift != 0.0) f[q] += shift * D3Q19::w[q];
         }
-        const double inv = 1.0 / r;
-        const double fx = gx[i], fy = gy[i], fz = gz[i];
-        const double u = (x + 0.5 * fx) * inv, v = (y + 0.5 * fy) * inv, w = (z + 0.5 * fz) * inv;
-        rho[i] = r;
-        ux[i] = u;
-        uy[i] = v;
-        uz[i] = w;
-        usq[i] = u * u + v * v + w * w;
-        uf[i] = u * fx + v * fy + w * fz;
-        bad |= !(usq[i] <= usq_limit);
+        pair_moments(f, rho, j, pi, std::make_index_sequence<9>());
+        const double inv = 1.0 / rho;
+        const double ux = (j[0] + 0.5 * n.fx) * inv, uy = (j[1] + 0.5 * n.fy) * inv,
+                     uz = (j[2] + 0.5 * n.fz) * inv;
+        const double usq = ux * ux + uy * uy + uz * uz;
+        const double uf = ux * n.fx + uy * n.fy + uz * n.fz;
+        bad |= !(usq <= usq_limit);    // also true for NaN
         // Pi_neq = Pi - rho cs2 I - rho u u
-        pxx[i] = xx - r * (D3Q19::cs2 + u * u);
-        pyy[i] = yy - r * (D3Q19::cs2 + v * v);
-        pzz[i] = zz - r * (D3Q19::cs2 + w * w);
-        pxy[i] = xy - r * u * v;
-        pxz[i] = xz - r * u * w;
-        pyz[i] = yz - r * v * w;
-        trace[i] = pxx[i] + pyy[i] + pzz[i];
-      }
-      {
-        Real *__restrict d0 = dst[0];
-        const double w0 = D3Q19::w[0];
-        for (int i = 0; i < nx; i++) {
-          const double feq = w0 * rho[i] * (1.0 - 1.5 * usq[i]);
-          d0[i] = static_cast<Real>(feq + (1.0 - omega) * w0 * (-4.5 * D3Q19::cs2 * trace[i]) +
-                                    sp * w0 * (-3.0 * uf[i]) - shift * w0);
-        }
-      }
-      for (int q = 1; q < Q; q += 2) {
-        Real *__restrict dq = dst[q];
-        Real *__restrict dr = dst[q + 1];
-        const double cx = D3Q19::c[q][0], cy = D3Q19::c[q][1], cz = D3Q19::c[q][2];
-        const double w = D3Q19::w[q];
-        const double c2[6] = {cx * cx, cy * cy, cz * cz, 2 * cx * cy, 2 * cx * cz, 2 * cy * cz};
-        for (int i = 0; i < nx; i++) {
-          const double cf = cx * gx[i] + cy * gy[i] + cz * gz[i];
-          const double cu = cx * ux[i] + cy * uy[i] + cz * uz[i];
-          const double even_eq = w * rho[i] * (1.0 + 4.5 * cu * cu - 1.5 * usq[i]);
-          const double odd_eq = w * rho[i] * 3.0 * cu;
-          const double even_src = w * (-3.0 * uf[i] + 9.0 * cu * cf);
-          const double odd_src = w * 3.0 * cf;
-          const double qpi = c2[0] * pxx[i] + c2[1] * pyy[i] + c2[2] * pzz[i] + c2[3] * pxy[i] +
-              c2[4] * pxz[i] + c2[5] * pyz[i] - D3Q19::cs2 * trace[i];
-          // first-order part of f - f_eq, 3 w c . (j - rho u) = -3/2 w c . F: the momentum changes by F
-          const double even_neq = (1.0 - omega) * w * 4.5 * qpi;
-          const double odd_neq = (1.0 - omega) * w * (-1.5 * cf);
-          dq[i] = static_cast<Real>(even_eq + odd_eq + even_neq + odd_neq +
-                                    sp * (even_src + odd_src) - shift * w);
-          dr[i] = static_cast<Real>(even_eq - odd_eq + even_neq - odd_neq +
-                                    sp * (even_src - odd_src) - shift * w);
-        }
+        const double pxx = pi[0] - rho * (cs2 + ux * ux), pyy = pi[1] - rho * (cs2 + uy * uy),
+                     pzz = pi[2] - rho * (cs2 + uz * uz);
+        const double pxy = pi[3] - rho * ux * uy, pxz = pi[4] - rho * ux * uz,
+                     pyz = pi[5] - rho * uy * uz;
+        const double t = mt * (pxx + pyy + pzz);    // (1 - omega) 9/2 (-cs2 tr Pi_neq)
+        const double mxx = m * pxx, myy = m * pyy, mzz = m * pzz;
+        n.a = rho * (1.0 - 1.5 * usq) - k3 * uf - shift;
+        n.h = 4.5 * rho;
+        n.ux = ux;
+        n.uy = uy;
+        n.uz = uz;
+        n.jx = j[0] + n.fx;
+        n.jy = j[1] + n.fy;
+        n.jz = j[2] + n.fz;
+        n.xf = mxx + t;
+        n.yf = myy + t;
+        n.zf = mzz + t;
+        n.xye = (mxx + myy) + t;
+        n.xze = (mxx + mzz) + t;
+        n.yze = (myy + mzz) + t;
+        n.xy2 = m2 * pxy;
+        n.xz2 = m2 * pxz;
+        n.yz2 = m2 * pyz;
+        // rest direction: Q_0 : Pi_neq = -cs2 tr Pi_neq, no odd part
+        out[0] = w0 * (n.a + t);
+        regularized_pairs(n, k9, out, std::make_index_sequence<9>());
+#pragma GCC unroll 19
+        for (int q = 0; q < Q; q++) d[q][i] = static_cast<Real>(out[q]);
       }
       return bad == 0;
     }
@@ -216,15 +309,14 @@ namespace LB {
     template <CollisionOperator OP, typename Real>
     inline bool collide_row(int nx, const Real *const src[D3Q19::Q], Real *const dst[D3Q19::Q],
                             const double force[3], const double *const field[3], bool forced,
-                            double wp, double wm, double *work, double usq_limit)
+                            double wp, double wm, double usq_limit)
     {
       if constexpr (OP == CollisionOperator::Regularized) {
-        return forced ? collide_row_regularized<true, Real>(nx, src, dst, force, field, wp, work,
+        return forced ? collide_row_regularized<true, Real>(nx, src, dst, force, field, wp,
                                                             usq_limit)
-                      : collide_row_regularized<false, Real>(nx, src, dst, force, field, wp, work,
+                      : collide_row_regularized<false, Real>(nx, src, dst, force, field, wp,
                                                              usq_limit);
       } else {
-        (void) work;
         return forced ? collide_row_fused<OP, true, Real>(nx, src, dst, force, field, wp, wm,
                                                           usq_limit)
                       : collide_row_fused<OP, false, Real>(nx, src, dst, force, field, wp, wm,
