@@ -6,9 +6,12 @@ Memory traffic of a cell update: A/B reads 19 values and writes 19 into the seco
 lines the cache first reads (write-allocate): 3 x 19 values, 456 bytes in double precision; AA
 (in place) reads and writes the same 19 values: 2 x 19, 304 bytes. Storage: 2 x 19 values per node
 for A/B, 19 for AA.
-  bench/lb_benchmark.py [--build build] [--steps N] [--operator trt|bgk|regularized]
-                        [--precision double|single] [--streaming ab|aa] [--grids 128x64x64,...]
+  bench/lb_benchmark.py [--build build] [--steps N] [--operator trt|bgk|regularized[,...]]
+                        [--precision double|single] [--streaming aa|ab] [--grids 128x64x64,...]
                         [--repeat N] [--peer]
+The defaults are those of the fix (operator trt, precision double, streaming aa). A comma-separated
+--operator (e.g. trt,regularized) runs the operators one after the other on each grid and rank
+count and prints them side by side with the ratio of each to the first, from the same run.
 --peer also builds LAMMPS's own fix lb/fluid (LATBOLTZ) from the Debian source package (about 5
 minutes, bench/build_lammps_peer.sh) and prints its figure on the same grids (D3Q19, fluid only).
 """
@@ -24,6 +27,7 @@ VALUE_BYTES = {"double": 8, "single": 4}
 TRAFFIC_VALUES = {"ab": 3 * 19, "aa": 2 * 19}
 STORED_VALUES = {"ab": 2 * 19, "aa": 19}
 GRIDS = [(64, 64, 64), (128, 64, 64), (256, 128, 128)]
+OPERATORS = ["trt", "bgk", "regularized"]
 
 
 def mpirun(np_):
@@ -89,14 +93,19 @@ def main():
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--build", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "build"))
     parser.add_argument("--steps", type=int, default=0, help="lattice steps (default by grid size)")
-    parser.add_argument("--operator", default="trt")
+    parser.add_argument("--operator", default="trt",
+                        help="trt, bgk, regularized or a comma-separated list (default trt)")
     parser.add_argument("--precision", default="double", choices=["double", "single"])
-    parser.add_argument("--streaming", default="ab", choices=["ab", "aa"])
+    parser.add_argument("--streaming", default="aa", choices=["aa", "ab"])
     parser.add_argument("--grids", default="", help="e.g. 128x64x64,64x64x64 (default: three)")
     parser.add_argument("--repeat", type=int, default=1, help="runs of each case (all printed)")
     parser.add_argument("--peer", action="store_true", help="also LAMMPS's fix lb/fluid")
     args = parser.parse_args()
     args.build = os.path.abspath(args.build)
+    ops = [o.strip() for o in args.operator.split(",") if o.strip()]
+    for o in ops:
+        if o not in OPERATORS:
+            parser.error(f"operator must be one of {', '.join(OPERATORS)} (got {o})")
     bw = {1: stream(args.build, 1), 2: stream(args.build, 2)}
     print(f"STREAM triad: {bw[1]:.1f} GB/s on 1 core, {bw[2]:.1f} GB/s on 2 cores")
     size = VALUE_BYTES[args.precision]
@@ -105,8 +114,9 @@ def main():
     print(f"D3Q19 {args.precision} precision, streaming {args.streaming}: {per_update} bytes moved per "
           f"cell update, {per_node} bytes stored per node; limit {bw[1] * 1e3 / per_update:.0f} MLUPS "
           f"(1 core), {bw[2] * 1e3 / per_update:.0f} MLUPS (2 cores)")
-    print(f"{'grid':>16} {'ranks':>5} {'MLUPS':>8} {'of limit':>9} {'bytes/update':>12} "
-          f"{'bytes/node':>10}   (fix lb/ibm, {args.operator}, {args.streaming})")
+    head = "".join(f" {o + ' MLUPS':>17} {'of limit':>9}" for o in ops)
+    head += "".join(f" {o + '/' + ops[0]:>24}" for o in ops[1:])
+    print(f"{'grid':>16} {'ranks':>5}{head}   (fix lb/ibm, {args.streaming}, {args.precision})")
     grids = GRIDS
     if args.grids:
         grids = [tuple(int(v) for v in g.split("x")) for g in args.grids.split(",")]
@@ -116,11 +126,12 @@ def main():
         steps = args.steps or max(10, int(1.5e8 / nodes))
         for np_ in (1, 2):
             for _ in range(args.repeat):
-                m = mlups(args.build, grid, np_, steps, args.operator, args.precision,
-                          args.streaming)
-                frac = m * per_update / (bw[np_] * 1e3)
-                print(f"{grid[0]:>5}x{grid[1]}x{grid[2]:<5} {np_:>5} {m:8.1f} {100 * frac:8.1f} % "
-                      f"{per_update:>12} {per_node:>10}", flush=True)
+                # the operators back to back, so that their ratio sees the same machine load
+                m = [mlups(args.build, grid, np_, steps, o, args.precision, args.streaming)
+                     for o in ops]
+                row = "".join(f" {v:17.1f} {100 * v * per_update / (bw[np_] * 1e3):8.1f} %" for v in m)
+                row += "".join(f" {v / m[0]:24.3f}" for v in m[1:])
+                print(f"{grid[0]:>5}x{grid[1]}x{grid[2]:<5} {np_:>5}{row}", flush=True)
     if args.peer:
         here = os.path.dirname(os.path.abspath(__file__))
         lmp = subprocess.run([os.path.join(here, "build_lammps_peer.sh")], check=True,
