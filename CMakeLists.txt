@@ -21,6 +21,10 @@ include(cmake/LAMMPSHeaders.cmake)
 # Pure physics kernels: no LAMMPS, no MPI (enforced by linking nothing but Eigen)
 add_library(wetlb_kernels STATIC
   src/collision/restitution.cpp
+  src/collision/laws/restitution_linear.cpp
+  src/collision/laws/restitution_exponential.cpp
+  src/collision/laws/restitution_dry.cpp
+  src/collision/laws/restitution_table.cpp
   src/collision/stereo_impact.cpp
   src/collision/contact_solver.cpp)
 target_include_directories(wetlb_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/collision)

@@ -153,12 +153,8 @@ void FixWetStereoCollide::start_run()
   if (!track_approach_) approach_.clear();
   if (comm->me == 0) {
     auto describe = [](const WETLB::Collision::ImpactModel &m) {
-      std::string law = m.law.name();
-      if (m.law.kind() == WETLB::Collision::RestitutionLaw::Kind::Linear)
-        law += fmt::format(" (St_c = {})", m.law.critical_stokes());
-      if (m.law.kind() == WETLB::Collision::RestitutionLaw::Kind::Exponential)
-        law += fmt::format(" (k = {})", m.law.exponent());
-      return fmt::format("restitution {}, mu = {}, detection gap = {}", law, m.mu, m.gap_threshold);
+      return fmt::format("restitution {}, mu = {}, detection gap = {}", m.law.describe(), m.mu,
+                         m.gap_threshold);
     };
     std::string msg = "Wet stereomechanical collisions:";
     if (pair_) msg += "\n  pair_style wet/stereo: " + describe(models_[0]);

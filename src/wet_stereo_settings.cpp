@@ -10,12 +10,46 @@
 #include "modify.h"
 #include "utils.h"
 
+#include <algorithm>
 #include <cstring>
 #include <optional>
+#include <string>
+#include <vector>
 
 using namespace LAMMPS_NS;
 using WETLB::Collision::ImpactModel;
+using WETLB::Collision::LawSpec;
 using WETLB::Collision::RestitutionLaw;
+
+namespace {
+// broadcast a string from rank 0
+void bcast_string(LAMMPS *lmp, std::string &text)
+{
+  auto size = static_cast<long long>(text.size());
+  MPI_Bcast(&size, 1, MPI_LONG_LONG, 0, lmp->world);
+  text.resize(static_cast<std::size_t>(size));
+  // in pieces: an MPI count is an int
+  constexpr long long kChunk = 1 << 30;
+  for (long long begin = 0; begin < size; begin += kChunk)
+    MPI_Bcast(&text[begin], static_cast<int>(std::min(kChunk, size - begin)), MPI_CHAR, 0,
+              lmp->world);
+}
+
+// A restitution law's file, read by rank 0 only and broadcast: every rank then parses the same
+// text and reports the same error, if any.
+std::string read_on_rank0(LAMMPS *lmp, const char *style, const std::string &path,
+                          std::string &text)
+{
+  std::string error;
+  if (lmp->comm->me == 0) error = WETLB::Collision::read_whole_file(path, text);
+  bcast_string(lmp, error);
+  if (!error.empty()) return error;
+  bcast_string(lmp, text);
+  if (lmp->comm->me == 0)
+    utils::logmesg(lmp, "{}: restitution law read from {} ({} bytes)\n", style, path, text.size());
+  return "";
+}
+}    // namespace
 
 int WetStereoSettings::parse(LAMMPS *lmp, const char *style, int narg, char **arg, int iarg,
                              bool allow_fluid)
@@ -27,28 +61,15 @@ int WetStereoSettings::parse(LAMMPS *lmp, const char *style, int narg, char **ar
   };
   if (strcmp(key, "restitution") == 0) {
     need(1);
-    const char *kind = arg[iarg + 1];
-    if (strcmp(kind, "linear") == 0) {
-      law = static_cast<int>(RestitutionLaw::Kind::Linear);
-      return 2;
-    }
-    if (strcmp(kind, "dry") == 0) {
-      law = static_cast<int>(RestitutionLaw::Kind::Dry);
-      return 2;
-    }
-    if (strcmp(kind, "exponential") == 0) {
-      law = static_cast<int>(RestitutionLaw::Kind::Exponential);
-      // optional k, Legendre et al. 2006 value by default
-      if (iarg + 2 < narg && utils::is_double(arg[iarg + 2])) {
-        exponent = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-        if (exponent <= 0.0)
-          error->all(FLERR, "{}: exponential restitution k must be > 0 (got {})", style, exponent);
-        return 3;
-      }
-      return 2;
-    }
-    error->all(FLERR, "{}: restitution must be linear, exponential [k] or dry (got {})", style,
-               kind);
+    // the law takes its own words (and reads its files through read_on_rank0)
+    const std::vector<std::string> words(arg + iarg + 1, arg + narg);
+    const auto parsed = WETLB::Collision::parse_law(
+        words, [lmp, style](const std::string &path, std::string &text) {
+          return read_on_rank0(lmp, style, path, text);
+        });
+    if (!parsed.error.empty()) error->all(FLERR, "{}: {}", style, parsed.error);
+    law = parsed.spec;
+    return 1 + parsed.used;
   }
   if (strcmp(key, "gap") == 0) {
     need(1);
@@ -106,9 +127,8 @@ WetStereoSettings WetStereoSettings::merged(const WetStereoSettings &fallback) c
     out.mu_from_fluid = fallback.mu_from_fluid;
   }
   if (out.critical_stokes < 0.0) out.critical_stokes = fallback.critical_stokes;
-  if (out.exponent < 0.0) out.exponent = fallback.exponent;
   if (out.gap < 0.0) out.gap = fallback.gap;
-  if (out.law < 0) out.law = fallback.law;
+  out.law = WETLB::Collision::merge_law(law, fallback.law);
   if (out.iterations < 0) out.iterations = fallback.iterations;
   if (out.approach == kUnset) out.approach = fallback.approach;
   return out;
@@ -155,24 +175,12 @@ ImpactModel WetStereoSettings::model(LAMMPS *lmp, const char *style) const
                     "or use the keyword mu (must be > 0)",
                     style);
   m.mu = mu;
-  const auto kind = law < 0 ? RestitutionLaw::Kind::Linear : static_cast<RestitutionLaw::Kind>(law);
-  switch (kind) {
-    case RestitutionLaw::Kind::Linear:
-      if (critical_stokes < 0.0)
-        lmp->error->all(FLERR,
-                        "{}: the critical Stokes number is not set: define pair_style "
-                        "wet/stereo or use the keyword stc (must be >= 0)",
-                        style);
-      m.law = RestitutionLaw::linear(critical_stokes);
-      break;
-    case RestitutionLaw::Kind::Exponential:
-      m.law = RestitutionLaw::exponential(exponent > 0.0 ? exponent
-                                                         : RestitutionLaw::kLegendreExponent);
-      break;
-    case RestitutionLaw::Kind::Dry:
-      m.law = RestitutionLaw::dry();
-      break;
-  }
+  // the linear law (Eq. 2) unless the restitution keyword names another
+  const LawSpec spec = law.name.empty() ? LawSpec{"linear", {}} : law;
+  WETLB::Collision::LawContext context;
+  context.critical_stokes = critical_stokes;
+  const std::string error = WETLB::Collision::make_law(spec, context, m.law);
+  if (!error.empty()) lmp->error->all(FLERR, "{}: {}", style, error);
   // Sec. 2.3: in a resolved fluid, a gap below one grid spacing triggers the collision correction
   m.gap_threshold = gap >= 0.0 ? gap : (fluid ? fluid->lattice_spacing() : 0.0);
   // in a resolved fluid the lattice slows the approach before the hand-off; the measured e(St) is
@@ -181,30 +189,65 @@ ImpactModel WetStereoSettings::model(LAMMPS *lmp, const char *style) const
   return m;
 }
 
+namespace {
+// first value of the settings in a restart file: a format other than this one is an error
+constexpr double kRestartFormat = 2.0;
+constexpr int kRestartFields = 9;
+}    // namespace
+
 void WetStereoSettings::write(FILE *fp) const
 {
-  const double values[8] = {mu,
-                            critical_stokes,
-                            exponent,
-                            gap,
-                            static_cast<double>(law),
-                            static_cast<double>(iterations),
-                            mu_from_fluid ? 1.0 : 0.0,
-                            approach};
-  fwrite(values, sizeof(double), 8, fp);
+  const double values[kRestartFields] = {kRestartFormat,
+                                         mu,
+                                         critical_stokes,
+                                         gap,
+                                         static_cast<double>(iterations),
+                                         mu_from_fluid ? 1.0 : 0.0,
+                                         approach,
+                                         static_cast<double>(law.name.size()),
+                                         static_cast<double>(law.coeffs.size())};
+  fwrite(values, sizeof(double), kRestartFields, fp);
+  fwrite(law.name.data(), sizeof(char), law.name.size(), fp);
+  fwrite(law.coeffs.data(), sizeof(double), law.coeffs.size(), fp);
 }
 
 void WetStereoSettings::read(LAMMPS *lmp, FILE *fp)
 {
-  double values[8];
-  if (lmp->comm->me == 0) utils::sfread(FLERR, values, sizeof(double), 8, fp, nullptr, lmp->error);
-  MPI_Bcast(values, 8, MPI_DOUBLE, 0, lmp->world);
-  mu = values[0];
-  critical_stokes = values[1];
-  exponent = values[2];
+  const bool me0 = lmp->comm->me == 0;
+  double values[kRestartFields];
+  if (me0) utils::sfread(FLERR, values, sizeof(double), 1, fp, nullptr, lmp->error);
+  MPI_Bcast(values, 1, MPI_DOUBLE, 0, lmp->world);
+  if (values[0] != kRestartFormat)
+    lmp->error->all(FLERR,
+                    "Wet stereomechanical settings in the restart file are not in format {} "
+                    "(written by another version of WETLB): define the styles again instead of "
+                    "reading them",
+                    kRestartFormat);
+  if (me0)
+    utils::sfread(FLERR, values + 1, sizeof(double), kRestartFields - 1, fp, nullptr, lmp->error);
+  MPI_Bcast(values, kRestartFields, MPI_DOUBLE, 0, lmp->world);
+  mu = values[1];
+  critical_stokes = values[2];
   gap = values[3];
-  law = static_cast<int>(values[4]);
-  iterations = static_cast<int>(values[5]);
-  mu_from_fluid = values[6] != 0.0;
-  approach = values[7];
+  iterations = static_cast<int>(values[4]);
+  mu_from_fluid = values[5] != 0.0;
+  approach = values[6];
+  law.name.assign(static_cast<std::size_t>(values[7]), ' ');
+  law.coeffs.assign(static_cast<std::size_t>(values[8]), 0.0);
+  if (me0) {
+    if (!law.name.empty())
+      utils::sfread(FLERR, &law.name[0], sizeof(char), law.name.size(), fp, nullptr, lmp->error);
+    if (!law.coeffs.empty())
+      utils::sfread(FLERR, law.coeffs.data(), sizeof(double), law.coeffs.size(), fp, nullptr,
+                    lmp->error);
+  }
+  if (!law.name.empty())
+    MPI_Bcast(&law.name[0], static_cast<int>(law.name.size()), MPI_CHAR, 0, lmp->world);
+  if (!law.coeffs.empty())
+    MPI_Bcast(law.coeffs.data(), static_cast<int>(law.coeffs.size()), MPI_DOUBLE, 0, lmp->world);
+  if (!law.name.empty() && !WETLB::Collision::is_law(law.name))
+    lmp->error->all(FLERR,
+                    "The restart file names restitution law {}, which this build does not "
+                    "have ({})",
+                    law.name, WETLB::Collision::law_usage());
 }

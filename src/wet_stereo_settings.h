@@ -15,15 +15,16 @@ namespace LAMMPS_NS {
 struct WetStereoSettings {
   double mu = -1.0;                 // fluid dynamic viscosity (Eq. 3)
   bool mu_from_fluid = false;       // mu given as "fluid": that of fix lb/ibm
-  double critical_stokes = -1.0;    // St_c of Eq. 2
-  double exponent = -1.0;           // k of the exponential law
+  double critical_stokes = -1.0;    // St_c of Eq. 2 (the context of the restitution law)
   double gap = -1.0;                // detection gap of Sec. 2.3 (distance units)
-  int law = -1;                     // WETLB::Collision::RestitutionLaw::Kind, -1 if not given
   int iterations = -1;              // Gauss-Seidel sweeps before shock propagation; cap on rounds
   // gap at which the approach velocity for St and e is taken (ImpactModel::approach_gap): 0 none
   // (the velocity at the impact), < 0 that many times the smaller radius, > 0 a distance;
   // kUnset if not given (then: one radius with a fix lb/ibm, none without)
   double approach = kUnset;
+  // the restitution keyword: the law's name (empty if not given) and its own coefficients, as the
+  // law parsed them (St_c, the pair style's second argument, is critical_stokes above)
+  WETLB::Collision::LawSpec law;
 
   static constexpr double kUnset = -1e300;
 
@@ -41,6 +42,8 @@ struct WetStereoSettings {
   // viscosity.
   WETLB::Collision::ImpactModel model(LAMMPS *lmp, const char *style) const;
 
+  // restart files: the fields, then the law's name and its coefficients (a table's rows, not its
+  // file name: a restart needs no file)
   void write(FILE *fp) const;
   void read(LAMMPS *lmp, FILE *fp);
 };
