@@ -219,9 +219,8 @@ void WetStereoSettings::read(LAMMPS *lmp, FILE *fp)
   MPI_Bcast(values, 1, MPI_DOUBLE, 0, lmp->world);
   if (values[0] != kRestartFormat)
     lmp->error->all(FLERR,
-                    "Wet stereomechanical settings in the restart file are not in format {} "
-                    "(written by another version of WETLB): define the styles again instead of "
-                    "reading them",
+                    "The wet stereomechanical settings in the restart file are not in format {}: "
+                    "it was written by another version of WETLB, which this one cannot read",
                     kRestartFormat);
   if (me0)
     utils::sfread(FLERR, values + 1, sizeof(double), kRestartFields - 1, fp, nullptr, lmp->error);
