@@ -4,10 +4,13 @@
 
 #include "compute_wet_stereo.h"
 
+#include "atom.h"
 #include "error.h"
 #include "fix_wet_stereo_collide.h"
+#include "force.h"
 #include "memory.h"
 #include "modify.h"
+#include "stereo_impact.h"
 #include "update.h"
 
 using namespace LAMMPS_NS;
@@ -78,4 +81,80 @@ void ComputeWetStereo::compute_local()
 double ComputeWetStereo::memory_usage()
 {
   return static_cast<double>(nmax_) * size_local_cols * sizeof(double);
+}
+
+/* ---------------------------------------------------------------------- */
+
+ComputeWetStereoAtom::ComputeWetStereoAtom(LAMMPS *lmp, int narg, char **arg) :
+    Compute(lmp, narg, arg), collide_(nullptr), nmax_(0)
+{
+  if (narg != 3)
+    error->all(
+        FLERR,
+        "Illegal compute wet/stereo/atom command: expected compute ID group wet/stereo/atom");
+  peratom_flag = 1;
+  size_peratom_cols = kColumns;
+}
+
+ComputeWetStereoAtom::~ComputeWetStereoAtom()
+{
+  memory->destroy(array_atom);
+}
+
+void ComputeWetStereoAtom::init()
+{
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR,
+               "Compute wet/stereo/atom requires atom attributes radius, rmass, omega and torque "
+               "(atom style sphere)");
+  const int ifix = modify->find_fix(FixWetStereoCollide::kId);
+  if (ifix < 0)
+    error->all(FLERR,
+               "Compute wet/stereo/atom requires pair_style wet/stereo or fix wall/wet/stereo");
+  collide_ = dynamic_cast<FixWetStereoCollide *>(modify->fix[ifix]);
+}
+
+// The drift velocities with fix nve/sphere's arithmetic, so that they are bitwise those its next
+// initial_integrate moves the spheres with (x(t + 2 dt) = x(t + dt) + dt v_drift).
+void ComputeWetStereoAtom::compute_peratom()
+{
+  invoked_peratom = update->ntimestep;
+  if (atom->nmax > nmax_) {
+    memory->destroy(array_atom);
+    nmax_ = atom->nmax;
+    memory->create(array_atom, nmax_, kColumns, "wet/stereo/atom:array_atom");
+  }
+  const int nlocal = atom->nlocal;
+  double **v = atom->v;
+  double **omega = atom->omega;
+  double **f = atom->f;
+  double **torque = atom->torque;
+  double *rmass = atom->rmass;
+  double *radius = atom->radius;
+  int *mask = atom->mask;
+  const double dtf = 0.5 * update->dt * force->ftm2v;
+  const double dtfrotate = dtf / WETLB::Collision::kSphereInertiaFactor;
+  // the impacts of this step's resolution; none yet if the impulses of the step are still to come
+  const auto &impacts = collide_->sphere_impacts();
+  const bool current =
+      collide_->resolved_step() == update->ntimestep && static_cast<int>(impacts.size()) == nlocal;
+  for (int i = 0; i < nlocal; i++) {
+    double *row = array_atom[i];
+    if (!(mask[i] & groupbit)) {
+      for (int c = 0; c < kColumns; c++) row[c] = 0.0;
+      continue;
+    }
+    const double dtfm = dtf / rmass[i];
+    const double dtirotate = dtfrotate / (radius[i] * radius[i] * rmass[i]);
+    for (int d = 0; d < 3; d++) {
+      row[d] = v[i][d] + dtfm * f[i][d];
+      row[3 + d] = omega[i][d] + dtirotate * torque[i][d];
+    }
+    row[6] = current ? impacts[i] : 0.0;
+  }
+}
+
+double ComputeWetStereoAtom::memory_usage()
+{
+  return static_cast<double>(nmax_) * kColumns * sizeof(double);
 }

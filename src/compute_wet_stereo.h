@@ -5,6 +5,7 @@
 #ifdef COMPUTE_CLASS
 // clang-format off
 ComputeStyle(wet/stereo,ComputeWetStereo);
+ComputeStyle(wet/stereo/atom,ComputeWetStereoAtom);
 // clang-format on
 #else
 
@@ -24,6 +25,25 @@ class ComputeWetStereo : public Compute {
   void init() override;
   void compute_vector() override;
   void compute_local() override;
+  double memory_usage() override;
+
+ private:
+  class FixWetStereoCollide *collide_;
+  int nmax_;
+};
+
+// Per sphere, the velocity and angular velocity it moves with in the next step (the drift velocities
+// v + dt/2 F/m and omega + dt/2 T/I, after the impulses when evaluated by thermo and dump output)
+// and the impacts it took part in at the step. A style of its own rather than per-atom output of
+// wet/stereo: compute reduce and fix ave/histo would take that over its local rows.
+class ComputeWetStereoAtom : public Compute {
+ public:
+  static constexpr int kColumns = 7;
+
+  ComputeWetStereoAtom(class LAMMPS *, int, char **);
+  ~ComputeWetStereoAtom() override;
+  void init() override;
+  void compute_peratom() override;
   double memory_usage() override;
 
  private:

@@ -372,6 +372,8 @@ void FixWetStereoCollide::resolve(bool check_overlap)
 {
   for (double &s : step_) s = 0.0;
   rows_.clear();
+  resolved_step_ = update->ntimestep;
+  sphere_impacts_.assign(atom->nlocal, 0);
   if (!pair_ && walls_.empty()) return;
 
   grow_arrays();
@@ -550,8 +552,13 @@ void FixWetStereoCollide::resolve(bool check_overlap)
     }
     for (const auto &impact : result.impacts) {
       const double *r = &all_contacts[order[impact.contact] * C_SIZE];
+      if (r[C_KEY2] > 0.0) {
+        const auto other = owned.find(static_cast<tagint>(r[C_KEY2]));
+        if (other != owned.end()) sphere_impacts_[other->second]++;
+      }
       const auto it = owned.find(static_cast<tagint>(r[C_TAG1]));
       if (it == owned.end()) continue;    // reported by the owner of atom 1
+      sphere_impacts_[it->second]++;
       const auto &imp = impact.impact;
       rows_.push_back(ImpactRow{r[C_TAG1], r[C_KEY2] > 0.0 ? r[C_KEY2] : 0.0, imp.stokes,
                                 imp.restitution, static_cast<double>(imp.regime),

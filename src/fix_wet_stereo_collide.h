@@ -72,6 +72,11 @@ class FixWetStereoCollide : public Fix {
   void *extract(const char *, int &) override;
 
   const std::vector<ImpactRow> &impacts() const { return rows_; }
+  // impacts each owned atom (local index) took part in at the last resolution, and its step: valid
+  // for the atoms of that step only (no exchange comes between a resolution and the output of its
+  // step)
+  const std::vector<int> &sphere_impacts() const { return sphere_impacts_; }
+  bigint resolved_step() const { return resolved_step_; }
 
   // create the fix if it does not exist yet
   static void ensure(class LAMMPS *);
@@ -95,6 +100,8 @@ class FixWetStereoCollide : public Fix {
   double up_sign_;
 
   std::vector<ImpactRow> rows_;
+  std::vector<int> sphere_impacts_;
+  bigint resolved_step_ = -1;
 
   // Normal approach velocity of each pair (atom ID, key of the second body as in the contact
   // records) when its gap fell below the approach gap of its model, while it stays within it and

@@ -44,6 +44,9 @@ const std::vector<StyleEntry> &styles()
       {StyleKind::Fix, "lb/ibm", "D3Q19 lattice-Boltzmann fluid", nullptr, &make_other<FixLbIbm>},
       {StyleKind::Compute, "wet/stereo", "statistics of wet stereomechanical impacts", nullptr,
        &make_other<ComputeWetStereo>},
+      {StyleKind::Compute, "wet/stereo/atom",
+       "per sphere: the velocities of the next drift and the impacts of the step", nullptr,
+       &make_other<ComputeWetStereoAtom>},
   };
   return table;
 }

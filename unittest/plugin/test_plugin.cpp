@@ -56,9 +56,13 @@ TEST(Plugin, RegistersEveryStyleAndTheyRun)
   ASSERT_NE(init, nullptr) << "lammpsplugin_init is not exported";
   (*init)(lmp, handle, reinterpret_cast<void *>(&register_plugin));
 
-  const std::set<std::string> expected = {"pair wet/stereo",        "fix wall/wet/stereo",
-                                          "fix WET_STEREO_COLLIDE", "fix WET_STEREO_COLLIDE_LAST",
-                                          "compute wet/stereo",     "fix lb/ibm"};
+  const std::set<std::string> expected = {"pair wet/stereo",
+                                          "fix wall/wet/stereo",
+                                          "fix WET_STEREO_COLLIDE",
+                                          "fix WET_STEREO_COLLIDE_LAST",
+                                          "compute wet/stereo",
+                                          "compute wet/stereo/atom",
+                                          "fix lb/ibm"};
   EXPECT_EQ(registered, expected);
 
   // a steel sphere dropped on a wall in glycerine through the plugin's styles: one impact whose
