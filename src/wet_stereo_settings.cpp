@@ -19,7 +19,6 @@
 using namespace LAMMPS_NS;
 using WETLB::Collision::ImpactModel;
 using WETLB::Collision::LawSpec;
-using WETLB::Collision::RestitutionLaw;
 
 namespace {
 // broadcast a string from rank 0
