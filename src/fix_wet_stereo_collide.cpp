@@ -153,12 +153,8 @@ void FixWetStereoCollide::start_run()
   if (!track_approach_) approach_.clear();
   if (comm->me == 0) {
     auto describe = [](const WETLB::Collision::ImpactModel &m) {
-      std::string law = m.law.name();
-      if (m.law.kind() == WETLB::Collision::RestitutionLaw::Kind::Linear)
-        law += fmt::format(" (St_c = {})", m.law.critical_stokes());
-      if (m.law.kind() == WETLB::Collision::RestitutionLaw::Kind::Exponential)
-        law += fmt::format(" (k = {})", m.law.exponent());
-      return fmt::format("restitution {}, mu = {}, detection gap = {}", law, m.mu, m.gap_threshold);
+      return fmt::format("restitution {}, mu = {}, detection gap = {}", m.law.describe(), m.mu,
+                         m.gap_threshold);
     };
     std::string msg = "Wet stereomechanical collisions:";
     if (pair_) msg += "\n  pair_style wet/stereo: " + describe(models_[0]);
@@ -376,6 +372,8 @@ void FixWetStereoCollide::resolve(bool check_overlap)
 {
   for (double &s : step_) s = 0.0;
   rows_.clear();
+  resolved_step_ = update->ntimestep;
+  sphere_impacts_.assign(atom->nlocal, 0);
   if (!pair_ && walls_.empty()) return;
 
   grow_arrays();
@@ -554,8 +552,13 @@ void FixWetStereoCollide::resolve(bool check_overlap)
     }
     for (const auto &impact : result.impacts) {
       const double *r = &all_contacts[order[impact.contact] * C_SIZE];
+      if (r[C_KEY2] > 0.0) {
+        const auto other = owned.find(static_cast<tagint>(r[C_KEY2]));
+        if (other != owned.end()) sphere_impacts_[other->second]++;
+      }
       const auto it = owned.find(static_cast<tagint>(r[C_TAG1]));
       if (it == owned.end()) continue;    // reported by the owner of atom 1
+      sphere_impacts_[it->second]++;
       const auto &imp = impact.impact;
       rows_.push_back(ImpactRow{r[C_TAG1], r[C_KEY2] > 0.0 ? r[C_KEY2] : 0.0, imp.stokes,
                                 imp.restitution, static_cast<double>(imp.regime),
