@@ -202,6 +202,12 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, "{}: impulse_reach (in sphere radii) must be in [1, 10] (got {})",
                    kStyle, ib_options_.impulse_reach);
       iarg += 2;
+    } else if (strcmp(key, "impulse_min") == 0) {
+      need(1);
+      impulse_min_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (impulse_min_ < 0.0)
+        error->all(FLERR, "{}: impulse_min must be >= 0 (got {})", kStyle, impulse_min_);
+      iarg += 2;
     } else if (strcmp(key, "impulse_shell") == 0) {
       need(1);
       ib_options_.impulse_shell = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
@@ -411,6 +417,10 @@ void FixLbIbm::make_coupler()
                kStyle, halo);
   const bool periodic[3] = {domain->periodicity[0] != 0, domain->periodicity[1] != 0,
                             domain->periodicity[2] != 0};
+  // jumps smaller than 2 % of umax (or 1e-3 in lattice units without umax) are the plastic
+  // impulses of resting contact: no impulsive flow for them
+  ib_options_.impulse_min = impulse_min_ >= 0.0 ? impulse_min_ / velocity_scale_
+      : (umax_ > 0.0 ? 0.02 * umax_ / velocity_scale_ : 1e-3);
   coupler_ = std::make_unique<WETLB::IB::Coupler>(global_n_, periodic, offset_, local_n_,
                                                   ib_options_);
   if (!pending_inner_.empty()) coupler_->previous_inner() = pending_inner_;

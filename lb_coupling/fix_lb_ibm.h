@@ -95,6 +95,7 @@ class FixLbIbm : public Fix {
   std::vector<double> sphere_mass_;    // mass and group mask of spheres_[s]
   std::vector<int> sphere_mask_;
   double virtual_mass_;    // C_v of Schwarz, Kempe & Froehlich (2015)
+  double impulse_min_ = -1.0;    // keyword impulse_min (velocity units), < 0: from umax
   std::vector<double> window_send_, window_recv_;
   std::vector<std::int64_t> limbs_, limbs_sum_;
   std::vector<class Fix *> gravity_;

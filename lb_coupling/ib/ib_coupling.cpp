@@ -141,6 +141,7 @@ namespace IB {
         }
 
     spheres_ = spheres;
+    flowed_.assign(spheres.size(), 0);
     boxes_.clear();
     markers_.clear();
     sums_.assign(kSums * spheres.size(), ExactSum());
@@ -290,15 +291,23 @@ namespace IB {
     }
   }
 
+  bool Coupler::flows(const Sphere &s, const double *jump) const
+  {
+    if (options_.impulse_flow == ImpulseFlow::Forced) return false;
+    const double dv = std::sqrt(jump[0] * jump[0] + jump[1] * jump[1] + jump[2] * jump[2]);
+    const double dw = std::sqrt(jump[3] * jump[3] + jump[4] * jump[4] + jump[5] * jump[5]);
+    return dv + s.radius * dw >= options_.impulse_min && dv + s.radius * dw > 0.0;
+  }
+
   void Coupler::impulse_flow(const std::vector<double> &jumps, LB::FluidBlock &grid)
   {
+    flowed_.assign(spheres_.size(), 0);
     if (options_.impulse_flow == ImpulseFlow::Forced) return;
     const double shell = options_.impulse_shell;
     for (std::size_t s = 0; s < spheres_.size(); s++) {
       const double *jump = &jumps[6 * s];
-      bool any = false;
-      for (int e = 0; e < 6; e++) any |= jump[e] != 0.0;
-      if (!any) continue;
+      if (!flows(spheres_[s], jump)) continue;
+      flowed_[s] = 1;
       const Sphere &sp = spheres_[s];
       const double body = sp.radius + shell;
       const double reach = options_.impulse_flow == ImpulseFlow::Potential
@@ -494,18 +503,19 @@ namespace IB {
       auto prev = previous_.find(spheres_[s].tag);
       std::vector<double> old = prev == previous_.end() ? inner : prev->second;
       if (prev != previous_.end()) {
-        if (options_.impulse_flow == ImpulseFlow::Forced) {
-          if (jumps) {
-            const double volume = inner[6], r = spheres_[s].radius;
-            for (int d = 0; d < 3; d++) {
-              old[d] += volume * (*jumps)[6 * s + d];
-              old[3 + d] += 0.4 * volume * r * r * (*jumps)[6 * s + 3 + d];
-            }
-          }
-        } else {
+        // what impulse_flow put into this sphere's inner fluid (its own jump, or a neighbour's
+        // flow reaching into its cells) is not a hydrodynamic force
+        for (int d = 0; d < 3; d++) {
+          old[d] += sum[kJumpMomentum + d].value();
+          old[3 + d] += sum[kJumpAngular + d].value();
+        }
+        // a jump left to the forcing: the inner fluid follows it over the next steps
+        const bool flowed = s < flowed_.size() && flowed_[s];
+        if (!flowed && jumps) {
+          const double volume = inner[6], r = spheres_[s].radius;
           for (int d = 0; d < 3; d++) {
-            old[d] += sum[kJumpMomentum + d].value();
-            old[3 + d] += sum[kJumpAngular + d].value();
+            old[d] += volume * (*jumps)[6 * s + d];
+            old[3 + d] += 0.4 * volume * r * r * (*jumps)[6 * s + 3 + d];
           }
         }
       }

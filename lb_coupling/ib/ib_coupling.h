@@ -43,6 +43,9 @@ namespace IB {
     ImpulseFlow impulse_flow = ImpulseFlow::Potential;
     double impulse_reach = 3.0;    // the potential flow is set out to this many radii
     double impulse_shell = 1.0;    // the rigid jump reaches this far (dx) outside the surface
+    // jumps with |dV| + R |dOmega| below this (lattice velocity) are left to the forcing (Forced):
+    // the small plastic impulses of resting contact, every step, at no cost
+    double impulse_min = 1e-3;
   };
 
   // Per-sphere sums that the caller reduces over ranks (exactly, see ExactSum), in this order:
@@ -164,6 +167,8 @@ namespace IB {
     std::map<long, std::vector<double>> previous_;
     double slip_ = 0.0;
     LB::FluidBlock *grid_ = nullptr;
+    std::vector<char> flowed_;    // per sphere: impulse_flow set its jump into the fluid this step
+    bool flows(const Sphere &s, const double *jump) const;
 
     // index in the block's force field (FluidBlock::field_index, with the block's size cached)
     std::size_t findex(int i, int j, int k) const
