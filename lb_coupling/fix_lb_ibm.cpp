@@ -61,8 +61,8 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nevery_(1), op_(CollisionOperator::TRT), magic_(WETLB::LB::kMagicTRT),
     umax_(0.0), check_every_(1000), vtk_every_(0), shear_wave_(0.0), single_precision_(false),
     streaming_aa_(true), lattice_steps_(0), mass0_(0.0), diagnostics_step_(-1), buoyancy_(true),
-    virtual_mass_(2.0), coupling_time_(0.0), lattice_time_(0.0), hydro_nmax_(0), hydro_(nullptr),
-    coupling_steps_(0)
+    virtual_mass_(2.0), coupling_time_(0.0), lattice_time_(0.0), pass_time_(0.0), hydro_nmax_(0),
+    hydro_(nullptr), coupling_steps_(0), marker_passes_(0)
 {
   if (narg < 6)
     error->all(FLERR, "Illegal fix lb/ibm command: expected rho_f mu dx [keyword value ...]");
@@ -491,8 +491,13 @@ void FixLbIbm::post_run()
                    "{}: {:.4g} s in lattice steps, of which {:.4g} s in the immersed-boundary "
                    "coupling ({} lattice steps, rank 0)\n",
                    kStyle, lattice_time_, coupling_time_, coupling_steps_);
-  lattice_time_ = coupling_time_ = 0.0;
-  coupling_steps_ = 0;
+  if (comm->me == 0 && marker_passes_ > 0)
+    utils::logmesg(lmp,
+                   "{}: {:.4g} s in {} marker passes of the direct forcing (interpolation and "
+                   "spreading, rank 0): {:.4g} us per marker per pass\n",
+                   kStyle, pass_time_, marker_passes_, 1e6 * pass_time_ / marker_passes_);
+  lattice_time_ = coupling_time_ = pass_time_ = 0.0;
+  coupling_steps_ = marker_passes_ = 0;
 }
 
 void FixLbIbm::setup(int /*vflag*/)
@@ -634,7 +639,10 @@ void FixLbIbm::couple()
   coupler_->impulse_flow(jumps, *grid_);
   for (int it = 0; it < ib_options_.iterations; it++) {
     exchange_window();
+    const double pass_start = MPI_Wtime();
     coupler_->iterate(*grid_);
+    pass_time_ += MPI_Wtime() - pass_start;
+    marker_passes_ += static_cast<bigint>(coupler_->markers());
   }
   coupler_->accumulate();
   auto &sums = coupler_->sums();
@@ -1101,7 +1109,9 @@ void FixLbIbm::read_fluid_state()
 
 double FixLbIbm::memory_usage()
 {
+  // the block's populations and its force field (memory_bytes counts both), and the coupler's
+  // velocity window and markers
   double bytes = grid_ ? static_cast<double>(grid_->memory_bytes()) : 0.0;
-  if (grid_ && grid_->has_force_field()) bytes += 3.0 * sizeof(double) * grid_->nodes();
+  if (coupler_) bytes += static_cast<double>(coupler_->memory_bytes());
   return bytes;
 }

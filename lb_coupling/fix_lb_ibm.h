@@ -102,9 +102,11 @@ class FixLbIbm : public Fix {
   std::map<long, std::vector<double>> pending_inner_;
   double coupling_time_;    // seconds spent in the coupling, for the benchmark
   double lattice_time_;     // seconds spent in lattice steps (coupling included)
+  double pass_time_;        // of which in Coupler::iterate (the direct-forcing passes)
   int hydro_nmax_;
   double **hydro_;    // per-atom output: hydrodynamic force and torque of the last lattice step
   bigint coupling_steps_;
+  bigint marker_passes_;    // markers times passes of this rank's iterate calls
 
   std::map<tagint, std::array<double, 6>> *collision_jumps() const;
   // the communication cutoff this fix set (0: none), see set_ghost_cutoff()

@@ -21,7 +21,16 @@ namespace IB {
    public:
     static constexpr int kLimbs = 4;
 
-    void add(double x) { acc_ += static_cast<__int128>(std::ldexp(x, kScaleBits)); }
+    // x 2^64 is exact (a power of two, as ldexp); below 2^63 the truncation to int64 is the same
+    // integer as the one to __int128 (a libgcc call) and costs a single instruction
+    void add(double x)
+    {
+      const double y = x * 0x1p64;
+      if (std::fabs(y) < 0x1p63)
+        acc_ += static_cast<std::int64_t>(y);
+      else
+        acc_ += static_cast<__int128>(y);
+    }
     double value() const { return std::ldexp(static_cast<double>(acc_), -kScaleBits); }
 
     void to_limbs(std::int64_t out[kLimbs]) const
@@ -39,7 +48,7 @@ namespace IB {
     }
 
    private:
-    static constexpr int kScaleBits = 64;
+    static constexpr int kScaleBits = 64;    // the scale 0x1p64 of add
     __int128 acc_ = 0;
   };
 

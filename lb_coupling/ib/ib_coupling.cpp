@@ -116,7 +116,8 @@ namespace IB {
           boxes_.push_back({sphere,
                             {ranges[0][x].first, ranges[1][y].first, ranges[2][z].first},
                             {ranges[0][x].second, ranges[1][y].second, ranges[2][z].second},
-                            {shifts[0][x], shifts[1][y], shifts[2][z]}});
+                            {shifts[0][x], shifts[1][y], shifts[2][z]},
+                            0.0});
   }
 
   void Coupler::begin(const std::vector<Sphere> &spheres, LB::FluidBlock &grid,
@@ -132,12 +133,31 @@ namespace IB {
       for (int c = 0; c < 3; c++) std::fill(field[c], field[c] + grid.nodes(), 0.0);
       std::fill(rows, rows + static_cast<std::size_t>(n_[1]) * n_[2], 0);
     }
+    // the nodes of a box row within its ball (all of the row if the box has no centre)
+    auto ball_range = [](const Box &b, int j, int k, int &i0, int &i1) {
+      i0 = b.lo[0], i1 = b.hi[0];
+      const bool whole = !(std::isfinite(b.centre[0]) && std::isfinite(b.centre[1]) &&
+                           std::isfinite(b.centre[2]));
+      if (!whole) {
+        const double dy = j + 0.5 - b.centre[1], dz = k + 0.5 - b.centre[2];
+        const double left = b.ball * b.ball - dy * dy - dz * dz;
+        if (left < 0.0) return false;
+        const double half = std::sqrt(left);
+        i0 = std::max(i0, static_cast<int>(std::floor(b.centre[0] - half - 0.5)));
+        i1 = std::min(i1, static_cast<int>(std::ceil(b.centre[0] + half - 0.5)) + 1);
+      }
+      return i0 < i1;
+    };
+    // the last step spread only to nodes of its window balls (a stencil node with a weight lies
+    // within R - r_d + w sqrt(3) of the centre): clear those
     for (const Box &b : previous_boxes_)
       for (int k = b.lo[2]; k < b.hi[2]; k++)
         for (int j = b.lo[1]; j < b.hi[1]; j++) {
           rows[j + static_cast<std::size_t>(n_[1]) * k] = 0;
-          for (int i = b.lo[0]; i < b.hi[0]; i++)
-            for (int c = 0; c < 3; c++) field[c][findex(i, j, k)] = 0.0;
+          int i0, i1;
+          if (!ball_range(b, j, k, i0, i1)) continue;
+          const std::size_t f = findex(0, j, k);
+          for (int c = 0; c < 3; c++) std::fill(field[c] + f + i0, field[c] + f + i1, 0.0);
         }
 
     spheres_ = spheres;
@@ -153,27 +173,17 @@ namespace IB {
 
     // u* from the streamed populations, at the local nodes of each box within the ball that any
     // kernel of its markers reaches (R - r_d + w sqrt(3)) or any cell inside the sphere touches
-    for (const Box &b : boxes_) {
+    for (Box &b : boxes_) {
       const Sphere &sp = spheres[b.sphere];
-      const double ball = std::max(sp.radius - options_.retraction +
-                                       kernel_support(options_.kernel) * std::sqrt(3.0),
-                                   sp.radius + kHalfDiagonal) +
+      b.ball = std::max(sp.radius - options_.retraction +
+                            kernel_support(options_.kernel) * std::sqrt(3.0),
+                        sp.radius + kHalfDiagonal) +
           1e-9;
       for (int k = b.lo[2]; k < b.hi[2]; k++)
         for (int j = b.lo[1]; j < b.hi[1]; j++) {
           rows[j + static_cast<std::size_t>(n_[1]) * k] = 1;
-          const double dy = j + 0.5 - b.centre[1], dz = k + 0.5 - b.centre[2];
-          const double left = ball * ball - dy * dy - dz * dz;
-          int i0 = b.lo[0], i1 = b.hi[0];
-          const bool whole = !(std::isfinite(b.centre[0]) && std::isfinite(b.centre[1]) &&
-                               std::isfinite(b.centre[2]));
-          if (!whole) {
-            if (left < 0.0) continue;
-            const double half = std::sqrt(left);
-            i0 = std::max(i0, static_cast<int>(std::floor(b.centre[0] - half - 0.5)));
-            i1 = std::min(i1, static_cast<int>(std::ceil(b.centre[0] + half - 0.5)) + 1);
-          }
-          if (i0 >= i1) continue;
+          int i0, i1;
+          if (!ball_range(b, j, k, i0, i1)) continue;
           span_rho_.resize(i1 - i0);
           span_mom_.resize(3 * (i1 - i0));
           grid.incoming_moments_span(i0, i1, j, k, span_rho_.data(), span_mom_.data());
@@ -385,54 +395,89 @@ namespace IB {
 
   void Coupler::iterate(LB::FluidBlock &grid)
   {
-    const int P = points_;
+    if (points_ == 3)
+      iterate_points<3>(grid);
+    else
+      iterate_points<4>(grid);
+  }
+
+  // the passes with the kernel's width P known to the compiler (the stencil loops unrolled)
+  template <int P> void Coupler::iterate_points(LB::FluidBlock &grid)
+  {
     slip_ = 0.0;
+    // The fields through pointers that alias nothing else, the strides in registers: the compiler
+    // may keep everything but the stencil's values out of memory (the arithmetic, and its order,
+    // is the one of the plain loops: the same bits).
+    const std::size_t wx = wn_[0], wy = static_cast<std::size_t>(wn_[0]) * wn_[1];
+    double slip_max = 0.0;
     // interpolate the velocity of the last pass to every marker
+    {
+    const double *__restrict u_in = u_.data();
     for (Marker &mk : markers_) {
-      double U[3] = {0.0, 0.0, 0.0};
+      double U0 = 0.0, U1 = 0.0, U2 = 0.0;
       for (int c = 0; c < P; c++) {
-        if (mk.window[2][c] < 0) continue;
+        const int wk = mk.window[2][c];
+        if (wk < 0) continue;
         for (int b = 0; b < P; b++) {
-          if (mk.window[1][b] < 0) continue;
+          const int wj = mk.window[1][b];
+          if (wj < 0) continue;
           const double wbc = mk.weight[2][c] * mk.weight[1][b];
+          const double *__restrict row = u_in + 3 * (wk * wy + wj * wx);
           for (int a = 0; a < P; a++) {
-            if (mk.window[0][a] < 0) continue;
+            const int wi = mk.window[0][a];
+            if (wi < 0) continue;
             const double w = wbc * mk.weight[0][a];
-            const std::size_t n =
-                (static_cast<std::size_t>(mk.window[2][c]) * wn_[1] + mk.window[1][b]) * wn_[0] +
-                mk.window[0][a];
-            for (int d = 0; d < 3; d++) U[d] += w * u_[3 * n + d];
+            const double *__restrict node = row + 3 * wi;
+            U0 += w * node[0];
+            U1 += w * node[1];
+            U2 += w * node[2];
           }
         }
       }
+      const double U[3] = {U0, U1, U2};
       double slip = 0.0;
       for (int d = 0; d < 3; d++) {
         mk.dforce[d] = 2.0 * (mk.ub[d] - U[d]);
         mk.force[d] += mk.dforce[d];
         slip += (mk.ub[d] - U[d]) * (mk.ub[d] - U[d]);
       }
-      slip_ = std::max(slip_, std::sqrt(slip));
+      slip_max = std::max(slip_max, std::sqrt(slip));
     }
+    }
+    slip_ = slip_max;
     // spread this pass's forces to the local nodes, and correct their velocity
-    double *field[3] = {grid.force_field(0), grid.force_field(1), grid.force_field(2)};
+    double *__restrict f0 = grid.force_field(0);
+    double *__restrict f1 = grid.force_field(1);
+    double *__restrict f2 = grid.force_field(2);
+    double *__restrict u_out = u_.data();
+    const double *__restrict hir = half_inv_rho_.data();
+    const std::size_t fx = n_[0] + 2, fy = fx * (n_[1] + 2);
+    const int h = halo_;
     for (const Marker &mk : markers_) {
+      const double df0 = mk.dforce[0], df1 = mk.dforce[1], df2 = mk.dforce[2], dv = mk.dv;
       for (int c = 0; c < P; c++) {
         const int k = mk.own[2][c];
         if (k < 0) continue;
         for (int b = 0; b < P; b++) {
           const int j = mk.own[1][b];
           if (j < 0) continue;
-          const double wbc = mk.weight[2][c] * mk.weight[1][b] * mk.dv;
+          const double wbc = mk.weight[2][c] * mk.weight[1][b] * dv;
+          // findex(0, j, k) and windex(0, j, k)
+          const std::size_t frow = (k + 1) * fy + (j + 1) * fx + 1;
+          const std::size_t wrow = (k + h) * wy + (j + h) * wx + h;
           for (int a = 0; a < P; a++) {
             const int i = mk.own[0][a];
             if (i < 0) continue;
             const double w = wbc * mk.weight[0][a];
-            const std::size_t fi = findex(i, j, k), wi = windex(i, j, k);
-            for (int d = 0; d < 3; d++) {
-              const double f = w * mk.dforce[d];
-              field[d][fi] += f;
-              u_[3 * wi + d] += f * half_inv_rho_[wi];
-            }
+            const std::size_t fi = frow + i, wi = wrow + i;
+            const double hr = hir[wi];
+            const double g0 = w * df0, g1 = w * df1, g2 = w * df2;
+            f0[fi] += g0;
+            u_out[3 * wi] += g0 * hr;
+            f1[fi] += g1;
+            u_out[3 * wi + 1] += g1 * hr;
+            f2[fi] += g2;
+            u_out[3 * wi + 2] += g2 * hr;
           }
         }
       }
@@ -455,9 +500,24 @@ namespace IB {
     for (const Box &b : boxes_) {
       const Sphere &sp = spheres_[b.sphere];
       ExactSum *s = &sums_[kSums * b.sphere];
+      // only the nodes within R + half a cell diagonal of the centre can have alpha > 0: the
+      // others are skipped per row (with a margin, so that every node with alpha > 0 is summed
+      // exactly as before, whatever the rounding of the local centre)
+      const double ball = sp.radius + kHalfDiagonal + 1e-6;
+      const bool whole = !(std::isfinite(b.centre[0]) && std::isfinite(b.centre[1]) &&
+                           std::isfinite(b.centre[2]));
       for (int k = b.lo[2]; k < b.hi[2]; k++)
-        for (int j = b.lo[1]; j < b.hi[1]; j++)
-          for (int i = b.lo[0]; i < b.hi[0]; i++) {
+        for (int j = b.lo[1]; j < b.hi[1]; j++) {
+          int i0 = b.lo[0], i1 = b.hi[0];
+          if (!whole) {
+            const double dy = j + 0.5 - b.centre[1], dz = k + 0.5 - b.centre[2];
+            const double left = ball * ball - dy * dy - dz * dz;
+            if (left < 0.0) continue;
+            const double half = std::sqrt(left);
+            i0 = std::max(i0, static_cast<int>(std::floor(b.centre[0] - half - 0.5)));
+            i1 = std::min(i1, static_cast<int>(std::ceil(b.centre[0] + half - 0.5)) + 1);
+          }
+          for (int i = i0; i < i1; i++) {
             const int g[3] = {lo_[0] + i, lo_[1] + j, lo_[2] + k};
             double d[3];    // centre - node, nearest image
             for (int e = 0; e < 3; e++) {
@@ -478,6 +538,7 @@ namespace IB {
             }
             s[kInnerVolume].add(alpha);
           }
+        }
     }
   }
 
@@ -515,6 +576,16 @@ namespace IB {
       }
       previous_[spheres_[s].tag] = inner;
     }
+  }
+
+  std::size_t Coupler::memory_bytes() const
+  {
+    return (u_.capacity() + rho_.capacity() + half_inv_rho_.capacity() + span_rho_.capacity() +
+            span_mom_.capacity()) *
+        sizeof(double) +
+        markers_.capacity() * sizeof(Marker) +
+        (boxes_.capacity() + previous_boxes_.capacity()) * sizeof(Box) +
+        spheres_.capacity() * sizeof(Sphere) + sums_.capacity() * sizeof(ExactSum);
   }
 
   void Coupler::face_range(int dim, int lo[3], int hi[3]) const

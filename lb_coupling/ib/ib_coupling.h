@@ -129,12 +129,17 @@ namespace IB {
     std::map<long, std::vector<double>> &previous_inner() { return previous_; }
     // largest |U_b - U_m| over the local markers at the start of the last pass (lattice velocity)
     double last_slip() const { return slip_; }
+    // markers whose stencil touches a local node (this step)
+    std::size_t markers() const { return markers_.size(); }
+    // bytes held: the velocity window and its density fields, the markers and boxes of the step
+    std::size_t memory_bytes() const;
 
    private:
     struct Box {
       int sphere;
       int lo[3], hi[3];    // local own nodes, hi exclusive
       double centre[3];    // the sphere's centre in local node coordinates (this image)
+      double ball;         // radius of the nodes begin loads into the window (and spreading reaches)
     };
     struct Marker {
       int sphere;
@@ -176,6 +181,7 @@ namespace IB {
     }
     int own_index(int d, long g) const;       // local own index of global node g, or -1
     int window_index(int d, long g) const;    // local window index of global node g, or -1 if none
+    template <int P> void iterate_points(LB::FluidBlock &grid);
     void add_boxes(int sphere, const Sphere &s);
     void offset(const Sphere &s, const long g[3], double d[3]) const;
     void impulse_velocity(const Sphere &s, const double d[3], const double dv[3],
