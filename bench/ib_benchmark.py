@@ -4,7 +4,14 @@
 against the same lattice without spheres, on 1 and 2 ranks. Prints the throughput of both (million
 lattice updates per second), the coupling's share, the time per sphere per lattice step, and the
 fluid's own part of a coupled lattice step against a plain one (the kernel reads the force field on
-the rows the spheres touch), from the timing line fix lb/ibm prints after each run.
+the rows the spheres touch), from the timing lines fix lb/ibm prints after each run; and the time
+per marker per direct-forcing pass (interpolation and spreading, rank 0) against a bound from the
+bytes a pass must move at the machine's copy bandwidth (measured here, indicative):
+  compulsory: each node of a sphere's window ball once (u read to interpolate, u and the force
+              field read and written to spread, 1 / 2 rho read: 128 B) plus the marker data (the
+              Marker record streamed twice, force and slip written: about 700 B),
+  no reuse:   every stencil node read or written from memory for each marker (27 nodes: 24 B to
+              interpolate, 104 B to spread) plus the marker data.
   bench/ib_benchmark.py [--build build] [--steps N] [--diameter D]
 """
 import argparse
@@ -12,7 +19,9 @@ import os
 import re
 import subprocess
 import sys
+import math
 import tempfile
+import time
 
 SCRIPT = """
 units           lj
@@ -54,7 +63,33 @@ def loop_time(lmp, np_, script):
     split = re.findall(r"([0-9.eE+-]+) s in lattice steps, of which ([0-9.eE+-]+) s in the",
                        out.stdout)
     lattice, coupling = map(float, split[-1])
-    return float(times[-1]), lattice, coupling
+    passes = re.findall(r"([0-9.eE+-]+) s in ([0-9]+) marker passes", out.stdout)
+    pass_time, marker_passes = (float(passes[-1][0]), int(passes[-1][1])) if passes else (0.0, 0)
+    return float(times[-1]), lattice, coupling, pass_time, marker_passes
+
+
+def copy_bandwidth():
+    """bytes per second of a 256 MB memory copy (read + write), best of 3"""
+    a = bytearray(b"\x01") * (1 << 28)    # touched pages: no page faults in the timing
+    b = bytearray(a)
+    best = math.inf
+    for _ in range(3):
+        t = time.perf_counter()
+        b[:] = a
+        best = min(best, time.perf_counter() - t)
+    return 2 * len(a) / best
+
+
+def bytes_per_marker_pass(diameter, retraction=0.3, support=1.5):
+    """(compulsory, no reuse) bytes a direct-forcing pass moves per marker (Roma3, doubles)"""
+    r = diameter / 2
+    rm = r - retraction
+    markers = max(1, round(4 * math.pi * rm * rm))
+    ball = max(rm + support * math.sqrt(3), r + math.sqrt(3) / 2)
+    marker_data = 2 * 328 + 48
+    compulsory = 4 / 3 * math.pi * ball ** 3 * 128 / markers + marker_data
+    no_reuse = 27 * (24 + 104) + marker_data
+    return compulsory, no_reuse
 
 
 def main():
@@ -79,20 +114,27 @@ def main():
     nodes = n ** 3
     print(f"lattice {n}^3 = {nodes} nodes, 64 spheres of d = {args.diameter:g} dx, "
           f"{args.steps} lattice steps")
+    bandwidth = copy_bandwidth()
+    compulsory, no_reuse = bytes_per_marker_pass(args.diameter)
+    print(f"a direct-forcing pass moves per marker {compulsory:.0f} B (compulsory) to "
+          f"{no_reuse:.0f} B (no reuse); copy bandwidth {bandwidth / 1e9:.1f} GB/s: bound "
+          f"{1e6 * compulsory / bandwidth:.3f} to {1e6 * no_reuse / bandwidth:.3f} us per marker "
+          f"per pass")
     print(f"{'ranks':>5} {'fluid MLUPS':>12} {'coupled MLUPS':>14} {'coupling share':>15} "
-          f"{'us/sphere/step':>15} {'forced/plain LB step':>21}")
+          f"{'us/sphere/step':>15} {'forced/plain LB step':>21} {'us/marker/pass':>15}")
     for np_ in (1, 2):
-        fluid, plain, _ = loop_time(lmp, np_, SCRIPT.format(n=n, atoms="\n".join(atoms),
-                                                            group="empty", steps=args.steps))
-        coupled, lattice, coupling = loop_time(lmp, np_, SCRIPT.format(
+        fluid, plain, *_ = loop_time(lmp, np_, SCRIPT.format(n=n, atoms="\n".join(atoms),
+                                                             group="empty", steps=args.steps))
+        coupled, lattice, coupling, pass_time, marker_passes = loop_time(lmp, np_, SCRIPT.format(
             n=n, atoms="\n".join(atoms), group="type 1", steps=args.steps))
         # the fluid's own part of a coupled step (the kernel reads the force field on forced rows)
         forced = (lattice - coupling) / plain
         mf = nodes * args.steps / fluid / 1e6
         mc = nodes * args.steps / coupled / 1e6
         per_sphere = (coupled - fluid) / (64 * args.steps) * 1e6
+        per_marker = 1e6 * pass_time / marker_passes if marker_passes else float("nan")
         print(f"{np_:5d} {mf:12.1f} {mc:14.1f} {100 * (1 - fluid / coupled):14.1f}% "
-              f"{per_sphere:15.1f} {forced:21.2f}")
+              f"{per_sphere:15.1f} {forced:21.2f} {per_marker:15.3f}")
 
 
 if __name__ == "__main__":

@@ -60,30 +60,6 @@ namespace IB {
     half_inv_rho_.assign(size, 0.5);
   }
 
-  int Coupler::own_index(int d, long g) const
-  {
-    const long N = global_[d];
-    if (periodic_[d])
-      g = ((g % N) + N) % N;
-    else if (g < 0 || g >= N)
-      return -1;
-    const long l = g - lo_[d];
-    return (l >= 0 && l < n_[d]) ? static_cast<int>(l) : -1;
-  }
-
-  // position in the window counted from its first (halo) layer, 0 .. n + 2 halo - 1; -1: no node
-  int Coupler::window_index(int d, long g) const
-  {
-    const long N = global_[d];
-    if (!periodic_[d] && (g < 0 || g >= N)) return -1;    // beyond a wall: no node
-    long l = g - lo_[d];
-    if (periodic_[d]) {
-      while (l < -halo_) l += N;
-      while (l >= n_[d] + halo_) l -= N;
-    }
-    return (l >= -halo_ && l < n_[d] + halo_) ? static_cast<int>(l + halo_) : -1;
-  }
-
   // the local nodes within R + kernel support + 1 of the centre, split at periodic images
   void Coupler::add_boxes(int sphere, const Sphere &s)
   {

@@ -179,8 +179,29 @@ namespace IB {
     {
       return (static_cast<std::size_t>(k + halo_) * wn_[1] + (j + halo_)) * wn_[0] + (i + halo_);
     }
-    int own_index(int d, long g) const;       // local own index of global node g, or -1
-    int window_index(int d, long g) const;    // local window index of global node g, or -1 if none
+    // local own index of global node g, or -1 (inline: the marker set-up calls it 7 times a marker)
+    int own_index(int d, long g) const
+    {
+      const long N = global_[d];
+      if (periodic_[d])
+        g = ((g % N) + N) % N;
+      else if (g < 0 || g >= N)
+        return -1;
+      const long l = g - lo_[d];
+      return (l >= 0 && l < n_[d]) ? static_cast<int>(l) : -1;
+    }
+    // position in the window counted from its first (halo) layer, 0 .. n + 2 halo - 1; -1: no node
+    int window_index(int d, long g) const
+    {
+      const long N = global_[d];
+      if (!periodic_[d] && (g < 0 || g >= N)) return -1;    // beyond a wall: no node
+      long l = g - lo_[d];
+      if (periodic_[d]) {
+        while (l < -halo_) l += N;
+        while (l >= n_[d] + halo_) l -= N;
+      }
+      return (l >= -halo_ && l < n_[d] + halo_) ? static_cast<int>(l + halo_) : -1;
+    }
     template <int P> void iterate_points(LB::FluidBlock &grid);
     void add_boxes(int sphere, const Sphere &s);
     void offset(const Sphere &s, const long g[3], double d[3]) const;
