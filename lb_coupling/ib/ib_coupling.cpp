@@ -157,9 +157,10 @@ namespace IB {
           1e-9;
       for (int k = b.lo[2]; k < b.hi[2]; k++)
         for (int j = b.lo[1]; j < b.hi[1]; j++) {
-          rows[j + static_cast<std::size_t>(n_[1]) * k] = 1;
+          // only a row that meets the ball can get a force (and the kernel reads the field there)
           int i0, i1;
           if (!ball_range(b, j, k, i0, i1)) continue;
+          rows[j + static_cast<std::size_t>(n_[1]) * k] = 1;
           span_rho_.resize(i1 - i0);
           span_mom_.resize(3 * (i1 - i0));
           grid.incoming_moments_span(i0, i1, j, k, span_rho_.data(), span_mom_.data());
