@@ -132,12 +132,17 @@ namespace IB {
     std::map<long, std::vector<double>> &previous_inner() { return previous_; }
     // largest |U_b - U_m| over the local markers at the start of the last pass (lattice velocity)
     double last_slip() const { return slip_; }
+    // markers whose stencil touches a local node (this step)
+    std::size_t markers() const { return markers_.size(); }
+    // bytes held: the velocity window and its density fields, the markers and boxes of the step
+    std::size_t memory_bytes() const;
 
    private:
     struct Box {
       int sphere;
       int lo[3], hi[3];    // local own nodes, hi exclusive
       double centre[3];    // the sphere's centre in local node coordinates (this image)
+      double ball;         // radius of the nodes begin loads into the window (and spreading reaches)
     };
     struct Marker {
       int sphere;
@@ -179,8 +184,30 @@ namespace IB {
     {
       return (static_cast<std::size_t>(k + halo_) * wn_[1] + (j + halo_)) * wn_[0] + (i + halo_);
     }
-    int own_index(int d, long g) const;       // local own index of global node g, or -1
-    int window_index(int d, long g) const;    // local window index of global node g, or -1 if none
+    // local own index of global node g, or -1 (inline: the marker set-up calls it 7 times a marker)
+    int own_index(int d, long g) const
+    {
+      const long N = global_[d];
+      if (periodic_[d])
+        g = ((g % N) + N) % N;
+      else if (g < 0 || g >= N)
+        return -1;
+      const long l = g - lo_[d];
+      return (l >= 0 && l < n_[d]) ? static_cast<int>(l) : -1;
+    }
+    // position in the window counted from its first (halo) layer, 0 .. n + 2 halo - 1; -1: no node
+    int window_index(int d, long g) const
+    {
+      const long N = global_[d];
+      if (!periodic_[d] && (g < 0 || g >= N)) return -1;    // beyond a wall: no node
+      long l = g - lo_[d];
+      if (periodic_[d]) {
+        while (l < -halo_) l += N;
+        while (l >= n_[d] + halo_) l -= N;
+      }
+      return (l >= -halo_ && l < n_[d] + halo_) ? static_cast<int>(l + halo_) : -1;
+    }
+    template <int P> void iterate_points(LB::FluidBlock &grid);
     void add_boxes(int sphere, const Sphere &s);
     void offset(const Sphere &s, const long g[3], double d[3]) const;
     void impulse_velocity(const Sphere &s, const double d[3], const double dv[3],
