@@ -125,15 +125,7 @@ void ComputeWetStereoAtom::compute_peratom()
     memory->create(array_atom, nmax_, kColumns, "wet/stereo/atom:array_atom");
   }
   const int nlocal = atom->nlocal;
-  double **v = atom->v;
-  double **omega = atom->omega;
-  double **f = atom->f;
-  double **torque = atom->torque;
-  double *rmass = atom->rmass;
-  double *radius = atom->radius;
   int *mask = atom->mask;
-  const double dtf = 0.5 * update->dt * force->ftm2v;
-  const double dtfrotate = dtf / WETLB::Collision::kSphereInertiaFactor;
   // the impacts of this step's resolution; none yet if the impulses of the step are still to come
   const auto &impacts = collide_->sphere_impacts();
   const bool current =
@@ -144,12 +136,7 @@ void ComputeWetStereoAtom::compute_peratom()
       for (int c = 0; c < kColumns; c++) row[c] = 0.0;
       continue;
     }
-    const double dtfm = dtf / rmass[i];
-    const double dtirotate = dtfrotate / (radius[i] * radius[i] * rmass[i]);
-    for (int d = 0; d < 3; d++) {
-      row[d] = v[i][d] + dtfm * f[i][d];
-      row[3 + d] = omega[i][d] + dtirotate * torque[i][d];
-    }
+    FixWetStereoCollide::drift_velocity(lmp, i, row, row + 3);
     row[6] = current ? impacts[i] : 0.0;
   }
 }

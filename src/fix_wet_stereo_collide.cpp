@@ -182,6 +182,62 @@ void FixWetStereoCollide::grow_arrays()
   }
 }
 
+// Every candidate contact of this rank's atoms: the pairs of the pair style's neighbor list, each
+// once (from the owner of the lower atom ID), then the planes of each wall fix in the order they
+// were defined. visit(i, j, key2, n, gap, model) with j < 0 for a wall, key2 the second body's key
+// in the contact records (its atom ID, or -(1 + 8 k + p) for plane p of wall fix k, so that walls
+// sort before the pairs of the same atom), n the unit normal from atom i to the second body, gap
+// the surface separation h0 of Sec. 2.3, model the index into models_.
+template <class Visit> void FixWetStereoCollide::for_each_contact(Visit &&visit)
+{
+  double **x = atom->x;
+  double *radius = atom->radius;
+  tagint *tag = atom->tag;
+  int *mask = atom->mask;
+  if (pair_ && pair_->list) {
+    NeighList *list = pair_->list;
+    for (int ii = 0; ii < list->inum; ii++) {
+      const int i = list->ilist[ii];
+      const int *jlist = list->firstneigh[i];
+      for (int jj = 0; jj < list->numneigh[i]; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        if (tag[i] >= tag[j]) continue;    // each pair once, from the owner of the lower ID
+        const Vec3 d(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
+        const double dist = d.norm();
+        visit(i, j, static_cast<double>(tag[j]), Vec3(d / dist), dist - (radius[i] + radius[j]),
+              0);
+      }
+    }
+  }
+  for (int k = 0; k < static_cast<int>(walls_.size()); k++) {
+    const FixWallWetStereo *wall = walls_[k];
+    const auto &planes = wall->planes();
+    for (int i = 0; i < atom->nlocal; i++) {
+      if (!(mask[i] & wall->groupbit)) continue;
+      for (int p = 0; p < static_cast<int>(planes.size()); p++) {
+        const auto &plane = planes[p];
+        // normal from the sphere to the wall; gap = distance to the plane minus R (Sec. 2.3)
+        Vec3 n = Vec3::Zero();
+        n[plane.dim] = plane.side;
+        const double gap = plane.side * (plane.position - x[i][plane.dim]) - radius[i];
+        visit(i, -1, -(1.0 + 8.0 * k + p), n, gap, 1 + k);
+      }
+    }
+  }
+}
+
+// normal approach velocity C0 of atom i and atom j (a wall if j < 0) from the drift velocities
+double FixWetStereoCollide::approach_velocity(int i, int j, const Vec3 &n) const
+{
+  auto body_of = [&](int a) {
+    return Body::sphere(Vec3(vdrift_[a][0], vdrift_[a][1], vdrift_[a][2]),
+                        Vec3(wdrift_[a][0], wdrift_[a][1], wdrift_[a][2]), atom->rmass[a],
+                        atom->radius[a]);
+  };
+  const Body bj = j >= 0 ? body_of(j) : Body::wall();
+  return WETLB::Collision::contact_velocity(body_of(i), bj, n).dot(n);
+}
+
 // Append the contacts of this rank's atoms that need an impulse (Sec. 2.3) or are within near_margin
 // of the detection gap, with the states of the atoms involved. A pair is reported by the owner of its
 // lower atom ID only. Returns the number of contacts that need an impulse; max_overlap gets the
@@ -194,15 +250,9 @@ int FixWetStereoCollide::find_contacts(double near_margin, std::vector<double> &
   double *radius = atom->radius;
   double *rmass = atom->rmass;
   tagint *tag = atom->tag;
-  int *mask = atom->mask;
   int *type = atom->type;
-  const int nlocal = atom->nlocal;
   int active = 0;
 
-  auto body_of = [&](int i) {
-    return Body::sphere(Vec3(vdrift_[i][0], vdrift_[i][1], vdrift_[i][2]),
-                        Vec3(wdrift_[i][0], wdrift_[i][1], wdrift_[i][2]), rmass[i], radius[i]);
-  };
   auto push_body = [&](int i) {
     const double rec[B_SIZE] = {static_cast<double>(tag[i]),
                                 vdrift_[i][0],
@@ -216,83 +266,47 @@ int FixWetStereoCollide::find_contacts(double near_margin, std::vector<double> &
                                 up_sign_ * x[i][up_axis_]};
     bodies.insert(bodies.end(), rec, rec + B_SIZE);
   };
-  auto push_contact = [&](double tag1, double key2, const Vec3 &n, double gap, double rstar,
-                          double e_dry, double friction, int model) {
+
+  for_each_contact([&](int i, int j, double key2, const Vec3 &n, double gap, int model) {
+    const double rstar = j >= 0 ? WETLB::Collision::reduced(radius[i], radius[j]) : radius[i];
+    if (-gap / rstar > max_overlap) {
+      max_overlap = -gap / rstar;
+      worst_pair_[0] = tag[i];
+      worst_pair_[1] = j >= 0 ? tag[j] : 0;
+    }
+    const double gap_threshold = models_[model].gap_threshold;
+    const bool needs = WETLB::Collision::needs_correction(gap, approach_velocity(i, j, n), dt,
+                                                          gap_threshold, velocity_tolerance_);
+    active += needs;
+    if (!needs && gap >= gap_threshold + near_margin) return;
+    const double tag1 = static_cast<double>(tag[i]);
     const auto found = approach_.find({tag1, key2});
     const double approach = found == approach_.end() ? 0.0 : found->second;
+    const FixWallWetStereo *wall = j >= 0 ? nullptr : walls_[model - 1];
+    const double e_dry = wall ? wall->e_dry() : pair_->e_dry(type[i], type[j]);
+    const double friction = wall ? wall->friction() : pair_->friction(type[i], type[j]);
     const double rec[C_SIZE] = {tag1,     key2, n.x(), n.y(), n.z(), gap, rstar, e_dry,
                                 friction, static_cast<double>(model), approach};
     contacts.insert(contacts.end(), rec, rec + C_SIZE);
-  };
-
-  if (pair_ && pair_->list) {
-    NeighList *list = pair_->list;
-    const double gap_threshold = models_[0].gap_threshold;
-    for (int ii = 0; ii < list->inum; ii++) {
-      const int i = list->ilist[ii];
-      const int *jlist = list->firstneigh[i];
-      const Body bi = body_of(i);
-      for (int jj = 0; jj < list->numneigh[i]; jj++) {
-        const int j = jlist[jj] & NEIGHMASK;
-        if (tag[i] >= tag[j]) continue;    // each pair once, from the owner of the lower ID
-        const Vec3 d(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
-        const double radsum = radius[i] + radius[j];
-        const double dist = d.norm();
-        const double gap = dist - radsum;    // h0 of Sec. 2.3
-        const double rstar = WETLB::Collision::reduced(radius[i], radius[j]);
-        if (-gap / rstar > max_overlap) {
-          max_overlap = -gap / rstar;
-          worst_pair_[0] = tag[i];
-          worst_pair_[1] = tag[j];
-        }
-        const Vec3 n = d / dist;
-        const Body bj = body_of(j);
-        const double c0 = WETLB::Collision::contact_velocity(bi, bj, n).dot(n);
-        const bool needs =
-            WETLB::Collision::needs_correction(gap, c0, dt, gap_threshold, velocity_tolerance_);
-        active += needs;
-        if (!needs && gap >= gap_threshold + near_margin) continue;
-        push_contact(static_cast<double>(tag[i]), static_cast<double>(tag[j]), n, gap, rstar,
-                     pair_->e_dry(type[i], type[j]), pair_->friction(type[i], type[j]), 0);
-        push_body(i);
-        push_body(j);
-      }
-    }
-  }
-
-  for (int k = 0; k < static_cast<int>(walls_.size()); k++) {
-    const FixWallWetStereo *wall = walls_[k];
-    const auto &model = models_[1 + k];
-    const auto &planes = wall->planes();
-    for (int i = 0; i < nlocal; i++) {
-      if (!(mask[i] & wall->groupbit)) continue;
-      const Body bi = body_of(i);
-      const Body bw = Body::wall();
-      for (int p = 0; p < static_cast<int>(planes.size()); p++) {
-        const auto &plane = planes[p];
-        // normal from the sphere to the wall; gap = distance to the plane minus R (Sec. 2.3)
-        Vec3 n = Vec3::Zero();
-        n[plane.dim] = plane.side;
-        const double gap = plane.side * (plane.position - x[i][plane.dim]) - radius[i];
-        if (-gap / radius[i] > max_overlap) {
-          max_overlap = -gap / radius[i];
-          worst_pair_[0] = tag[i];
-          worst_pair_[1] = 0;
-        }
-        const double c0 = WETLB::Collision::contact_velocity(bi, bw, n).dot(n);
-        const bool needs = WETLB::Collision::needs_correction(gap, c0, dt, model.gap_threshold,
-                                                              velocity_tolerance_);
-        active += needs;
-        if (!needs && gap >= model.gap_threshold + near_margin) continue;
-        // walls sort before the pairs of the same atom, in the order the walls were defined
-        const double key2 = -(1.0 + 8.0 * k + p);
-        push_contact(static_cast<double>(tag[i]), key2, n, gap, radius[i], wall->e_dry(),
-                     wall->friction(), 1 + k);
-        push_body(i);
-      }
-    }
-  }
+    push_body(i);
+    if (j >= 0) push_body(j);
+  });
   return active;
+}
+
+// v + dt/2 F/m and omega + dt/2 T/I of atom i with fix nve/sphere's arithmetic, so that they are
+// bitwise what its next initial_integrate moves the atom with
+void FixWetStereoCollide::drift_velocity(LAMMPS *lmp, int i, double v[3], double omega[3])
+{
+  Atom *atom = lmp->atom;
+  const double dtf = 0.5 * lmp->update->dt * lmp->force->ftm2v;
+  const double dtfrotate = dtf / kSphereInertiaFactor;
+  const double dtfm = dtf / atom->rmass[i];
+  const double dtirotate = dtfrotate / (atom->radius[i] * atom->radius[i] * atom->rmass[i]);
+  for (int d = 0; d < 3; d++) {
+    v[d] = atom->v[i][d] + dtfm * atom->f[i][d];
+    omega[d] = atom->omega[i][d] + dtirotate * atom->torque[i][d];
+  }
 }
 
 double FixWetStereoCollide::approach_gap(const WETLB::Collision::ImpactModel &model, double r1,
@@ -302,59 +316,21 @@ double FixWetStereoCollide::approach_gap(const WETLB::Collision::ImpactModel &mo
 }
 
 // Follow the normal approach velocity of the pairs within their approach gap (see approach_): every
-// rank reports the pairs of its atoms (as find_contacts does, from the drift velocities before
-// this step's impulses), and every rank keeps the velocity a pair had when it first came within
-// the gap approaching; pairs no longer reported (separated beyond the gap) are forgotten.
+// rank reports the pairs of its atoms (the candidates of find_contacts, from the drift velocities
+// before this step's impulses), and every rank keeps the velocity a pair had when it first came
+// within the gap approaching; pairs no longer reported (separated beyond the gap) are forgotten.
 void FixWetStereoCollide::track_approaches()
 {
-  double **x = atom->x;
   double *radius = atom->radius;
-  double *rmass = atom->rmass;
   tagint *tag = atom->tag;
-  int *mask = atom->mask;
   std::vector<double> mine, all;
-  auto body_of = [&](int i) {
-    return Body::sphere(Vec3(vdrift_[i][0], vdrift_[i][1], vdrift_[i][2]),
-                        Vec3(wdrift_[i][0], wdrift_[i][1], wdrift_[i][2]), rmass[i], radius[i]);
-  };
-  if (pair_ && pair_->list && models_[0].approach_gap != 0.0) {
-    NeighList *list = pair_->list;
-    for (int ii = 0; ii < list->inum; ii++) {
-      const int i = list->ilist[ii];
-      const int *jlist = list->firstneigh[i];
-      for (int jj = 0; jj < list->numneigh[i]; jj++) {
-        const int j = jlist[jj] & NEIGHMASK;
-        if (tag[i] >= tag[j]) continue;
-        const Vec3 d(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
-        const double dist = d.norm();
-        const double gap = dist - radius[i] - radius[j];
-        if (gap >= approach_gap(models_[0], radius[i], radius[j])) continue;
-        const Vec3 n = d / dist;
-        const double c0 = WETLB::Collision::contact_velocity(body_of(i), body_of(j), n).dot(n);
-        const double rec[3] = {static_cast<double>(tag[i]), static_cast<double>(tag[j]), c0};
-        mine.insert(mine.end(), rec, rec + 3);
-      }
-    }
-  }
-  for (int k = 0; k < static_cast<int>(walls_.size()); k++) {
-    const FixWallWetStereo *wall = walls_[k];
-    const auto &model = models_[1 + k];
-    if (model.approach_gap == 0.0) continue;
-    const auto &planes = wall->planes();
-    for (int i = 0; i < atom->nlocal; i++) {
-      if (!(mask[i] & wall->groupbit)) continue;
-      for (int p = 0; p < static_cast<int>(planes.size()); p++) {
-        const auto &plane = planes[p];
-        Vec3 n = Vec3::Zero();
-        n[plane.dim] = plane.side;
-        const double gap = plane.side * (plane.position - x[i][plane.dim]) - radius[i];
-        if (gap >= approach_gap(model, radius[i], radius[i])) continue;
-        const double c0 = WETLB::Collision::contact_velocity(body_of(i), Body::wall(), n).dot(n);
-        const double rec[3] = {static_cast<double>(tag[i]), -(1.0 + 8.0 * k + p), c0};
-        mine.insert(mine.end(), rec, rec + 3);
-      }
-    }
-  }
+  for_each_contact([&](int i, int j, double key2, const Vec3 &n, double gap, int model) {
+    if (models_[model].approach_gap == 0.0 ||
+        gap >= approach_gap(models_[model], radius[i], j >= 0 ? radius[j] : radius[i]))
+      return;
+    const double rec[3] = {static_cast<double>(tag[i]), key2, approach_velocity(i, j, n)};
+    mine.insert(mine.end(), rec, rec + 3);
+  });
   allgather(world, comm->nprocs, mine, all);
   std::map<std::pair<double, double>, double> next;
   for (std::size_t r = 0; r < all.size(); r += 3) {
@@ -381,22 +357,12 @@ void FixWetStereoCollide::resolve(bool check_overlap)
   double **v = atom->v;
   double **omega = atom->omega;
   double **f = atom->f;
-  double **torque = atom->torque;
   double *rmass = atom->rmass;
   double *radius = atom->radius;
   tagint *tag = atom->tag;
 
   // drift velocities: what fix nve/sphere will move the atoms with in the next step
-  const double dtf = 0.5 * update->dt * force->ftm2v;
-  const double dtfrotate = dtf / kSphereInertiaFactor;
-  for (int i = 0; i < nlocal; i++) {
-    const double dtfm = dtf / rmass[i];
-    const double dtirotate = dtfrotate / (radius[i] * radius[i] * rmass[i]);
-    for (int d = 0; d < 3; d++) {
-      vdrift_[i][d] = v[i][d] + dtfm * f[i][d];
-      wdrift_[i][d] = omega[i][d] + dtirotate * torque[i][d];
-    }
-  }
+  for (int i = 0; i < nlocal; i++) drift_velocity(lmp, i, vdrift_[i], wdrift_[i]);
   std::vector<double> v0(3 * nlocal), w0(3 * nlocal);
   for (int i = 0; i < nlocal; i++)
     for (int d = 0; d < 3; d++) {

@@ -78,6 +78,9 @@ class FixWetStereoCollide : public Fix {
   const std::vector<int> &sphere_impacts() const { return sphere_impacts_; }
   bigint resolved_step() const { return resolved_step_; }
 
+  // the velocities fix nve/sphere moves atom i with in the next step, v + dt/2 F/m, omega + dt/2 T/I
+  static void drift_velocity(class LAMMPS *lmp, int i, double v[3], double omega[3]);
+
   // create the fix if it does not exist yet
   static void ensure(class LAMMPS *);
 
@@ -111,6 +114,8 @@ class FixWetStereoCollide : public Fix {
   bool track_approach_ = false;
   double approach_gap(const WETLB::Collision::ImpactModel &model, double r1, double r2) const;
   void track_approaches();
+  template <class Visit> void for_each_contact(Visit &&visit);
+  double approach_velocity(int i, int j, const WETLB::Collision::Vec3 &n) const;
 
   void resolve(bool check_overlap);
   int find_contacts(double near_margin, std::vector<double> &contacts, std::vector<double> &bodies,
