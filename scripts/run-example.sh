@@ -6,4 +6,4 @@
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$here/scripts/build.sh"
-"$here/examples/scenes/run.sh" "${1:-2}" "$here/build/lmp" pvc
+NP=${1:-2} LMP="$here/build/lmp" "$here/examples/scenes/run.sh" settling pvc

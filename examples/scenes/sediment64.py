@@ -1,0 +1,158 @@
+#!/usr/bin/python3
+"""Seed paper, Sec. 3.3, from the output of in.sediment64 (run.sh sediment64): the cluster's mean
+height and horizontal spread, the largest sphere speed, impacts per second and spheres on the floor
+over time (sediment64.png), and a summary against the paper's account (printed, sediment64.txt).
+  sediment64.py [log.sediment64] [--dump spheres.sediment64.dump]
+  sediment64.py --resolution LOG_COARSE LOG_DEFAULT LOG_FINE
+      the first 0.2 s at three resolutions: the differences of the default and the coarse run
+      from the fine one (printed, sediment64_resolution.txt)"""
+import sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from scene_tools import out_path, read_dump, read_log_value, read_thermo, timestep, walltime
+
+D = 0.0127
+UT = 330.5544 * 0.05748 / (1208.0 * D)    # terminal speed of one brass sphere, Table 1's Re
+
+
+def central_and_outer(dump):
+    """Mean vertical velocity of the 16 spheres nearest the cluster's vertical axis and of the
+    others, and the mean radial velocity of the others, per dump frame"""
+    frames = read_dump(dump)
+    steps = sorted(frames)
+    ids = frames[steps[0]][:, 0]
+    a0 = frames[steps[0]]
+    r0 = np.hypot(a0[:, 3] - a0[:, 3].mean(), a0[:, 4] - a0[:, 4].mean())
+    inner = set(ids[np.argsort(r0)[:16]])    # the 2 x 2 central columns
+    out = []
+    for s in steps:
+        a = frames[s]
+        cx, cy = a[:, 3].mean(), a[:, 4].mean()
+        m = np.array([i in inner for i in a[:, 0]])
+        rx, ry = a[:, 3] - cx, a[:, 4] - cy
+        r = np.hypot(rx, ry) + 1e-300
+        vr = (rx * a[:, 6] + ry * a[:, 7]) / r
+        out.append((s, a[m, 8].mean(), a[~m, 8].mean(), vr[~m].mean(), np.abs(a[:, 6:8]).max()))
+    return np.array(out)
+
+
+def main_run(log, dump):
+    th = read_thermo(log)
+    dt = timestep(log)
+    t = th["v_t"]
+    nimp = th["c_wet[2]"]
+    rate = np.diff(nimp) / np.diff(t)
+    per = central_and_outer(dump)
+    tp = per[:, 0] * dt
+    fig, axs = plt.subplots(3, 2, figsize=(11, 10), sharex=True)
+    axs[0, 0].plot(t, 100 * th["v_zmean"])
+    axs[0, 0].set_ylabel("mean height (cm)")
+    axs[0, 1].plot(t, 100 * th["v_spread"])
+    axs[0, 1].set_ylabel("horizontal spread, rms (cm)")
+    axs[1, 0].plot(t, th["c_vmax"] / UT)
+    axs[1, 0].set_ylabel("largest speed / U_t (one sphere)")
+    axs[1, 1].plot(0.5 * (t[1:] + t[:-1]), rate)
+    axs[1, 1].set_ylabel("impacts per second")
+    axs[1, 1].set_yscale("symlog", linthresh=100)
+    axs[2, 0].plot(t, th["c_nfloor"])
+    axs[2, 0].set_ylabel("spheres within 2 dx of the floor")
+    axs[2, 1].plot(tp, -per[:, 1] / UT, label="16 central spheres: settling speed")
+    axs[2, 1].plot(tp, -per[:, 2] / UT, label="48 outer spheres: settling speed")
+    axs[2, 1].plot(tp, per[:, 3] / UT, label="outer spheres: radial velocity")
+    axs[2, 1].axhline(0, color="gray", lw=0.5)
+    axs[2, 1].set_ylabel("velocity / U_t")
+    axs[2, 1].legend(fontsize=7)
+    for ax in axs[2]:
+        ax.set_xlabel("t (s)")
+    fig.suptitle("Sec. 3.3: 64 brass spheres in glycerine (density ratio 7.06)")
+    fig.tight_layout()
+    fig.savefig(out_path("sediment64.png"), dpi=110)
+
+    land = t[np.argmax(th["c_nfloor"] > 0)] if (th["c_nfloor"] > 0).any() else np.nan
+    k_spread = np.argmax(th["v_spread"])
+    lead = per[np.argmax(per[:, 1] - per[:, 2] < 0)] if (per[:, 1] < per[:, 2]).any() else None
+    inflow = per[per[:, 0] * dt < land] if np.isfinite(land) else per
+    k_in = np.argmin(inflow[:, 3])
+    w = walltime(log)
+    lines = [
+        f"sediment64: {len(t)} thermo rows, t = 0 to {t[-1]:.3f} s, time step {dt:.4g} s",
+        f"  wall time: {w[1]} s on {w[0]} ranks" if w else "  wall time: not recorded",
+        f"  mean height {100 * th['v_zmean'][0]:.2f} -> {100 * th['v_zmean'][-1]:.2f} cm; "
+        f"horizontal spread {100 * th['v_spread'][0]:.2f} cm at the start, largest "
+        f"{100 * th['v_spread'][k_spread]:.2f} cm at t = {t[k_spread]:.3f} s, "
+        f"{100 * th['v_spread'][-1]:.2f} cm at the end",
+        f"  largest sphere speed {th['c_vmax'].max():.3f} m/s = {th['c_vmax'].max() / UT:.2f} U_t "
+        f"(one brass sphere: U_t = {UT:.3f} m/s); at the end {th['c_vmax'][-1]:.2e} m/s",
+        f"  first sphere on the floor at t = {land:.3f} s; at the end {th['c_nfloor'][-1]:.0f} of 64 "
+        f"within 2 dx of the floor",
+        f"  impacts: {nimp[-1]:.0f} in all, at most {rate.max():.0f} per second; largest overlap "
+        f"{th['c_wet[10]'].max():.2e} of R*",
+        (f"  fluid mass drift {th['f_fluid[1]'][-1]:.2e}; " if "f_fluid[1]" in th else "  ")
+        + f"largest lattice Mach number {th['f_fluid[7]'].max():.3f}",
+        "  against the paper's account:",
+        f"  - wave-like settling with expansion: the spread grows from "
+        f"{100 * th['v_spread'][0]:.2f} to {100 * th['v_spread'][k_spread]:.2f} cm "
+        f"({th['v_spread'][k_spread] / th['v_spread'][0]:.2f} x) while the cluster falls",
+        "  - central spheres accelerate ahead: "
+        + (f"the 16 central spheres settle faster than the 48 outer ones from t = "
+           f"{lead[0] * dt:.3f} s; largest lead "
+           f"{np.max(per[:, 2] - per[:, 1]) / UT:.2f} U_t" if lead is not None
+           else "not seen (the central spheres never settle faster)"),
+        "  - others drawn into their wake: "
+        + (f"the outer spheres move towards the axis (mean radial velocity "
+           f"{inflow[k_in, 3] / UT:.3f} U_t at t = {inflow[k_in, 0] * dt:.3f} s)"
+           if inflow[k_in, 3] < 0 else "not seen (the outer spheres only move outwards)"),
+        f"  - swirls: largest horizontal sphere velocity {per[:, 4].max() / UT:.2f} U_t",
+    ]
+    text = "\n".join(line for line in lines if line)
+    print(text)
+    open(out_path("sediment64.txt"), "w").write(text + "\n")
+
+
+def resolution(logs):
+    runs = []
+    for log in logs:
+        th = read_thermo(log)
+        res = read_log_value(log, "sphere diameters")
+        runs.append((log, th, res, walltime(log)))
+    fine = runs[-1][1]
+    lines = ["sediment64, first 0.2 s: differences from the finest run (" + runs[-1][0] + ")",
+             "run                        d/dx  t (s)  mean height (cm)  diff (% of fall)  "
+             "spread (cm)  diff (%)  largest speed (m/s)  diff (%)  wall time"]
+    fall0 = fine["v_zmean"][0]
+    for log, th, res, w in runs:
+        for tt in (0.1, 0.2):
+            z = np.interp(tt, th["v_t"], th["v_zmean"])
+            zf = np.interp(tt, fine["v_t"], fine["v_zmean"])
+            s = np.interp(tt, th["v_t"], th["v_spread"])
+            sf = np.interp(tt, fine["v_t"], fine["v_spread"])
+            v = np.interp(tt, th["v_t"], th["c_vmax"])
+            vf = np.interp(tt, fine["v_t"], fine["c_vmax"])
+            lines.append(
+                f"{log:26s} {res if res else 0:5.0f}  {tt:4.2f}  {100 * z:16.3f}  "
+                f"{100 * (z - zf) / (fall0 - zf):16.1f}  {100 * s:11.3f}  {100 * (s - sf) / sf:8.1f}"
+                f"  {v:19.3f}  {100 * (v - vf) / vf:8.1f}  " + (f"{w[1]} s" if w else "-"))
+    text = "\n".join(lines)
+    print(text)
+    open(out_path("sediment64_resolution.txt"), "w").write(text + "\n")
+
+
+def main():
+    args = sys.argv[1:]
+    if args and args[0] == "--resolution":
+        resolution(args[1:])
+        return
+    dump = "spheres.sediment64.dump"
+    if "--dump" in args:
+        k = args.index("--dump")
+        dump = args[k + 1]
+        del args[k:k + 2]
+    main_run(args[0] if args else "log.sediment64", dump)
+
+
+if __name__ == "__main__":
+    main()
