@@ -109,6 +109,8 @@ def compare_thermo(blocks, ref_blocks, tolerances):
             continue
         for row, ref in zip(rows, ref_rows):
             for col, value, expected in zip(header, row, ref):
+                if col in tolerances.get("ignore", []):
+                    continue    # a timing column (cpuremain), not physics
                 atol, rtol = tolerance_for(tolerances, col)
                 diff = abs(value - expected)
                 if not math.isfinite(value):
@@ -343,8 +345,11 @@ def run_case(args, name, case):
 def run_error(args, name, case):
     workdir = tempfile.mkdtemp(prefix=f"wetlb-err-{name}-")
     try:
-        input_path = os.path.join(HERE, "inputs", "errors", f"in.{name}")
-        rc, log, screen = run_lammps(args.lmp, input_path, case.get("np", 1), workdir, timeout=120)
+        # an input of its own, or another input (a scene) with arguments that make it bad
+        input_path = (os.path.join(HERE, case["input"]) if "input" in case
+                      else os.path.join(HERE, "inputs", "errors", f"in.{name}"))
+        rc, log, screen = run_lammps(args.lmp, input_path, case.get("np", 1), workdir,
+                                     case.get("args", []), timeout=120)
         failures, notes = [], []
         text = screen + log
         if rc == 0:
