@@ -28,6 +28,8 @@ def central_and_outer(dump):
     a0 = frames[steps[0]]
     r0 = np.hypot(a0[:, 3] - a0[:, 3].mean(), a0[:, 4] - a0[:, 4].mean())
     inner = set(ids[np.argsort(r0)[:16]])    # the 2 x 2 central columns
+    top = set(ids[np.argsort(-a0[:, 5])[:16]])    # the upper and the lower layer
+    bottom = set(ids[np.argsort(a0[:, 5])[:16]])
     out = []
     for s in steps:
         a = frames[s]
@@ -36,7 +38,10 @@ def central_and_outer(dump):
         rx, ry = a[:, 3] - cx, a[:, 4] - cy
         r = np.hypot(rx, ry) + 1e-300
         vr = (rx * a[:, 6] + ry * a[:, 7]) / r
-        out.append((s, a[m, 8].mean(), a[~m, 8].mean(), vr[~m].mean(), np.abs(a[:, 6:8]).max()))
+        mt = np.array([i in top for i in a[:, 0]])
+        mb = np.array([i in bottom for i in a[:, 0]])
+        out.append((s, a[m, 8].mean(), a[~m, 8].mean(), vr[~m].mean(), np.abs(a[:, 6:8]).max(),
+                    a[mt, 8].mean(), a[mb, 8].mean()))
     return np.array(out)
 
 
@@ -74,9 +79,17 @@ def main_run(log, dump):
 
     land = t[np.argmax(th["c_nfloor"] > 0)] if (th["c_nfloor"] > 0).any() else np.nan
     k_spread = np.argmax(th["v_spread"])
-    lead = per[np.argmax(per[:, 1] - per[:, 2] < 0)] if (per[:, 1] < per[:, 2]).any() else None
+
     inflow = per[per[:, 0] * dt < land] if np.isfinite(land) else per
     k_in = np.argmin(inflow[:, 3])
+    k_land = np.argmax(t >= land) if np.isfinite(land) else len(t) - 1
+    spread_land = th["v_spread"][k_land]
+    falling = per[per[:, 0] * dt < land - 0.01] if np.isfinite(land) else per
+    kf = len(falling) - 1
+    drafting = falling[kf, 5] / falling[kf, 6] if len(falling) else np.nan
+    swirl_fall = falling[:, 4].max() / UT if len(falling) else np.nan
+    ahead = falling[:, 1] < falling[:, 2]    # vz more negative: the central spheres faster
+    lead = falling[np.argmax(ahead)] if ahead.any() else None
     w = walltime(log)
     lines = [
         f"sediment64: {len(t)} thermo rows, t = 0 to {t[-1]:.3f} s, time step {dt:.4g} s",
@@ -89,24 +102,29 @@ def main_run(log, dump):
         f"(one brass sphere: U_t = {UT:.3f} m/s); at the end {th['c_vmax'][-1]:.2e} m/s",
         f"  first sphere on the floor at t = {land:.3f} s; at the end {th['c_nfloor'][-1]:.0f} of 64 "
         f"within 2 dx of the floor",
-        f"  impacts: {nimp[-1]:.0f} in all, at most {rate.max():.0f} per second; largest overlap "
+        f"  impulses (impacts, and every step one per resting contact): {nimp[-1]:.0f} in all, at "
+        f"most {rate.max():.0f} per second; largest overlap "
         f"{th['c_wet[10]'].max():.2e} of R*",
         (f"  fluid mass drift {th['f_fluid[1]'][-1]:.2e}; " if "f_fluid[1]" in th else "  ")
         + f"largest lattice Mach number {th['f_fluid[7]'].max():.3f}",
         "  against the paper's account:",
-        f"  - wave-like settling with expansion: the spread grows from "
-        f"{100 * th['v_spread'][0]:.2f} to {100 * th['v_spread'][k_spread]:.2f} cm "
-        f"({th['v_spread'][k_spread] / th['v_spread'][0]:.2f} x) while the cluster falls",
+        f"  - expansion of the cluster: horizontal spread {100 * th['v_spread'][0]:.2f} cm at the "
+        f"start, {100 * spread_land:.2f} cm when the first sphere lands "
+        f"({spread_land / th['v_spread'][0]:.3f} x), largest {100 * th['v_spread'][k_spread]:.2f} cm "
+        f"at t = {t[k_spread]:.3f} s (on the floor)",
+        f"  - wakes: just before the landing the upper layer settles at {drafting:.3f} x the speed "
+        f"of the lower one (the spheres behind draft in the wakes of those ahead)",
         "  - central spheres accelerate ahead: "
-        + (f"the 16 central spheres settle faster than the 48 outer ones from t = "
-           f"{lead[0] * dt:.3f} s; largest lead "
-           f"{np.max(per[:, 2] - per[:, 1]) / UT:.2f} U_t" if lead is not None
-           else "not seen (the central spheres never settle faster)"),
+        + (f"before the landing, the 16 central spheres settle faster than the 48 outer ones "
+           f"from t = {lead[0] * dt:.3f} s; largest lead "
+           f"{np.max(falling[:, 2] - falling[:, 1]) / UT:.3f} U_t" if lead is not None
+           else "not seen before the landing (the central spheres never settle faster)"),
         "  - others drawn into their wake: "
         + (f"the outer spheres move towards the axis (mean radial velocity "
            f"{inflow[k_in, 3] / UT:.3f} U_t at t = {inflow[k_in, 0] * dt:.3f} s)"
            if inflow[k_in, 3] < 0 else "not seen (the outer spheres only move outwards)"),
-        f"  - swirls: largest horizontal sphere velocity {per[:, 4].max() / UT:.2f} U_t",
+        f"  - swirls: largest horizontal sphere velocity {swirl_fall:.3f} U_t before the landing, "
+        f"{per[:, 4].max() / UT:.2f} U_t in the whole run",
     ]
     text = "\n".join(line for line in lines if line)
     print(text)
