@@ -13,6 +13,9 @@ Observables and their references:
             distance from Abraham's law (box effect included) is printed beside it;
   drag      drag of a simple cubic array at phi 0.064 (in.ib_zick_homsy, tau = 1, steady Stokes
             flow) against Zick & Homsy (1982), K = 2.810; nevery does not apply (a held sphere).
+Scene: the 64-sphere scene (examples/scenes/in.sediment64) for its first 0.2 s at d = 6, 8, 10 dx
+(full: and 12): the cluster's mean height against the finest run, and its costs per node update
+and per sphere and step (the cost model of scripts/plan-scene).
 Cost: wall time per simulated second of the settling run (loop time / simulated time), split by
 the timing line fix lb/ibm prints into the fluid (lattice steps without the coupling), the
 coupling and the rest (collisions, integration, LAMMPS's communication), and memory per rank
@@ -143,6 +146,48 @@ def drag(lmp, s, np_):
     return {"K": r["rows"][-1][k], "error": r["rows"][-1][k] / ZH_0064 - 1.0, "d_exact": 2 * a}
 
 
+def scene64(lmp, res, np_, sim_time):
+    """the 64-sphere scene (examples/scenes/in.sediment64) at d = res dx for its first sim_time:
+    the cluster's mean height at the end, and the cost per node update and per sphere and step"""
+    with tempfile.TemporaryDirectory() as work:
+        cmd = mpirun(np_) + [lmp, "-in", os.path.join(ROOT, "examples", "scenes", "in.sediment64"),
+                             "-log", "none", "-var", "res", str(res), "-var", "time", str(sim_time)]
+        start = time.time()
+        out = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
+        wall = time.time() - start
+    text = out.stdout
+    if out.returncode != 0 and "Loop time" not in text:
+        return {"error": text[-1500:]}
+    rows = [l.split() for l in text.splitlines() if re.match(r"^\s+\d+ ", l)]
+    zmean = float(rows[-1][2])
+    loop = float(re.findall(r"Loop time of ([0-9.eE+-]+) on", text)[-1])
+    m = re.findall(r"Fix lb/ibm: ([0-9.eE+-]+) s in lattice steps, of which ([0-9.eE+-]+) s in the "
+                   r"immersed-boundary coupling \((\d+) lattice steps", text)[-1]
+    lattice, coupling, steps = float(m[0]), float(m[1]), int(m[2])
+    n = re.findall(r"D3Q19 lattice (\d+) x (\d+) x (\d+) nodes", text)[-1]
+    nodes = int(n[0]) * int(n[1]) * int(n[2])
+    return {"res": res, "zmean": zmean, "wall": wall, "loop": loop, "steps": steps, "nodes": nodes,
+            "fluid_per_update": (lattice - coupling) / (steps * nodes),
+            "sphere_per_step": (loop - (lattice - coupling)) / (steps * 64),
+            "coupling_per_sphere_step": coupling / (steps * 64)}
+
+
+def measure_scene(args, results):
+    """the scene observable: the 64-sphere cluster's mean height at t = 0.2 s against the finest
+    run, with its costs (what scripts/plan-scene's cost model uses)"""
+    resolutions = [6, 8, 10] + ([12] if args.mode == "full" else [])
+    out = {}
+    for res in resolutions:
+        start = time.time()
+        r = scene64(args.lmp, res, args.np, 0.2)
+        out[str(res)] = r
+        print(f"scene64 d{res:<3d} " + (f"mean height {100 * r['zmean']:.3f} cm at 0.2 s, "
+                                         f"{r['loop']:.0f} s" if "zmean" in r else "ERROR")
+              + f"  [{time.time() - start:.0f} s]", flush=True)
+    results["scene64"] = out
+    return results
+
+
 def measure(args):
     results = {"mode": args.mode, "np": args.np, "base": BASE, "runs": {}}
     sim_time = 1.2 if args.mode == "quick" else 2.0
@@ -161,6 +206,7 @@ def measure(args):
         if "drag" in entry and "K" in entry["drag"]:
             msg += f", drag K = {entry['drag']['K']:.4f} ({100 * entry['drag']['error']:+.2f} %)"
         print(f"{name:12s} {msg}  [{time.time() - start:.0f} s]", flush=True)
+    measure_scene(args, results)
     finest = max((e["settings"]["d"] for n, e in results["runs"].items()
                   if n.startswith("d") and "_" not in n and "U" in e["settling"]), default=None)
     results["reference"] = f"d{finest}"
@@ -263,6 +309,28 @@ def report(results):
         lines += ["", f"## {key.capitalize()}: error against cost", "",
                   f"![{key}]({path})", "",
                   "On the Pareto front (cheapest first): " + ", ".join(front) + "."]
+    sc = results.get("scene64")
+    if sc:
+        finest = max(sc, key=int)
+        z0 = 0.19050644    # the cluster's mean height at t = 0 (default box)
+        zf = sc[finest]["zmean"]
+        lines += ["", "## Scene: the 64-sphere cluster (Sec. 3.3) at t = 0.2 s", "",
+                  f"`examples/scenes/in.sediment64`, first 0.2 s, against the finest run (d = "
+                  f"{finest} dx): the mean height, its error as a share of the distance fallen, and "
+                  "the cost per lattice node update (the fluid) and per sphere and step (coupling, "
+                  "collisions, integration), which `scripts/plan-scene` uses.", "",
+                  "| d/dx | nodes | steps | mean height (cm) | error (% of the fall) | wall (s) | "
+                  "fluid (ns / node update) | per sphere and step (us) | of it coupling (us) |",
+                  "|---|---|---|---|---|---|---|---|---|"]
+        for res in sorted(sc, key=int):
+            r = sc[res]
+            if "zmean" not in r:
+                continue
+            err = (r["zmean"] - zf) / (z0 - zf)
+            lines.append(f"| {res} | {r['nodes']} | {r['steps']} | {100 * r['zmean']:.3f} | "
+                         + ("(reference)" if res == finest else f"{100 * err:+.2f}")
+                         + f" | {r['loop']:.0f} | {1e9 * r['fluid_per_update']:.2f} | "
+                         f"{1e6 * r['sphere_per_step']:.0f} | {1e6 * r['coupling_per_sphere_step']:.0f} |")
     lines += ["", "## What it shows", ""] + findings(rows, ref)
     with open(REPORT, "w") as fp:
         fp.write("\n".join(lines) + "\n")
@@ -307,9 +375,15 @@ def main():
     parser.add_argument("--mode", choices=["quick", "full"], default="quick")
     parser.add_argument("--np", type=int, default=2)
     parser.add_argument("--report-only", action="store_true")
+    parser.add_argument("--scene-only", action="store_true",
+                        help="rerun only the 64-sphere scene part, into the existing JSON")
     args = parser.parse_args()
     if args.report_only:
         results = json.load(open(RESULTS))
+    elif args.scene_only:
+        results = measure_scene(args, json.load(open(RESULTS)))
+        with open(RESULTS, "w") as fp:
+            json.dump(results, fp, indent=1)
     else:
         results = measure(args)
     report(results)

@@ -38,13 +38,15 @@ def main():
     gap = np.linalg.norm(a[:, 3:6] - b[:, 3:6], axis=1) - D
     kiss = next((t[k] for k in range(len(t)) if gap[k] < 2 * DX), None)
     land = [next((t[k] for k in range(len(t)) if s[k, 5] - 0.5 * D < 2 * DX), None) for s in (a, b)]
-    print(f"dkt: largest settling speed {-100 * a[:, 8].min():.1f} (lower) and "
-          f"{-100 * b[:, 8].min():.1f} cm/s (upper, drafting)")
+    lines = [f"dkt: largest settling speed {-100 * a[:, 8].min():.1f} (lower) and "
+             f"{-100 * b[:, 8].min():.1f} cm/s (upper, drafting)"]
     if kiss is not None:
-        print(f"dkt: kiss (gap < 2 dx) at t = {kiss:.2f} s")
+        lines.append(f"dkt: kiss (gap < 2 dx) at t = {kiss:.2f} s")
     for name, tl in zip(("lower", "upper"), land):
         if tl is not None:
-            print(f"dkt: {name} sphere within 2 dx of the bottom at t = {tl:.2f} s")
+            lines.append(f"dkt: {name} sphere within 2 dx of the bottom at t = {tl:.2f} s")
+    print("\n".join(lines))
+    open(out_path("dkt.txt"), "w").write("\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":

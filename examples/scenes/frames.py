@@ -56,12 +56,13 @@ def render(scene, prefix, dump, log, y_slice, nframes, label):
     chosen = [files[k] for k in pick]
     speeds = [read_pvti(p) for _, p in chosen]
     vmax = max(np.percentile(s[0], 99.9) for s in speeds)
-    ncol = min(4, len(chosen))
-    nrow = (len(chosen) + ncol - 1) // ncol
     speed0, origin, spacing = speeds[0]
-    aspect = speed0.shape[0] / speed0.shape[2]
-    width = 3.2 * ncol
-    fig, axs = plt.subplots(nrow, ncol, figsize=(width, 3.2 * nrow * aspect * 0.95 + 0.6),
+    aspect = speed0.shape[0] / speed0.shape[2]    # height / width of the slice
+    tall = aspect > 2.0
+    ncol = min(8 if tall else 4, len(chosen))
+    nrow = (len(chosen) + ncol - 1) // ncol
+    pw = 1.5 if tall else 3.0    # panel width (inches)
+    fig, axs = plt.subplots(nrow, ncol, figsize=(ncol * pw + 1.5, nrow * (pw * aspect + 0.7) + 0.6),
                             squeeze=False)
     os.makedirs(out_path("frames"), exist_ok=True)
     for ax, (step, _), (speed, origin, spacing) in zip(axs.flat, chosen, speeds):

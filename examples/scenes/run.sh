@@ -5,6 +5,9 @@
 #   examples/scenes/run.sh dkt                       Sec. 3.2: drafting, kissing, tumbling
 #   examples/scenes/run.sh sediment64                Sec. 3.3: 64 spheres settling in a closed box
 #   examples/scenes/run.sh sediment64-resolution     the 64-sphere scene's first 0.2 s at d = 6, 8, 10 dx
+#   examples/scenes/run.sh report                    doc/scenes.md from the outputs (scene table, texts,
+#                                                    plots and frames copied to doc/img/scenes/)
+#   examples/scenes/run.sh all                       every scene above, then the report
 # Environment: NP (ranks, default 2), LMP (default build/lmp), WETLB_OUTPUT_DIR (default
 # examples/scenes/output), FRAMES (seconds between fluid VTK frames; 0: none).
 set -euo pipefail
@@ -60,8 +63,14 @@ case "$scene" in
     /usr/bin/python3 "$here/sediment64.py" --resolution log.sediment64.res6 log.sediment64.res8 \
       log.sediment64.res10
     ;;
+  report)
+    /usr/bin/python3 "$here/report.py"
+    ;;
+  all)
+    for s in settling dkt sediment64 sediment64-resolution report; do "$here/run.sh" "$s"; done
+    ;;
   *)
-    echo "run.sh: unknown scene $scene (settling, dkt, sediment64, sediment64-resolution)" >&2
+    echo "run.sh: unknown scene $scene (settling, dkt, sediment64, sediment64-resolution, report, all)" >&2
     exit 2
     ;;
 esac

@@ -8,12 +8,18 @@ import re
 from scene_tools import out_path, read_thermo, walltime
 
 SCENES = [
-    ("log.settling_neutral.pvc", "Sec. 3.1, PVC", "run.sh settling pvc"),
-    ("log.settling_neutral.teflon", "Sec. 3.1, Teflon", "run.sh settling teflon"),
-    ("log.settling_neutral.steel", "Sec. 3.1, steel", "run.sh settling steel"),
-    ("log.settling_neutral.brass", "Sec. 3.1, brass", "run.sh settling brass"),
-    ("log.dkt", "Sec. 3.2, drafting-kissing-tumbling", "run.sh dkt"),
-    ("log.sediment64", "Sec. 3.3, 64 spheres", "run.sh sediment64"),
+    ("log.settling_neutral.pvc", "Sec. 3.1, PVC", "run.sh settling pvc",
+     "Figs. 3-4: slides around the neutrally buoyant sphere, rests on the floor"),
+    ("log.settling_neutral.teflon", "Sec. 3.1, Teflon", "run.sh settling teflon",
+     "Figs. 3-4: leaves contact sooner than PVC"),
+    ("log.settling_neutral.steel", "Sec. 3.1, steel", "run.sh settling steel",
+     "Figs. 3-4: leaves contact sooner still, bounces on the floor"),
+    ("log.settling_neutral.brass", "Sec. 3.1, brass", "run.sh settling brass",
+     "Figs. 3-4: the brass sphere bounces at the bottom wall"),
+    ("log.dkt", "Sec. 3.2, drafting-kissing-tumbling", "run.sh dkt",
+     "Figs. 5-6: drafting, kiss, tumble, both land"),
+    ("log.sediment64", "Sec. 3.3, 64 spheres", "run.sh sediment64",
+     "Fig. 7: a 4 x 4 x 4 array of brass spheres settles to rest"),
 ]
 
 
@@ -38,9 +44,10 @@ def loop_time(log):
 
 
 def main():
-    rows = ["| scene | command (in `examples/scenes/`) | lattice | steps | simulated | wall time |",
-            "|---|---|---|---|---|---|"]
-    for log, name, command in SCENES:
+    rows = ["| scene | command (in `examples/scenes/`) | lattice | steps | simulated | wall time | "
+            "reproduces |",
+            "|---|---|---|---|---|---|---|"]
+    for log, name, command, what in SCENES:
         if not os.path.exists(out_path(log)):
             continue
         th = read_thermo(log)
@@ -48,7 +55,7 @@ def main():
         loop, ranks = loop_time(log)
         wall = f"{w[1] / 60:.1f} min on {w[0]} ranks" if w else f"{loop / 60:.1f} min (loop) on {ranks}"
         rows.append(f"| {name} | `{command}` | {lattice(log)} | {th['Step'][-1]:.0f} | "
-                    f"{th['v_t'][-1]:.2f} s | {wall} |")
+                    f"{th['v_t'][-1]:.2f} s | {wall} | {what} |")
     text = "\n".join(rows)
     print(text)
     open(out_path("scenes_table.md"), "w").write(text + "\n")
