@@ -25,9 +25,10 @@ def image(name, alt):
     if not os.path.exists(src):
         return []
     os.makedirs(IMG, exist_ok=True)
-    dst = os.path.join(IMG, os.path.basename(name))
+    base = name.replace("/", "_")    # frames/dkt.png -> frames_dkt.png, apart from dkt.png
+    dst = os.path.join(IMG, base)
     shutil.copyfile(src, dst)
-    return [f"![{alt}](img/scenes/{os.path.basename(name)})", ""]
+    return [f"![{alt}](img/scenes/{base})", ""]
 
 
 def main():

@@ -136,7 +136,12 @@ def resolution(logs):
     for log in logs:
         th = read_thermo(log)
         res = read_log_value(log, "sphere diameters")
-        runs.append((log, th, res, walltime(log)))
+        w = walltime(log)
+        if w is None:    # not run by run.sh: the loop time of its log
+            with open(out_path(log)) as fp:
+                loops = [l.split() for l in fp if l.startswith("Loop time of")]
+            w = (int(loops[-1][5]), round(float(loops[-1][3]))) if loops else None
+        runs.append((log, th, res, w))
     fine = runs[-1][1]
     lines = ["sediment64, first 0.2 s: differences from the finest run (" + runs[-1][0] + ")",
              "run                        d/dx  t (s)  mean height (cm)  diff (% of fall)  "
