@@ -16,6 +16,8 @@ set(LAMMPS_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/.deps/lammps-src" CACHE PATH
 
 find_package(MPI REQUIRED COMPONENTS CXX)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 include(cmake/LAMMPSHeaders.cmake)
 
 # Pure physics kernels: no LAMMPS, no MPI (enforced by linking nothing but Eigen)
@@ -45,6 +47,12 @@ if(WETLB_NATIVE)
   target_compile_options(wetlb_lb PRIVATE -march=native)
 endif()
 
+# Kinetic-energy spectrum of the fluid (FFTW3, double precision): no LAMMPS, no MPI
+add_library(wetlb_spectrum STATIC lb_coupling/lattice/spectrum.cpp)
+target_include_directories(wetlb_spectrum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling/lattice)
+target_link_libraries(wetlb_spectrum PUBLIC PkgConfig::FFTW3)
+target_compile_options(wetlb_spectrum PRIVATE -Wall -Wextra -O3)
+
 # LAMMPS styles (thin glue over the kernels)
 set(WETLB_STYLE_SOURCES
   src/pair_wet_stereo.cpp
@@ -54,11 +62,13 @@ set(WETLB_STYLE_SOURCES
   src/compute_wet_stereo.cpp
   src/wetlb_styles.cpp
   src/wet_stereo_settings.cpp
-  lb_coupling/fix_lb_ibm.cpp)
+  lb_coupling/fix_lb_ibm.cpp
+  lb_coupling/compute_lb_spectrum.cpp)
 add_library(wetlb_styles STATIC ${WETLB_STYLE_SOURCES})
 target_include_directories(wetlb_styles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
                            ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling)
-target_link_libraries(wetlb_styles PUBLIC wetlb_kernels wetlb_lb WETLB::lammps_headers MPI::MPI_CXX)
+target_link_libraries(wetlb_styles PUBLIC wetlb_kernels wetlb_lb wetlb_spectrum WETLB::lammps_headers
+                      MPI::MPI_CXX)
 target_compile_options(wetlb_styles PRIVATE -Wall)
 
 # Product 1: lmp, Debian's LAMMPS library with every WETLB style registered
@@ -69,7 +79,8 @@ target_link_libraries(lmp PRIVATE wetlb_styles WETLB::lammps_library)
 add_library(wetlbplugin MODULE src/plugin.cpp ${WETLB_STYLE_SOURCES})
 target_include_directories(wetlbplugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
                            ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling)
-target_link_libraries(wetlbplugin PRIVATE wetlb_kernels wetlb_lb WETLB::lammps_headers MPI::MPI_CXX)
+target_link_libraries(wetlbplugin PRIVATE wetlb_kernels wetlb_lb wetlb_spectrum WETLB::lammps_headers
+                      MPI::MPI_CXX)
 set_target_properties(wetlbplugin PROPERTIES PREFIX "" SUFFIX ".so")
 
 if(WETLB_ENABLE_TESTS)

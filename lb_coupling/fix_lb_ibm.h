@@ -43,6 +43,22 @@ class FixLbIbm : public Fix {
   double memory_usage() override;
   void *extract(const char *, int &) override;
 
+  // The velocity field, for compute lb/spectrum. The lattice exists from the first init() on
+  // (lattice_built); its nodes, global_n per dimension, are spread over the ranks in blocks of
+  // block_n nodes starting at global node block_offset. node_velocity: interior node (i, j, k) of
+  // this rank's block (0 <= i < block_n[0], ...) after the last lattice step, in velocity units.
+  bool lattice_built() const { return grid_ != nullptr; }
+  const int *lattice_n() const { return grid_built_n_; }
+  const int *block_offset() const { return offset_; }
+  const int *block_n() const { return local_n_; }
+  double lattice_spacing() const { return dx_; }
+  void node_velocity(int i, int j, int k, double u[3]) const
+  {
+    double rho;
+    node_state(i, j, k, rho, u);
+    for (int d = 0; d < 3; d++) u[d] *= velocity_scale_;
+  }
+
  private:
   double rho_f_, mu_, dx_;
   int nevery_;

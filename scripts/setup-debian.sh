@@ -12,7 +12,7 @@ if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
 export DEBIAN_FRONTEND=noninteractive
 
 packages=(lammps liblammps-dev libopenmpi-dev openmpi-bin libeigen3-dev libgtest-dev cmake g++ make
-  dpkg-dev python3-numpy python3-matplotlib python3-vtk9)
+  dpkg-dev pkg-config libfftw3-dev python3-numpy python3-matplotlib python3-vtk9)
 
 missing=()
 for p in "${packages[@]}"; do

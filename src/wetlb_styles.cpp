@@ -4,6 +4,7 @@
 
 #include "wetlb_styles.h"
 
+#include "compute_lb_spectrum.h"
 #include "compute_wet_stereo.h"
 #include "fix_lb_ibm.h"
 #include "fix_wall_wet_stereo.h"
@@ -47,6 +48,9 @@ const std::vector<StyleEntry> &styles()
       {StyleKind::Compute, "wet/stereo/atom",
        "per sphere: the velocities of the next drift and the impacts of the step", nullptr,
        &make_other<ComputeWetStereoAtom>},
+      {StyleKind::Compute, "lb/spectrum",
+       "kinetic-energy spectrum E(k) of the fluid of a fix lb/ibm (FFTW)", nullptr,
+       &make_other<ComputeLbSpectrum>},
   };
   return table;
 }

@@ -14,6 +14,10 @@ add_executable(test_lb lb/test_d3q19.cpp lb/test_fluid_grid.cpp lb/test_fluid_gr
 target_link_libraries(test_lb PRIVATE wetlb_lb GTest::gtest_main)
 gtest_discover_tests(test_lb TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
+add_executable(test_spectrum lb/test_spectrum.cpp)
+target_link_libraries(test_spectrum PRIVATE wetlb_spectrum GTest::gtest_main)
+gtest_discover_tests(test_spectrum TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
+
 # the plugin: loaded with dlopen into a LAMMPS instance that does not link the styles
 add_executable(test_plugin plugin/test_plugin.cpp)
 target_link_libraries(test_plugin PRIVATE WETLB::lammps_headers WETLB::lammps_library GTest::gtest
@@ -62,6 +66,11 @@ set_tests_properties(lammps.lb_vtk PROPERTIES PROCESSORS 2 TIMEOUT 300)
 add_test(NAME lammps.lb_ranks
          COMMAND ${WETLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/lb_ranks.py --lmp $<TARGET_FILE:lmp>)
 set_tests_properties(lammps.lb_ranks PROPERTIES PROCESSORS 2 TIMEOUT 300)
+# compute lb/spectrum: a decaying Taylor-Green vortex against its analytic energy, the pile-up
+# warning on a noisy field, the same spectrum on 1 and 2 ranks
+add_test(NAME lammps.lb_spectrum
+         COMMAND ${WETLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/lb_spectrum.py --lmp $<TARGET_FILE:lmp>)
+set_tests_properties(lammps.lb_spectrum PROPERTIES PROCESSORS 2 TIMEOUT 300)
 # the fluid example: start-up of Poiseuille flow against the series solution, read back from VTK
 add_test(NAME examples.fluid_channel
          COMMAND ${CMAKE_COMMAND} -E env WETLB_OUTPUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/fluid_channel

@@ -62,7 +62,8 @@ TEST(Plugin, RegistersEveryStyleAndTheyRun)
                                           "fix WET_STEREO_COLLIDE_LAST",
                                           "compute wet/stereo",
                                           "compute wet/stereo/atom",
-                                          "fix lb/ibm"};
+                                          "fix lb/ibm",
+                                          "compute lb/spectrum"};
   EXPECT_EQ(registered, expected);
 
   // a steel sphere dropped on a wall in glycerine through the plugin's styles: one impact whose
