@@ -128,8 +128,32 @@ TEST(EnergySpectrum, TaylorGreenVortexIsInTheLowestShell)
   EnergySpectrum spectrum(f.n, f.length);
   const auto e = spectrum_of(f, spectrum);
   EXPECT_NEAR(e[1], 0.25 * amplitude * amplitude, 1e-16);
+  for (int s = 0; s < spectrum.shells(); s++) {
+    if (s != 1) {
+      EXPECT_NEAR(e[s], 0.0, 1e-17) << "shell " << s;
+    }
+  }
+}
+
+// an oblique mode u_z = U cos(k.x + phase), m = (2, -3, 1) on 16^3 nodes: |k| = sqrt(14) dk, shell 4
+TEST(EnergySpectrum, ObliqueModeLandsInTheShellOfItsWavenumber)
+{
+  const double amplitude = 0.2, phase = 0.4;
+  Field f(16, 16, 16, 0.25);
+  const int m[3] = {2, -3, 1};
+  for (int k = 0; k < 16; k++)
+    for (int j = 0; j < 16; j++)
+      for (int i = 0; i < 16; i++) {
+        double arg = phase;
+        const int idx[3] = {i, j, k};
+        for (int d = 0; d < 3; d++) arg += 2.0 * kPi * m[d] * f.x(d, idx[d]) / f.length[d];
+        f.at(2, i, j, k) = amplitude * std::cos(arg);
+      }
+  EnergySpectrum spectrum(f.n, f.length);
+  ASSERT_EQ(spectrum.shell_of(m), 4);
+  const auto e = spectrum_of(f, spectrum);
   for (int s = 0; s < spectrum.shells(); s++)
-    if (s != 1) EXPECT_NEAR(e[s], 0.0, 1e-17) << "shell " << s;
+    EXPECT_NEAR(e[s], s == 4 ? 0.25 * amplitude * amplitude : 0.0, 1e-15) << "shell " << s;
 }
 
 // Parseval: the shells sum to <|u|^2> / 2 for any field, odd and even sizes
