@@ -37,7 +37,7 @@ constexpr double kDefaultMaxNodes = 128.0 * 128.0 * 128.0;
 // compute ID group lb/spectrum FIX-ID [pileup F|none] [max_nodes N]
 ComputeLbSpectrum::ComputeLbSpectrum(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), fix_(nullptr), threshold_(kDefaultThreshold),
-    max_nodes_(kDefaultMaxNodes), above_(false), evaluated_(-1)
+    max_nodes_(kDefaultMaxNodes), above_(false), prepared_(false), evaluated_(-1)
 {
   if (narg < 4)
     error->all(FLERR, "Illegal compute lb/spectrum command: expected compute ID group lb/spectrum "
@@ -106,9 +106,24 @@ void ComputeLbSpectrum::init()
   if (ifix < 0 || strcmp(modify->fix[ifix]->style, "lb/ibm") != 0)
     error->all(FLERR, "{}: fix lb/ibm {} does not exist any more", kStyle, fix_id_);
   fix_ = dynamic_cast<FixLbIbm *>(modify->fix[ifix]);
-  if (!fix_->lattice_built())
-    error->all(FLERR, "{}: fix {} has no lattice yet (it must come before the compute)", kStyle,
-               fix_id_);
+  evaluated_ = -1;
+  above_ = false;
+  prepared_ = false;
+}
+
+// LAMMPS initializes the computes before the fixes: the fix builds its lattice after init()
+void ComputeLbSpectrum::setup()
+{
+  prepare();
+}
+
+// the lattice against the rows, the size limit, the transform's plan on the first rank
+void ComputeLbSpectrum::prepare()
+{
+  if (prepared_) return;
+  if (!fix_ || !fix_->lattice_built())
+    error->all(FLERR, "{}: fix {} has not built its lattice yet (evaluate the compute in a run)",
+               kStyle, fix_id_);
   const int *n = fix_->lattice_n();
   for (int d = 0; d < 3; d++)
     if (n[d] != n_[d] || domain->prd[d] != length_[d])
@@ -148,8 +163,7 @@ void ComputeLbSpectrum::init()
     for (int s = 0; s < size_array_rows; s++) modes[s] = static_cast<double>(spectrum_->modes(s));
   MPI_Bcast(modes.data(), size_array_rows, MPI_DOUBLE, 0, world);
   for (int s = 0; s < size_array_rows; s++) array[s][3] = modes[s];
-  evaluated_ = -1;
-  above_ = false;
+  prepared_ = true;
 }
 
 double ComputeLbSpectrum::compute_scalar()
@@ -208,6 +222,7 @@ void ComputeLbSpectrum::gather_field()
 void ComputeLbSpectrum::evaluate()
 {
   if (evaluated_ == update->ntimestep) return;
+  prepare();
   evaluated_ = update->ntimestep;
   gather_field();
   if (comm->me == 0) spectrum_->compute(field_.data(), energy_.data());

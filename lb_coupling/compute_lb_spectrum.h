@@ -36,6 +36,7 @@ class ComputeLbSpectrum : public Compute {
   ComputeLbSpectrum(class LAMMPS *, int, char **);
   ~ComputeLbSpectrum() override;
   void init() override;
+  void setup() override;
   double compute_scalar() override;
   void compute_array() override;
   double memory_usage() override;
@@ -49,10 +50,12 @@ class ComputeLbSpectrum : public Compute {
   double threshold_;    // pile-up share above which to warn (> 1: never)
   double max_nodes_;    // lattice nodes above which the compute refuses to run
   bool above_;          // the share exceeded the threshold at the last evaluation
+  bool prepared_;       // lattice checked and plan made since the last init()
   bigint evaluated_;    // step of the last evaluation, -1 for none
   std::unique_ptr<WETLB::LB::EnergySpectrum> spectrum_;    // on the first rank only
   std::vector<double> energy_, field_, gathered_;
 
+  void prepare();
   void evaluate();
   void gather_field();
 };
