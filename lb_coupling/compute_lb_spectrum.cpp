@@ -26,8 +26,8 @@ using WETLB::LB::EnergySpectrum;
 static const char *const kStyle = "Compute lb/spectrum";
 
 namespace {
-// pile-up share above which the compute warns by default: a resolved flow keeps orders of magnitude
-// less in its last shell (a smooth field: round-off; resolved turbulence: ~1e-4)
+// pile-up share above which the compute warns by default: a smooth field keeps round-off in its last
+// shell; BGK on its way to a divergence passes 0.01 a few hundred steps before it (lb_spectrum.py)
 constexpr double kDefaultThreshold = 0.01;
 // largest lattice transformed by default: 128^3 nodes, about 64 bytes each on the first rank
 // (the gathered field twice and FFTW's arrays), 134 MB
@@ -153,8 +153,8 @@ void ComputeLbSpectrum::prepare()
       if (!domain->periodicity[d]) walls += "xyz"[d];
     if (!walls.empty())
       msg += fmt::format(
-          "\n  the box is not periodic along {}: transformed as if it were (its walls add "
-          "energy at every wavenumber)",
+          "\n  the box is not periodic along {}: transformed as if it were (a flow that differs "
+          "at opposite walls jumps there, which puts energy at every wavenumber)",
           walls);
     utils::logmesg(lmp, msg + "\n");
   }
