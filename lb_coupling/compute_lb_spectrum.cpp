@@ -16,6 +16,7 @@
 #include "utils.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <mpi.h>
@@ -40,8 +41,9 @@ ComputeLbSpectrum::ComputeLbSpectrum(LAMMPS *lmp, int narg, char **arg) :
     max_nodes_(kDefaultMaxNodes), above_(false), prepared_(false), evaluated_(-1)
 {
   if (narg < 4)
-    error->all(FLERR, "Illegal compute lb/spectrum command: expected compute ID group lb/spectrum "
-                      "FIX-ID [keyword value ...]");
+    error->all(FLERR,
+               "Illegal compute lb/spectrum command: expected compute ID group lb/spectrum "
+               "FIX-ID [keyword value ...]");
   fix_id_ = arg[3];
   int iarg = 4;
   while (iarg < narg) {
@@ -130,9 +132,14 @@ void ComputeLbSpectrum::prepare()
       error->all(FLERR,
                  "{}: the lattice of fix {} is {} x {} x {} nodes in a box of {} x {} x {}, not "
                  "the {} x {} x {} in {} x {} x {} the compute was defined for; define it again",
-                 kStyle, fix_id_, n[0], n[1], n[2], domain->prd[0], domain->prd[1],
-                 domain->prd[2], n_[0], n_[1], n_[2], length_[0], length_[1], length_[2]);
+                 kStyle, fix_id_, n[0], n[1], n[2], domain->prd[0], domain->prd[1], domain->prd[2],
+                 n_[0], n_[1], n_[2], length_[0], length_[1], length_[2]);
   const double nodes = static_cast<double>(n_[0]) * n_[1] * n_[2];
+  if (3.0 * nodes > static_cast<double>(INT_MAX))
+    error->all(FLERR,
+               "{}: the lattice has {} nodes; the gather to one rank counts 3 values per node in "
+               "an int, at most {} nodes",
+               kStyle, static_cast<bigint>(nodes), INT_MAX / 3);
   if (nodes > max_nodes_)
     error->all(FLERR,
                "{}: the lattice has {} nodes, above max_nodes = {}: the field is gathered to one "
@@ -213,7 +220,8 @@ void ComputeLbSpectrum::gather_field()
       for (int j = 0; j < b[1]; j++)
         for (int i = 0; i < b[0]; i++, v += 3) {
           const std::size_t node = (o[0] + i) +
-              static_cast<std::size_t>(n_[0]) * ((o[1] + j) + static_cast<std::size_t>(n_[1]) * (o[2] + k));
+              static_cast<std::size_t>(n_[0]) *
+                  ((o[1] + j) + static_cast<std::size_t>(n_[1]) * (o[2] + k));
           for (int c = 0; c < 3; c++) field_[c * nodes + node] = v[c];
         }
   }

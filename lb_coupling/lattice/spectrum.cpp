@@ -39,7 +39,10 @@ namespace LB {
     }
 
     // signed Fourier index of FFT index j of n values
-    inline int signed_index(int j, int n) { return 2 * j <= n ? j : j - n; }
+    inline int signed_index(int j, int n)
+    {
+      return 2 * j <= n ? j : j - n;
+    }
   }    // namespace
 
   int EnergySpectrum::shell_count(const int n[3], const double length[3])
@@ -77,7 +80,8 @@ namespace LB {
       for (int j = 0; j < n[1]; j++)
         for (int i = 0; i < hx; i++) {
           const int m[3] = {i, signed_index(j, n[1]), signed_index(k, n[2])};
-          const std::size_t h = static_cast<std::size_t>(i) + hx * (j + static_cast<std::size_t>(n[1]) * k);
+          const std::size_t h =
+              static_cast<std::size_t>(i) + hx * (j + static_cast<std::size_t>(n[1]) * k);
           // the modes -m of the values with 0 < m_x < n_x / 2 are not stored: Hermitian symmetry
           const bool paired = i == 0 || 2 * i == n[0];
           shell_[h] = shell_of(m);

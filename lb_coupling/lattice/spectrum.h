@@ -66,9 +66,9 @@ namespace LB {
     // is not stored, 1 for those on the planes m_x = 0 and m_x = n_x / 2)
     std::vector<int> shell_;
     std::vector<unsigned char> weight_;
-    double *in_;     // fftw_malloc'ed: nodes_ reals
-    void *out_;      // fftw_complex[half_]
-    void *plan_;     // fftw_plan
+    double *in_;    // fftw_malloc'ed: nodes_ reals
+    void *out_;     // fftw_complex[half_]
+    void *plan_;    // fftw_plan
   };
 
 }    // namespace LB

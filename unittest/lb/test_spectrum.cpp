@@ -18,13 +18,15 @@ struct Field {
   double length[3];
   std::vector<double> u;
   Field(int nx, int ny, int nz, double dx) :
-      n{nx, ny, nz}, length{nx * dx, ny * dx, nz * dx}, u(3 * static_cast<std::size_t>(nx) * ny * nz)
+      n{nx, ny, nz}, length{nx * dx, ny * dx, nz * dx},
+      u(3 * static_cast<std::size_t>(nx) * ny * nz)
   {
   }
   std::size_t nodes() const { return static_cast<std::size_t>(n[0]) * n[1] * n[2]; }
   double &at(int c, int i, int j, int k)
   {
-    return u[c * nodes() + i + static_cast<std::size_t>(n[0]) * (j + static_cast<std::size_t>(n[1]) * k)];
+    return u[c * nodes() + i +
+             static_cast<std::size_t>(n[0]) * (j + static_cast<std::size_t>(n[1]) * k)];
   }
   // node centres x = (i + 1/2) dx, as in fix lb/ibm
   double x(int d, int i) const { return (i + 0.5) * length[d] / n[d]; }
@@ -129,9 +131,7 @@ TEST(EnergySpectrum, TaylorGreenVortexIsInTheLowestShell)
   const auto e = spectrum_of(f, spectrum);
   EXPECT_NEAR(e[1], 0.25 * amplitude * amplitude, 1e-16);
   for (int s = 0; s < spectrum.shells(); s++) {
-    if (s != 1) {
-      EXPECT_NEAR(e[s], 0.0, 1e-17) << "shell " << s;
-    }
+    if (s != 1) { EXPECT_NEAR(e[s], 0.0, 1e-17) << "shell " << s; }
   }
 }
 
