@@ -54,7 +54,12 @@ set(WETLB_STYLE_SOURCES
   src/compute_wet_stereo.cpp
   src/wetlb_styles.cpp
   src/wet_stereo_settings.cpp
-  lb_coupling/fix_lb_ibm.cpp)
+  lb_coupling/fix_lb_ibm.cpp
+  lb_coupling/fix_lb_ibm_args.cpp
+  lb_coupling/fix_lb_ibm_coupling.cpp
+  lb_coupling/fix_lb_ibm_exchange.cpp
+  lb_coupling/fix_lb_ibm_output.cpp
+  lb_coupling/fix_lb_ibm_restart.cpp)
 add_library(wetlb_styles STATIC ${WETLB_STYLE_SOURCES})
 target_include_directories(wetlb_styles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
                            ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling)

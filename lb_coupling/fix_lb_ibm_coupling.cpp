@@ -1,0 +1,266 @@
+/* ----------------------------------------------------------------------
+   WETLB - fix lb/ibm: the immersed-boundary coupling of the group's spheres:
+   the coupler, the loads with the virtual-mass scheme, gravity and buoyancy, the impulses
+------------------------------------------------------------------------- */
+
+#include "fix_lb_ibm.h"
+#include "fix_lb_ibm_detail.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "group.h"
+#include "memory.h"
+#include "modify.h"
+#include "neighbor.h"
+#include "pair.h"
+#include "utils.h"
+
+#include <algorithm>
+#include <cmath>
+#include <mpi.h>
+#include <vector>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using namespace LAMMPS_NS::LbIbmDetail;
+
+// Without a pair style (and a comm_modify cutoff) LAMMPS's communication cutoff is 0, and Comm warns
+// that no ghost atoms are made and atoms may get lost. This fix needs no ghost atoms (the coupling
+// gathers the owned spheres on every rank), and atoms still migrate to the neighbouring subdomains
+// when LAMMPS reneighbors. It sets the cutoff a pair style of touching spheres would have: the largest
+// sphere diameter plus the neighbor skin (one dx plus the skin without spheres). Its value is taken
+// back when a pair style or the user sets a cutoff, and when the fix is deleted.
+void FixLbIbm::set_ghost_cutoff()
+{
+  if (ghost_cutoff_ > 0.0 && comm->cutghostuser == ghost_cutoff_) comm->cutghostuser = 0.0;
+  ghost_cutoff_ = 0.0;
+  if (comm->mode != Comm::SINGLE || comm->cutghostuser > 0.0) return;
+  if (force->pair && force->pair->cutforce > 0.0) return;
+  double rmax = 0.0, all_rmax = 0.0;
+  if (atom->radius_flag)
+    for (int i = 0; i < atom->nlocal; i++) rmax = std::max(rmax, atom->radius[i]);
+  MPI_Allreduce(&rmax, &all_rmax, 1, MPI_DOUBLE, MPI_MAX, world);
+  ghost_cutoff_ = std::max(2.0 * all_rmax, dx_) + neighbor->skin;
+  comm->cutghostuser = ghost_cutoff_;
+}
+
+void FixLbIbm::make_coupler()
+{
+  if (!atom->sphere_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR,
+               "{}: the spheres of group {} need atom_style sphere (radius, rmass, omega, "
+               "torque); use an empty group for the fluid alone",
+               kStyle, group->names[igroup]);
+  double rmin = INFINITY, rmax = 0.0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (atom->mask[i] & groupbit) {
+      rmin = std::min(rmin, atom->radius[i]);
+      rmax = std::max(rmax, atom->radius[i]);
+    }
+  double all_min, all_max;
+  MPI_Allreduce(&rmin, &all_min, 1, MPI_DOUBLE, MPI_MIN, world);
+  MPI_Allreduce(&rmax, &all_max, 1, MPI_DOUBLE, MPI_MAX, world);
+  if (std::isfinite(all_min) && 2.0 * all_min < kMinDiameter * dx_)
+    error->all(FLERR,
+               "{}: a sphere of diameter {} is {:.3g} dx across; the immersed boundary needs at "
+               "least {} dx (use a finer lattice)",
+               kStyle, 2.0 * all_min, 2.0 * all_min / dx_, kMinDiameter);
+  if (std::isfinite(all_min) && 2.0 * all_min < kWarnDiameter * dx_ && comm->me == 0)
+    error->warning(FLERR,
+                   "{}: the smallest sphere is {:.3g} dx across; below {} dx the drag error "
+                   "of the immersed boundary grows beyond a few percent",
+                   kStyle, 2.0 * all_min / dx_, kWarnDiameter);
+  if (coupler_) return;
+  const int halo = ib_options_.kernel == WETLB::IB::DeltaKernel::Roma3 ? 2 : 3;
+  int thin = 0, any_thin = 0;
+  for (int d = 0; d < 3; d++)
+    if (local_n_[d] < halo) thin = 1;
+  MPI_Allreduce(&thin, &any_thin, 1, MPI_INT, MPI_MAX, world);
+  if (any_thin)
+    error->all(FLERR,
+               "{}: the immersed boundary needs at least {} lattice nodes per processor along "
+               "each dimension; use fewer processors or a finer lattice",
+               kStyle, halo);
+  const bool periodic[3] = {domain->periodicity[0] != 0, domain->periodicity[1] != 0,
+                            domain->periodicity[2] != 0};
+  // jumps smaller than 2 % of umax (or 1e-3 in lattice units without umax) are the plastic
+  // impulses of resting contact: no impulsive flow for them
+  ib_options_.impulse_min = impulse_min_ >= 0.0 ? impulse_min_ / velocity_scale_
+      : (umax_ > 0.0 ? 0.02 * umax_ / velocity_scale_ : 1e-3);
+  coupler_ = std::make_unique<WETLB::IB::Coupler>(global_n_, periodic, offset_, local_n_,
+                                                  ib_options_);
+  if (!pending_inner_.empty()) coupler_->previous_inner() = pending_inner_;
+  pending_inner_.clear();
+  if (comm->me == 0)
+    utils::logmesg(lmp,
+                   "{}: immersed boundary on the spheres of group {}: kernel {}, {} direct-forcing "
+                   "pass(es), markers retracted by {} dx, virtual mass C_v = {}, impulse flow {}, "
+                   "buoyancy {}; sphere diameters {:.4g} to {:.4g} dx\n",
+                   kStyle, group->names[igroup],
+                   ib_options_.kernel == WETLB::IB::DeltaKernel::Roma3 ? "roma3" : "peskin4",
+                   ib_options_.iterations, ib_options_.retraction, virtual_mass_,
+                   ib_options_.impulse_flow == WETLB::IB::ImpulseFlow::Potential
+                       ? fmt::format("potential (out to {} R)", ib_options_.impulse_reach)
+                       : (ib_options_.impulse_flow == WETLB::IB::ImpulseFlow::Rigid ? "rigid"
+                                                                                  : "forced"),
+                   buoyancy_ ? (gravity_.empty() ? "on (no fix gravity)" : "on") : "off",
+                   2.0 * all_min / dx_, 2.0 * all_max / dx_);
+}
+
+// One lattice step of the immersed boundary (see WETLB::IB::Coupler): the force field of this step
+// and the loads of every sphere, reduced exactly so that they are the same bits on any number of
+// ranks. Loads are converted to LAMMPS units and held until the next lattice step.
+void FixLbIbm::couple()
+{
+  const double start = MPI_Wtime();
+  gather_spheres();
+  // the velocity changes the collision law's impulses made since the last lattice step (lattice
+  // units), taken from its internal fix (every rank holds them all)
+  std::map<tagint, std::array<double, 6>> taken;
+  taken.swap(pending_jumps_);
+  if (auto *collision_source = collision_jumps()) {
+    auto &source = *collision_source;
+    for (const auto &entry : source) {
+      std::array<double, 6> &t = taken[entry.first];
+      for (int d = 0; d < 6; d++) t[d] += entry.second[d];
+    }
+    source.clear();
+  }
+  std::vector<double> jumps(6 * spheres_.size(), 0.0);
+  for (std::size_t s = 0; s < spheres_.size(); s++) {
+    auto found = taken.find(spheres_[s].tag);
+    if (found == taken.end()) continue;
+    for (int d = 0; d < 3; d++) {
+      jumps[6 * s + d] = found->second[d] / velocity_scale_;
+      jumps[6 * s + 3 + d] = found->second[3 + d] * dt_lb_;
+    }
+  }
+  coupler_->begin(spheres_, *grid_, force_lb_);
+  coupler_->impulse_flow(jumps, *grid_);
+  for (int it = 0; it < ib_options_.iterations; it++) {
+    exchange_window();
+    const double pass_start = MPI_Wtime();
+    coupler_->iterate(*grid_);
+    pass_time_ += MPI_Wtime() - pass_start;
+    marker_passes_ += static_cast<bigint>(coupler_->markers());
+  }
+  coupler_->accumulate();
+  auto &sums = coupler_->sums();
+  constexpr int L = WETLB::IB::ExactSum::kLimbs;
+  limbs_.resize(L * sums.size());
+  limbs_sum_.resize(limbs_.size());
+  for (std::size_t k = 0; k < sums.size(); k++) sums[k].to_limbs(&limbs_[L * k]);
+  MPI_Allreduce(limbs_.data(), limbs_sum_.data(), static_cast<int>(limbs_.size()), MPI_INT64_T,
+                MPI_SUM, world);
+  for (std::size_t k = 0; k < sums.size(); k++)
+    sums[k] = WETLB::IB::ExactSum::from_limbs(&limbs_sum_[L * k]);
+  std::vector<double> hforce, htorque;
+  coupler_->loads(hforce, htorque, &jumps);
+  // lattice force (density x cell volume) to LAMMPS force; torque has one more length dx
+  const double fscale = dx_ * dx_ * dx_ / force_scale_, tscale = fscale * dx_;
+  // The equation of motion with the virtual-mass stabilization (see apply_loads), run for every
+  // sphere on every rank so that its state follows the sphere wherever it migrates.
+  loads_.clear();
+  const double volume_factor = 4.0 / 3.0 * kPi;
+  for (std::size_t s = 0; s < spheres_.size(); s++) {
+    const WETLB::IB::Sphere &sp = spheres_[s];
+    const double r = sp.radius * dx_, m = sphere_mass_[s];
+    const double displaced = rho_f_ * volume_factor * r * r * r;
+    const double mv = virtual_mass_ * displaced, inertia = 0.4 * m * r * r,
+                 inertia_v = 0.4 * mv * r * r;
+    double weight[3], buoyancy[3];
+    gravity_on(sphere_mask_[s], m, displaced, weight, buoyancy);
+    std::array<double, 12> &l = loads_[sp.tag];
+    std::array<double, 6> &a = acceleration_[sp.tag];    // zero for a new sphere
+    for (int d = 0; d < 3; d++) {
+      l[d] = hforce[3 * s + d] * fscale;
+      l[3 + d] = htorque[3 * s + d] * tscale;
+      // (m + m_v) a^n = F_hyd + F_g + m_v a^(n-1), in force units (a in velocity / time)
+      a[d] = ((l[d] + weight[d] + buoyancy[d]) * force->ftm2v + mv * a[d]) / (m + mv);
+      a[3 + d] = (l[3 + d] * force->ftm2v + inertia_v * a[3 + d]) / (inertia + inertia_v);
+      // what the integrator must receive on top of the weight fix gravity adds
+      l[6 + d] = m * a[d] / force->ftm2v - weight[d];
+      l[9 + d] = inertia * a[3 + d] / force->ftm2v;
+    }
+  }
+  coupling_time_ += MPI_Wtime() - start;
+  coupling_steps_++;
+}
+
+// weight m g and buoyancy -rho_f V g of the fix gravity commands acting on a sphere of this mask
+void FixLbIbm::gravity_on(int mask, double mass, double displaced, double weight[3],
+                          double buoyancy[3]) const
+{
+  for (int d = 0; d < 3; d++) weight[d] = buoyancy[d] = 0.0;
+  for (Fix *g : gravity_) {
+    if (!(mask & g->groupbit)) continue;
+    int dim = 0;
+    const double *gvec = static_cast<const double *>(g->extract("gvec", dim));
+    if (!gvec) continue;
+    for (int d = 0; d < 3; d++) {
+      weight[d] += mass * gvec[d];
+      if (buoyancy_) buoyancy[d] -= displaced * gvec[d];
+    }
+  }
+}
+
+// The loads held from the last lattice step. Explicit coupling is unstable for light spheres: in
+// one lattice step the direct forcing drags along a kernel-wide fluid shell whose inertia can exceed
+// the sphere's (for rotation already at density ratio ~2 with d = 8 dx). The virtual-mass scheme of
+// Schwarz, Kempe & Froehlich (2015, J. Comput. Phys. 281) adds m_v dU/dt to both sides of the
+// equation of motion, the right one lagged by a lattice step:
+//   (m + m_v) a^n = F_hyd^n + F_g + m_v a^(n-1),    m_v = C_v rho_f V,
+// and likewise for rotation with I_v = C_v (2/5) rho_f V R^2; F_g is the weight and buoyancy. The
+// lagged term is the acceleration the scheme gave at the previous lattice step (not a difference of
+// velocities, which would take the impulses of the collision law for a hydrodynamic acceleration and
+// make spheres rebound from a perfectly inelastic impact). Steady motion and constant accelerations
+// are exact. The integrator receives m a^n - m g on top of fix gravity's m g; other forces on the
+// sphere (none in the paper's scenes) act as they are.
+void FixLbIbm::apply_loads()
+{
+  if (atom->nmax > hydro_nmax_) {
+    hydro_nmax_ = atom->nmax;
+    memory->destroy(hydro_);
+    memory->create(hydro_, hydro_nmax_, 6, "lb/ibm:hydro");
+    array_atom = hydro_;
+  }
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int c = 0; c < 6; c++) hydro_[i][c] = 0.0;
+  if (!coupler_) return;
+  const double volume_factor = 4.0 / 3.0 * kPi;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    auto found = loads_.find(atom->tag[i]);
+    if (found == loads_.end()) {
+      // no lattice step yet: buoyancy alone
+      const double r = atom->radius[i];
+      double weight[3], buoyancy[3];
+      gravity_on(atom->mask[i], atom->rmass[i], rho_f_ * volume_factor * r * r * r, weight,
+                 buoyancy);
+      for (int d = 0; d < 3; d++) atom->f[i][d] += buoyancy[d];
+      continue;
+    }
+    const std::array<double, 12> &l = found->second;
+    for (int c = 0; c < 6; c++) hydro_[i][c] = l[c];
+    for (int d = 0; d < 3; d++) {
+      atom->f[i][d] += l[6 + d];
+      atom->torque[i][d] += l[9 + d];
+    }
+  }
+}
+
+// the velocity changes by the impulses of the wet collision styles not yet taken by a lattice step,
+// held by their internal fix WET_STEREO_COLLIDE (Fix::extract "impulse_jumps"); nullptr without it
+std::map<tagint, std::array<double, 6>> *FixLbIbm::collision_jumps() const
+{
+  const int icollide = modify->find_fix(kCollisionFix);
+  if (icollide < 0) return nullptr;
+  int dim = -1;
+  void *jumps = modify->fix[icollide]->extract("impulse_jumps", dim);
+  if (!jumps || dim != 0)
+    error->all(FLERR, "{}: fix {} does not provide its impulse_jumps", kStyle, kCollisionFix);
+  return static_cast<std::map<tagint, std::array<double, 6>> *>(jumps);
+}

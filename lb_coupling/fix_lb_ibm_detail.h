@@ -1,0 +1,42 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   WETLB - fix lb/ibm: the constants its source files share (fix_lb_ibm*.cpp only)
+------------------------------------------------------------------------- */
+
+#ifndef LMP_FIX_LB_IBM_DETAIL_H
+#define LMP_FIX_LB_IBM_DETAIL_H
+
+#include "fluid_grid.h"
+
+namespace LAMMPS_NS {
+namespace LbIbmDetail {
+
+  using WETLB::LB::CollisionOperator;
+  using WETLB::LB::CollisionParameters;
+  using WETLB::LB::D3Q19;
+  using WETLB::LB::FluidGrid;
+
+  inline constexpr const char *kStyle = "Fix lb/ibm";
+  // ID of the internal fix of pair_style wet/stereo and fix wall/wet/stereo that holds the velocity
+  // changes of their impulses (FixWetStereoCollide::kId)
+  inline constexpr const char *kCollisionFix = "WET_STEREO_COLLIDE";
+
+  // a box length within this relative tolerance of a whole number of dx is accepted
+  inline constexpr double kWholeTolerance = 1e-9;
+  // the lattice Mach number |u| / c_s above which the run stops (compressibility errors ~ Ma^2)
+  inline constexpr double kMachLimit = 0.3;
+  inline constexpr double kPi = 3.14159265358979323846;
+  // relaxation times this close to 1/2 are stable only for smooth, slow flows
+  inline constexpr double kRiskyTau = 0.51;
+  inline constexpr const char *kFaces[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
+  // spheres below this diameter (in dx) are an error: the markers of a retracted surface would sit
+  // within one kernel width of the centre; below the warning diameter the drag error exceeds ~5 %
+  inline constexpr double kMinDiameter = 4.0;
+  inline constexpr double kWarnDiameter = 8.0;
+  // per sphere in the restart companion file: ID, 7 inner-fluid sums, 12 held loads, 6 accelerations,
+  // 6 velocity changes by impulses not yet seen by a lattice step
+  inline constexpr int kRestartValues = 32;
+
+}    // namespace LbIbmDetail
+}    // namespace LAMMPS_NS
+
+#endif
