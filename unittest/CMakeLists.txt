@@ -62,6 +62,11 @@ set_tests_properties(lammps.lb_vtk PROPERTIES PROCESSORS 2 TIMEOUT 300)
 add_test(NAME lammps.lb_ranks
          COMMAND ${WETLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/lb_ranks.py --lmp $<TARGET_FILE:lmp>)
 set_tests_properties(lammps.lb_ranks PROPERTIES PROCESSORS 2 TIMEOUT 300)
+# restart companion files: every fault (missing, truncated, another grid, precision or streaming)
+# an ERROR naming the file and what differs; a run killed after write_restart resumes bitwise
+add_test(NAME lammps.lb_restart_faults
+         COMMAND ${WETLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/lb_restart_faults.py --lmp $<TARGET_FILE:lmp>)
+set_tests_properties(lammps.lb_restart_faults PROPERTIES PROCESSORS 2 TIMEOUT 600)
 # the fluid example: start-up of Poiseuille flow against the series solution, read back from VTK
 add_test(NAME examples.fluid_channel
          COMMAND ${CMAKE_COMMAND} -E env WETLB_OUTPUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/fluid_channel
