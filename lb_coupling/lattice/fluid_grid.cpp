@@ -72,7 +72,7 @@ namespace LB {
         const bool forced = FIELD && rows_[j + static_cast<std::size_t>(n_[1]) * k];
         if (forced)
           for (int c = 0; c < 3; c++) field[c] = field_[c].data() + row;
-        ok &= detail::collide_row<OP, Real>(nx, src, dst, force, field, forced, p.omega_plus, wm,
+        ok &= detail::collide_row<OP, false, Real>(nx, src, dst, force, field, forced, p.omega_plus, wm,
                                             usq_limit);
       }
     return ok;

@@ -9,19 +9,24 @@
 
 #include "fluid_grid.h"
 
+#include <type_traits>
 #include <utility>
 
 namespace WETLB {
 namespace LB {
   namespace detail {
 
-    // The kernels take a source and a destination pointer per direction and declare them
-    // __restrict. The AA grid passes pointers into one array where the source of direction q and
-    // the destination of another direction address the same value, always of the same node i:
-    // every store of node i depends on all 19 loads of node i (through the density), so the loads
-    // come first whatever the compiler schedules, and no location is touched by two nodes (two
-    // iterations of a row, or two rows) in one step, so no reordering across nodes can change a
-    // result.
+    // The kernels take a source and a destination pointer per direction. For the A/B grid they
+    // point into two arrays and are declared __restrict (INPLACE false). The AA grid passes
+    // pointers into one array where the source of direction q and the destination of another
+    // direction address the same value, always of the same node i; __restrict would be undefined
+    // behaviour there, so its in-place variant (INPLACE true) declares plain pointers. The loop
+    // over the row keeps its ivdep in both: no location is touched by two nodes (two iterations of
+    // a row, or two rows) in one step, so there is no dependence between iterations, and within an
+    // iteration every store of node i depends on all 19 loads of node i (through the density), so
+    // the loads come first.
+    template <typename T, bool INPLACE>
+    using RowPointer = std::conditional_t<INPLACE, T *, T *__restrict>;
 
     // the 5 directions that cross a face of dimension dim towards side (c[q][dim] == side)
     inline int crossing(int dim, int side, int q[5])
@@ -36,7 +41,7 @@ namespace LB {
     // over directions unrolled at compile time, the loop over the row vectorized. The arithmetic is
     // that of collide<OP> (collision.h), which the tests compare it with. FIELD: the row's nodes add
     // their own force density field[c][i] to the uniform force.
-    template <CollisionOperator OP, bool FIELD, typename Real>
+    template <CollisionOperator OP, bool FIELD, bool INPLACE, typename Real>
     inline bool collide_row_fused(int nx, const Real *const src[D3Q19::Q],
                                   Real *const dst[D3Q19::Q], const double force[3],
                                   const double *const field[3], double wp, double wm,
@@ -49,8 +54,8 @@ namespace LB {
       const double *__restrict gy = field[1];
       const double *__restrict gz = field[2];
       const double sp = 1.0 - 0.5 * wp, sm = 1.0 - 0.5 * wm;
-      const Real *__restrict s[Q];
-      Real *__restrict d[Q];
+      RowPointer<const Real, INPLACE> s[Q];
+      RowPointer<Real, INPLACE> d[Q];
 #pragma GCC unroll 19
       for (int q = 0; q < Q; q++) {
         s[q] = src[q];
@@ -228,7 +233,7 @@ namespace LB {
     // directions from its even and odd parts. The terms of every sum over the components of a
     // lattice velocity are chosen at compile time. FIELD: the row's nodes add their own force
     // density field[c][i] to the uniform force.
-    template <bool FIELD, typename Real>
+    template <bool FIELD, bool INPLACE, typename Real>
     inline bool collide_row_regularized(int nx, const Real *const src[D3Q19::Q],
                                         Real *const dst[D3Q19::Q], const double force[3],
                                         const double *const field[3], double omega,
@@ -245,8 +250,8 @@ namespace LB {
       const double k3 = 3.0 * sp, k9 = 9.0 * sp;
       // w_q / (2 cs^4) = 9/2 w_q
       const double m = 4.5 * (1.0 - omega), m2 = 2.0 * m, mt = -cs2 * m;
-      const Real *__restrict s[Q];
-      Real *__restrict d[Q];
+      RowPointer<const Real, INPLACE> s[Q];
+      RowPointer<Real, INPLACE> d[Q];
 #pragma GCC unroll 19
       for (int q = 0; q < Q; q++) {
         s[q] = src[q];
@@ -306,21 +311,22 @@ namespace LB {
 
     // One row of the kernel of either grid: the operator OP, with the row's per-node force field
     // when the row is flagged (forced), else the uniform force only. wm: the odd rate (TRT).
-    template <CollisionOperator OP, typename Real>
+    // INPLACE: src and dst alias (AA), see RowPointer.
+    template <CollisionOperator OP, bool INPLACE, typename Real>
     inline bool collide_row(int nx, const Real *const src[D3Q19::Q], Real *const dst[D3Q19::Q],
                             const double force[3], const double *const field[3], bool forced,
                             double wp, double wm, double usq_limit)
     {
       if constexpr (OP == CollisionOperator::Regularized) {
-        return forced ? collide_row_regularized<true, Real>(nx, src, dst, force, field, wp,
-                                                            usq_limit)
-                      : collide_row_regularized<false, Real>(nx, src, dst, force, field, wp,
-                                                             usq_limit);
+        return forced ? collide_row_regularized<true, INPLACE, Real>(nx, src, dst, force, field,
+                                                                     wp, usq_limit)
+                      : collide_row_regularized<false, INPLACE, Real>(nx, src, dst, force, field,
+                                                                      wp, usq_limit);
       } else {
-        return forced ? collide_row_fused<OP, true, Real>(nx, src, dst, force, field, wp, wm,
-                                                          usq_limit)
-                      : collide_row_fused<OP, false, Real>(nx, src, dst, force, field, wp, wm,
-                                                           usq_limit);
+        return forced ? collide_row_fused<OP, true, INPLACE, Real>(nx, src, dst, force, field, wp,
+                                                                   wm, usq_limit)
+                      : collide_row_fused<OP, false, INPLACE, Real>(nx, src, dst, force, field,
+                                                                    wp, wm, usq_limit);
       }
     }
 
