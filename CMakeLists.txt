@@ -33,9 +33,11 @@ target_compile_options(wetlb_kernels PRIVATE -Wall -Wextra)
 
 # Pure lattice-Boltzmann kernels: no LAMMPS, no MPI
 add_library(wetlb_lb STATIC
+  lb_coupling/lattice/block_storage.cpp
   lb_coupling/lattice/collision.cpp
   lb_coupling/lattice/fluid_grid.cpp
   lb_coupling/lattice/fluid_grid_aa.cpp
+  lb_coupling/lattice/walls.cpp
   lb_coupling/ib/markers.cpp
   lb_coupling/ib/ib_coupling.cpp)
 target_include_directories(wetlb_lb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling/lattice

@@ -176,10 +176,7 @@ namespace IB {
     bool flows(const Sphere &s, const double *jump) const;
 
     // index in the block's force field (FluidBlock::field_index, with the block's size cached)
-    std::size_t findex(int i, int j, int k) const
-    {
-      return (static_cast<std::size_t>(k + 1) * (n_[1] + 2) + (j + 1)) * (n_[0] + 2) + (i + 1);
-    }
+    std::size_t findex(int i, int j, int k) const { return LB::node_index(n_, i, j, k); }
     std::size_t windex(int i, int j, int k) const
     {
       return (static_cast<std::size_t>(k + halo_) * wn_[1] + (j + halo_)) * wn_[0] + (i + halo_);

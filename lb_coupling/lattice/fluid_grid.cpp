@@ -4,29 +4,17 @@
 
 #include "fluid_grid.h"
 #include "fused_rows.h"
+#include "walls.h"
 
 #include <utility>
 
 namespace WETLB {
 namespace LB {
 
-  using detail::crossing;
-
-  template <typename Real> FluidGridT<Real>::FluidGridT(int nx, int ny, int nz) : n_{nx, ny, nz}
+  template <typename Real>
+  FluidGridT<Real>::FluidGridT(int nx, int ny, int nz) : BlockStorage<Real>(nx, ny, nz)
   {
-    nodes_ = static_cast<std::size_t>(nx + 2) * (ny + 2) * (nz + 2);
-    f_.assign(D3Q19::Q * nodes_, Real(0));
     next_.assign(D3Q19::Q * nodes_, Real(0));
-    const long sx = 1, sy = nx + 2, sz = static_cast<long>(nx + 2) * (ny + 2);
-    for (int q = 0; q < D3Q19::Q; q++)
-      offset_[q] = -(D3Q19::c[q][0] * sx + D3Q19::c[q][1] * sy + D3Q19::c[q][2] * sz);
-  }
-
-  template <typename Real> void FluidGridT<Real>::set_equilibrium(double rho, const double u[3])
-  {
-    for (int k = 0; k < n_[2]; k++)
-      for (int j = 0; j < n_[1]; j++)
-        for (int i = 0; i < n_[0]; i++) set_equilibrium(i, j, k, rho, u);
   }
 
   template <typename Real>
@@ -38,15 +26,7 @@ namespace LB {
 
   template <typename Real> std::size_t FluidGridT<Real>::memory_bytes() const
   {
-    return (f_.size() + next_.size()) * sizeof(Real) + field_bytes();
-  }
-
-  void FluidBlock::enable_force_field()
-  {
-    if (has_force_field()) return;
-    const std::size_t n = nodes();
-    for (auto &c : field_) c.assign(n, 0.0);
-    rows_.assign(static_cast<std::size_t>(size(1)) * size(2), 0);
+    return (f_.size() + next_.size()) * sizeof(Real) + this->field_bytes();
   }
 
   template <typename Real>
@@ -54,50 +34,24 @@ namespace LB {
   bool FluidGridT<Real>::kernel(const CollisionParameters &p, const double force[3],
                                 double usq_limit)
   {
-    bool ok = true;
     constexpr int Q = D3Q19::Q;
     const std::size_t stride = nodes_;
-    const int nx = n_[0];
-    const double wm = OP == CollisionOperator::TRT ? p.omega_minus : p.omega_plus;
-    const Real *src[Q];
-    Real *dst[Q];
-    for (int k = 0; k < n_[2]; k++)
-      for (int j = 0; j < n_[1]; j++) {
-        const std::size_t row = index(0, j, k);
-        for (int q = 0; q < Q; q++) {
-          src[q] = f_.data() + q * stride + row + offset_[q];
-          dst[q] = next_.data() + q * stride + row;
-        }
-        const double *field[3] = {nullptr, nullptr, nullptr};
-        const bool forced = FIELD && rows_[j + static_cast<std::size_t>(n_[1]) * k];
-        if (forced)
-          for (int c = 0; c < 3; c++) field[c] = field_[c].data() + row;
-        ok &= detail::collide_row<OP, false, Real>(nx, src, dst, force, field, forced, p.omega_plus, wm,
-                                            usq_limit);
-      }
-    return ok;
+    return this->template sweep<OP, FIELD, false>(
+        p, force, usq_limit, [&](std::size_t row, const Real **src, Real **dst) {
+          for (int q = 0; q < Q; q++) {
+            src[q] = f_.data() + q * stride + row + offset_[q];
+            dst[q] = next_.data() + q * stride + row;
+          }
+        });
   }
 
   template <typename Real>
   bool FluidGridT<Real>::stream_collide(const CollisionParameters &p, const double force[3],
                                         double usq_limit)
   {
-    bool ok = true;
-    const bool field = has_force_field();
-    switch (p.op) {
-      case CollisionOperator::BGK:
-        ok = field ? kernel<CollisionOperator::BGK, true>(p, force, usq_limit)
-                   : kernel<CollisionOperator::BGK, false>(p, force, usq_limit);
-        break;
-      case CollisionOperator::TRT:
-        ok = field ? kernel<CollisionOperator::TRT, true>(p, force, usq_limit)
-                   : kernel<CollisionOperator::TRT, false>(p, force, usq_limit);
-        break;
-      case CollisionOperator::Regularized:
-        ok = field ? kernel<CollisionOperator::Regularized, true>(p, force, usq_limit)
-                   : kernel<CollisionOperator::Regularized, false>(p, force, usq_limit);
-        break;
-    }
+    const bool ok = this->dispatch(p, [&](auto op, auto field) {
+      return kernel<decltype(op)::value, decltype(field)::value>(p, force, usq_limit);
+    });
     std::swap(f_, next_);
     return ok;
   }
@@ -164,99 +118,20 @@ namespace LB {
     return rho;
   }
 
-  template <typename Real> void FluidGridT<Real>::face_range(int dim, int lo[3], int hi[3]) const
-  {
-    for (int d = 0; d < 3; d++) {
-      lo[d] = d < dim ? -1 : 0;
-      hi[d] = d < dim ? n_[d] + 1 : n_[d];    // exclusive
-    }
-  }
-
-  template <typename Real> std::size_t FluidGridT<Real>::face_values(int dim) const
-  {
-    int lo[3], hi[3];
-    face_range(dim, lo, hi);
-    std::size_t count = 5;
-    for (int d = 0; d < 3; d++)
-      if (d != dim) count *= hi[d] - lo[d];
-    return count;
-  }
-
   template <typename Real> void FluidGridT<Real>::pack_face(int dim, int side, void *buffer) const
   {
-    int lo[3], hi[3], qs[5];
-    face_range(dim, lo, hi);
-    lo[dim] = side < 0 ? 0 : n_[dim] - 1;
-    hi[dim] = lo[dim] + 1;
-    const int nq = crossing(dim, side, qs);
-    const int len = hi[0] - lo[0];
-    Real *out = static_cast<Real *>(buffer);
-    std::size_t m = 0;
-    for (int a = 0; a < nq; a++) {
-      const Real *f = f_.data() + qs[a] * nodes_;
-      for (int k = lo[2]; k < hi[2]; k++)
-        for (int j = lo[1]; j < hi[1]; j++) {
-          const Real *row = f + index(lo[0], j, k);
-          for (int i = 0; i < len; i++) out[m++] = row[i];
-        }
-    }
+    this->pack_layer(dim, this->interior_layer(dim, side), side, false, buffer);
   }
 
   template <typename Real> void FluidGridT<Real>::unpack_halo(int dim, int side, const void *buffer)
   {
-    int lo[3], hi[3], qs[5];
-    face_range(dim, lo, hi);
-    lo[dim] = side < 0 ? -1 : n_[dim];
-    hi[dim] = lo[dim] + 1;
-    const int nq = crossing(dim, -side, qs);
-    const int len = hi[0] - lo[0];
-    const Real *in = static_cast<const Real *>(buffer);
-    std::size_t m = 0;
-    for (int a = 0; a < nq; a++) {
-      Real *f = f_.data() + qs[a] * nodes_;
-      for (int k = lo[2]; k < hi[2]; k++)
-        for (int j = lo[1]; j < hi[1]; j++) {
-          Real *row = f + index(lo[0], j, k);
-          for (int i = 0; i < len; i++) row[i] = in[m++];
-        }
-    }
-  }
-
-  template <typename Real> void FluidGridT<Real>::copy_periodic(int dim)
-  {
-    halo_buffer_.resize(face_values(dim));
-    pack_face(dim, +1, halo_buffer_.data());    // leaving the top enters at the bottom
-    unpack_halo(dim, -1, halo_buffer_.data());
-    pack_face(dim, -1, halo_buffer_.data());
-    unpack_halo(dim, +1, halo_buffer_.data());
+    this->unpack_layer(dim, this->halo_layer(dim, side), -side, false, buffer);
   }
 
   template <typename Real>
   void FluidGridT<Real>::fill_wall(int dim, int side, const double u_wall[3], double rho_wall)
   {
-    int lo[3], hi[3];
-    for (int d = 0; d < 3; d++) {
-      lo[d] = -1;
-      hi[d] = n_[d] + 1;
-    }
-    lo[dim] = side < 0 ? -1 : n_[dim];
-    hi[dim] = lo[dim] + 1;
-    for (int q = 0; q < D3Q19::Q; q++) {
-      const int *c = D3Q19::c[q];
-      if (c[dim] != -side) continue;    // only directions pointing from the wall into the block
-      const int opp = D3Q19::opposite[q];
-      // w_q = w_opp, so the shifted storage takes the same formula
-      const double moving =
-          6.0 * D3Q19::w[q] * rho_wall * (c[0] * u_wall[0] + c[1] * u_wall[1] + c[2] * u_wall[2]);
-      for (int k = lo[2]; k < hi[2]; k++)
-        for (int j = lo[1]; j < hi[1]; j++)
-          for (int i = lo[0]; i < hi[0]; i++) {
-            const int x = i + c[0], y = j + c[1], z = k + c[2];
-            if (x < -1 || x > n_[0] || y < -1 || y > n_[1] || z < -1 || z > n_[2]) continue;
-            f_[q * nodes_ + index(i, j, k)] =
-                static_cast<Real>(f_[opp * nodes_ + index(x, y, z)] + moving);
-          }
-    }
+    bounce_back_into_halo(*this, dim, side, u_wall, rho_wall, false);
   }
 
   template class FluidGridT<double>;

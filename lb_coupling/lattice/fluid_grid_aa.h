@@ -12,7 +12,7 @@ namespace WETLB {
 namespace LB {
 
   // The AA pattern (Bailey et al. 2009): one grid of 19 values per node, updated in place, the
-  // layout alternating from step to step. Storage, halo and precision as FluidGridT (structure of
+  // layout alternating from step to step. Storage, halo and precision as BlockStorage (structure of
   // arrays, slot s of node n at f[s * nodes() + n], f - w_s in single precision); what the slots hold
   // depends on the parity, the number of steps taken mod 2:
   //   parity 0: slot opposite(q) of node x holds the post-collision population f*_q(x). The next step
@@ -31,20 +31,20 @@ namespace LB {
   // interior layer, dimensions z, y, x, then the walls bounce the populations pushed into them back
   // into the interior nodes). The even step needs no halo. Starting at parity 0, a pair of steps
   // costs one forward and one reverse exchange, each of the size of one A/B exchange.
-  template <typename Real> class FluidGridAA : public FluidBlock {
+  template <typename Real> class FluidGridAA : public BlockStorage<Real> {
+    using Base = BlockStorage<Real>;
+    using Base::f_;
+    using Base::n_;
+    using Base::nodes_;
+    using Base::offset_;
+
    public:
-    static constexpr double kShift = std::is_same<Real, float>::value ? 1.0 : 0.0;
+    using Base::index;
+    using Base::kShift;
+    using Base::set_equilibrium;
 
     FluidGridAA(int nx, int ny, int nz);
 
-    int size(int dim) const override { return n_[dim]; }
-    std::size_t nodes() const override { return nodes_; }
-    std::size_t bytes_per_value() const override { return sizeof(Real); }
-    std::size_t interior_nodes() const { return static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]; }
-    std::size_t index(int i, int j, int k) const
-    {
-      return (static_cast<std::size_t>(k + 1) * (n_[1] + 2) + (j + 1)) * (n_[0] + 2) + (i + 1);
-    }
     // the stored value of slot s of a node (weight added back in single precision)
     double slot(int s, std::size_t node) const
     {
@@ -64,7 +64,6 @@ namespace LB {
     {
       set_slot(post_slot(q), post_node(q, index(i, j, k)), value);
     }
-    void *state() override { return f_.data(); }
     std::size_t memory_bytes() const override;
 
     const char *streaming() const override { return "aa"; }
@@ -76,7 +75,6 @@ namespace LB {
 
     // every interior node at equilibrium (its post-collision populations). At parity 1 these are
     // pushed into the neighbours: a reverse exchange must follow in a decomposed or periodic block.
-    void set_equilibrium(double rho, const double u[3]) override;
     void set_equilibrium(int i, int j, int k, double rho, const double u[3]) override;
 
     bool stream_collide(const CollisionParameters &p, const double force[3],
@@ -95,20 +93,13 @@ namespace LB {
     // the halo layer at (dim, side) with the directions pushed into it (leaving through the face),
     // unpack_halo stores them into the interior layer at (dim, side) (entering through it), and
     // fill_wall gives the interior nodes next to the wall the populations they pushed into it,
-    // reversed: f_q(x) = f*_{-q}(x) + 6 w_q rho_w c_q . u_wall. The face ranges are those of
-    // FluidGridT, the order of the dimensions is reversed.
-    std::size_t face_values(int dim) const override;
+    // reversed: f_q(x) = f*_{-q}(x) + 6 w_q rho_w c_q . u_wall (walls.h). The face ranges are
+    // those of BlockStorage, the order of the dimensions is reversed.
     void pack_face(int dim, int side, void *buffer) const override;
     void unpack_halo(int dim, int side, const void *buffer) override;
-    void copy_periodic(int dim) override;
     void fill_wall(int dim, int side, const double u_wall[3], double rho_wall = 1.0) override;
 
    private:
-    int n_[3];
-    std::size_t nodes_;
-    std::vector<Real> f_;
-    std::vector<Real> halo_buffer_;
-    long offset_[D3Q19::Q];    // index offset of the node x - c_q
     int parity_ = 0;
 
     // where f*_q(x) and f_q(x) (the streamed population) are stored at the current parity
@@ -122,7 +113,6 @@ namespace LB {
     {
       return parity_ == 0 ? static_cast<std::size_t>(static_cast<long>(n) + offset_[q]) : n;
     }
-    void face_range(int dim, int lo[3], int hi[3]) const;
     template <CollisionOperator OP, bool FIELD, bool PUSH>
     bool kernel(const CollisionParameters &p, const double force[3], double usq_limit);
   };

@@ -1,13 +1,14 @@
 /* -*- c++ -*- ----------------------------------------------------------
    WETLB - the fused D3Q19 row kernels (pull populations of a row, collide, write), shared by the
    A/B grid (fluid_grid.cpp) and the in-place AA grid (fluid_grid_aa.cpp), so that both do the same
-   operations in the same order. Internal to the lattice library; no LAMMPS or MPI header.
+   operations in the same order, and BlockStorage's sweep over the rows and operator dispatch that
+   call them. Internal to the lattice library; no LAMMPS or MPI header.
 ------------------------------------------------------------------------- */
 
 #ifndef WETLB_LB_FUSED_ROWS_H
 #define WETLB_LB_FUSED_ROWS_H
 
-#include "fluid_grid.h"
+#include "block_storage.h"
 
 #include <type_traits>
 #include <utility>
@@ -49,7 +50,7 @@ namespace LB {
     {
       int bad = 0;
       constexpr int Q = D3Q19::Q;
-      constexpr double shift = FluidGridT<Real>::kShift;
+      constexpr double shift = BlockStorage<Real>::kShift;
       const double *__restrict gx = field[0];
       const double *__restrict gy = field[1];
       const double *__restrict gz = field[2];
@@ -241,7 +242,7 @@ namespace LB {
     {
       int bad = 0;
       constexpr int Q = D3Q19::Q;
-      constexpr double shift = FluidGridT<Real>::kShift;
+      constexpr double shift = BlockStorage<Real>::kShift;
       constexpr double cs2 = D3Q19::cs2, w0 = D3Q19::w[0];
       const double *__restrict gx = field[0];
       const double *__restrict gy = field[1];
@@ -355,6 +356,52 @@ namespace LB {
     }
 
   }    // namespace detail
+
+  template <typename Real>
+  template <CollisionOperator OP, bool FIELD, bool INPLACE, class Rows>
+  bool BlockStorage<Real>::sweep(const CollisionParameters &p, const double force[3],
+                                 double usq_limit, Rows &&rows)
+  {
+    bool ok = true;
+    constexpr int Q = D3Q19::Q;
+    const int nx = n_[0];
+    const double wm = OP == CollisionOperator::TRT ? p.omega_minus : p.omega_plus;
+    const Real *src[Q];
+    Real *dst[Q];
+    for (int k = 0; k < n_[2]; k++)
+      for (int j = 0; j < n_[1]; j++) {
+        const std::size_t row = index(0, j, k);
+        rows(row, src, dst);
+        const double *field[3] = {nullptr, nullptr, nullptr};
+        const bool forced = FIELD && field_.rows()[j + static_cast<std::size_t>(n_[1]) * k];
+        if (forced)
+          for (int c = 0; c < 3; c++) field[c] = field_.component(c) + row;
+        ok &= detail::collide_row<OP, INPLACE, Real>(nx, src, dst, force, field, forced,
+                                                     p.omega_plus, wm, usq_limit);
+      }
+    return ok;
+  }
+
+  template <typename Real>
+  template <class Kernel>
+  bool BlockStorage<Real>::dispatch(const CollisionParameters &p, Kernel &&kernel) const
+  {
+    using Op = CollisionOperator;
+    const bool field = has_force_field();
+    auto with = [&](auto op) {
+      return field ? kernel(op, std::true_type{}) : kernel(op, std::false_type{});
+    };
+    switch (p.op) {
+      case Op::BGK:
+        return with(std::integral_constant<Op, Op::BGK>{});
+      case Op::TRT:
+        return with(std::integral_constant<Op, Op::TRT>{});
+      case Op::Regularized:
+        return with(std::integral_constant<Op, Op::Regularized>{});
+    }
+    return true;
+  }
+
 }    // namespace LB
 }    // namespace WETLB
 
