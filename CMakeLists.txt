@@ -35,9 +35,11 @@ target_compile_options(wetlb_kernels PRIVATE -Wall -Wextra)
 
 # Pure lattice-Boltzmann kernels: no LAMMPS, no MPI
 add_library(wetlb_lb STATIC
+  lb_coupling/lattice/block_storage.cpp
   lb_coupling/lattice/collision.cpp
   lb_coupling/lattice/fluid_grid.cpp
   lb_coupling/lattice/fluid_grid_aa.cpp
+  lb_coupling/lattice/walls.cpp
   lb_coupling/ib/markers.cpp
   lb_coupling/ib/ib_coupling.cpp)
 target_include_directories(wetlb_lb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling/lattice
@@ -63,6 +65,11 @@ set(WETLB_STYLE_SOURCES
   src/wetlb_styles.cpp
   src/wet_stereo_settings.cpp
   lb_coupling/fix_lb_ibm.cpp
+  lb_coupling/fix_lb_ibm_args.cpp
+  lb_coupling/fix_lb_ibm_coupling.cpp
+  lb_coupling/fix_lb_ibm_exchange.cpp
+  lb_coupling/fix_lb_ibm_output.cpp
+  lb_coupling/fix_lb_ibm_restart.cpp
   lb_coupling/compute_lb_spectrum.cpp)
 add_library(wetlb_styles STATIC ${WETLB_STYLE_SOURCES})
 target_include_directories(wetlb_styles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
