@@ -278,11 +278,18 @@ void FixLbIbm::init()
     msg += fmt::format("\n  streaming {}: {} x 19 {} values per node ({} bytes)",
                        streaming_aa_ ? "aa" : "ab", grids, single_precision_ ? "single" : "double",
                        grids * D3Q19::Q * bytes);
-    if (umax_ > 0.0)
+    if (umax_ > 0.0) {
       msg += fmt::format("\n  lattice Mach number of umax = {}: {:.4g}", umax_,
                          umax_ / velocity_scale_ / std::sqrt(D3Q19::cs2));
+      // umax dx / nu = 3 u_lb / (tau - 1/2): the grid Reynolds number the operator must survive
+      msg += fmt::format(", grid Reynolds number {:.3g}",
+                         umax_ / velocity_scale_ / (D3Q19::cs2 * (tau_ - 0.5)));
+    }
+    if (tau_ < kRiskyTau && op_ == CollisionOperator::Regularized)
+      msg += "\n  tau close to 1/2 with the regularized operator: stable in the measured scenes "
+             "(doc/scenes.md: grid Reynolds numbers up to 54, the 64-sphere scene)";
     utils::logmesg(lmp, msg + "\n");
-    if (tau_ < kRiskyTau)
+    if (tau_ < kRiskyTau && op_ != CollisionOperator::Regularized)
       error->warning(FLERR,
                      "{}: tau = {:.4g} is close to 1/2: stable only for smooth flows; "
                      "consider operator regularized or a finer lattice",
