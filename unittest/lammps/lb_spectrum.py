@@ -98,8 +98,11 @@ def write_state(path, nu, noise=0.0, seed=12, amplitude=U):
     f = np.zeros((19, n[2] + 2, n[1] + 2, n[0] + 2))  # halo included, x fastest
     f[:, 1:-1, 1:-1, 1:-1] = feq
     with open(path, "wb") as fh:
-        # ranks, global nodes, local nodes, bytes per value, AA streaming, parity
-        fh.write(struct.pack("10i", 1, *n, *n, 8, 0, 0))
+        # the companion-file header of fix_lb_ibm_restart.cpp (layout version 2): magic "WLBF",
+        # version, ranks, processor grid, this rank's place, lattice, block offset and size,
+        # 16 x bytes per value + streaming (0: A/B), parity
+        fh.write(struct.pack("20i", 0x46424c57, 2, 1, 1, 1, 1, 0, 0, 0, *n, 0, 0, 0, *n,
+                             16 * 8 + 0, 0))
         fh.write(struct.pack("q", 0))                   # lattice steps
         fh.write(struct.pack("d", float(rho.sum())))    # mass at the start
         fh.write(f.astype("<f8").tobytes())
