@@ -11,6 +11,18 @@ endif()
 
 option(WETLB_ENABLE_TESTS "Build the unit and regression tests" ON)
 option(WETLB_NATIVE "Compile the lattice-Boltzmann kernels for this machine's CPU (-march=native)" ON)
+option(WETLB_SANITIZE "Instrument every target with AddressSanitizer and UndefinedBehaviorSanitizer \
+(undefined behaviour aborts: -fno-sanitize-recover); for the tests, not for production" OFF)
+if(WETLB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+endif()
+option(WETLB_WERROR "Turn the warnings of the project's own code (-Wall -Wextra) into errors" OFF)
+set(WETLB_WARNINGS -Wall -Wextra)
+if(WETLB_WERROR)
+  list(APPEND WETLB_WARNINGS -Werror)
+endif()
 set(LAMMPS_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/.deps/lammps-src" CACHE PATH
     "LAMMPS source tree whose src/ provides the headers (scripts/setup-debian.sh fetches Debian's)")
 
@@ -29,7 +41,7 @@ add_library(wetlb_kernels STATIC
   src/collision/contact_solver.cpp)
 target_include_directories(wetlb_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/collision)
 target_link_libraries(wetlb_kernels PUBLIC Eigen3::Eigen)
-target_compile_options(wetlb_kernels PRIVATE -Wall -Wextra)
+target_compile_options(wetlb_kernels PRIVATE ${WETLB_WARNINGS})
 
 # Pure lattice-Boltzmann kernels: no LAMMPS, no MPI
 add_library(wetlb_lb STATIC
@@ -40,7 +52,7 @@ add_library(wetlb_lb STATIC
   lb_coupling/ib/ib_coupling.cpp)
 target_include_directories(wetlb_lb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling/lattice
                            ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling/ib)
-target_compile_options(wetlb_lb PRIVATE -Wall -Wextra -O3)
+target_compile_options(wetlb_lb PRIVATE ${WETLB_WARNINGS} -O3)
 if(WETLB_NATIVE)
   target_compile_options(wetlb_lb PRIVATE -march=native)
 endif()
@@ -59,11 +71,12 @@ add_library(wetlb_styles STATIC ${WETLB_STYLE_SOURCES})
 target_include_directories(wetlb_styles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
                            ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling)
 target_link_libraries(wetlb_styles PUBLIC wetlb_kernels wetlb_lb WETLB::lammps_headers MPI::MPI_CXX)
-target_compile_options(wetlb_styles PRIVATE -Wall)
+target_compile_options(wetlb_styles PRIVATE ${WETLB_WARNINGS})
 
 # Product 1: lmp, Debian's LAMMPS library with every WETLB style registered
 add_executable(lmp src/main.cpp)
 target_link_libraries(lmp PRIVATE wetlb_styles WETLB::lammps_library)
+target_compile_options(lmp PRIVATE ${WETLB_WARNINGS})
 
 # Product 2: a plugin for LAMMPS builds with the PLUGIN package ("plugin load wetlbplugin.so")
 add_library(wetlbplugin MODULE src/plugin.cpp ${WETLB_STYLE_SOURCES})
@@ -71,6 +84,7 @@ target_include_directories(wetlbplugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
                            ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling)
 target_link_libraries(wetlbplugin PRIVATE wetlb_kernels wetlb_lb WETLB::lammps_headers MPI::MPI_CXX)
 set_target_properties(wetlbplugin PROPERTIES PREFIX "" SUFFIX ".so")
+target_compile_options(wetlbplugin PRIVATE ${WETLB_WARNINGS})
 
 if(WETLB_ENABLE_TESTS)
   enable_testing()
@@ -80,4 +94,4 @@ endif()
 # benchmarks (their figures are printed, never asserted)
 add_executable(lb_kernel_bench bench/lb_kernel_bench.cpp)
 target_link_libraries(lb_kernel_bench PRIVATE wetlb_lb)
-target_compile_options(lb_kernel_bench PRIVATE -O3)
+target_compile_options(lb_kernel_bench PRIVATE ${WETLB_WARNINGS} -O3)

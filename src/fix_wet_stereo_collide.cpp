@@ -151,6 +151,10 @@ void FixWetStereoCollide::start_run()
   track_approach_ = false;
   for (const auto &m : models_) track_approach_ |= m.approach_gap != 0.0;
   if (!track_approach_) approach_.clear();
+  // the velocity jumps are kept only for a fluid that takes them every lattice step: without one
+  // the map would hold an entry for every sphere that ever had an impulse, for the whole run
+  record_jumps_ = modify->find_fix_by_style("^lb/ibm") >= 0;
+  if (!record_jumps_) impulse_jumps.clear();
   if (comm->me == 0) {
     auto describe = [](const WETLB::Collision::ImpactModel &m) {
       return fmt::format("restitution {}, mu = {}, detection gap = {}", m.law.describe(), m.mu,
@@ -538,8 +542,8 @@ void FixWetStereoCollide::resolve(bool check_overlap)
       const double change[6] = {bodies[b].v[0] - r[B_VX],     bodies[b].v[1] - r[B_VY],
                                 bodies[b].v[2] - r[B_VZ],     bodies[b].omega[0] - r[B_WX],
                                 bodies[b].omega[1] - r[B_WY], bodies[b].omega[2] - r[B_WZ]};
-      if (change[0] != 0.0 || change[1] != 0.0 || change[2] != 0.0 || change[3] != 0.0 ||
-          change[4] != 0.0 || change[5] != 0.0) {
+      if (record_jumps_ && (change[0] != 0.0 || change[1] != 0.0 || change[2] != 0.0 ||
+                            change[3] != 0.0 || change[4] != 0.0 || change[5] != 0.0)) {
         auto inserted = impulse_jumps.emplace(body_tag[b], std::array<double, 6>{});
         for (int d = 0; d < 6; d++) inserted.first->second[d] += change[d];
       }
@@ -644,7 +648,9 @@ void FixWetStereoCollide::unpack_forward_comm(int n, int first, double *buf)
 
 double FixWetStereoCollide::memory_usage()
 {
-  return 6.0 * nmax_ * sizeof(double);
+  // a map node: the key and value beside the tree's three pointers and colour
+  constexpr double kJumpNode = sizeof(tagint) + sizeof(std::array<double, 6>) + 4 * sizeof(void *);
+  return 6.0 * nmax_ * sizeof(double) + kJumpNode * static_cast<double>(impulse_jumps.size());
 }
 
 // "impulse_jumps": &impulse_jumps, a std::map<tagint, std::array<double, 6>> (dim 0), for fix

@@ -30,7 +30,7 @@ class FixWetStereoCollide : public Fix {
   static constexpr const char *kId = "WET_STEREO_COLLIDE";
 
   // velocity and angular velocity changes (v, omega) that the impulses gave each sphere since a
-  // consumer (fix lb/ibm) last took them; the same on every rank
+  // consumer (fix lb/ibm) last took them; the same on every rank; empty without a fix lb/ibm
   std::map<tagint, std::array<double, 6>> impulse_jumps;
 
   // one row of local output per impact
@@ -112,6 +112,7 @@ class FixWetStereoCollide : public Fix {
   // rank; saved in restart files.
   std::map<std::pair<double, double>, double> approach_;
   bool track_approach_ = false;
+  bool record_jumps_ = false;    // a fix lb/ibm is defined (set at the start of each run)
   double approach_gap(const WETLB::Collision::ImpactModel &model, double r1, double r2) const;
   void track_approaches();
   template <class Visit> void for_each_contact(Visit &&visit);

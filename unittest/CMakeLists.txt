@@ -7,11 +7,13 @@ add_executable(test_collision
   collision/test_stereo_impact.cpp
   collision/test_contact_solver.cpp)
 target_link_libraries(test_collision PRIVATE wetlb_kernels GTest::gtest_main)
+target_compile_options(test_collision PRIVATE ${WETLB_WARNINGS})
 gtest_discover_tests(test_collision TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
 add_executable(test_lb lb/test_d3q19.cpp lb/test_fluid_grid.cpp lb/test_fluid_grid_aa.cpp lb/test_ib.cpp
                lb/test_ib_coupling.cpp)
 target_link_libraries(test_lb PRIVATE wetlb_lb GTest::gtest_main)
+target_compile_options(test_lb PRIVATE ${WETLB_WARNINGS})
 gtest_discover_tests(test_lb TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
 # the plugin: loaded with dlopen into a LAMMPS instance that does not link the styles
@@ -20,6 +22,7 @@ target_link_libraries(test_plugin PRIVATE WETLB::lammps_headers WETLB::lammps_li
                       ${CMAKE_DL_LIBS})
 target_compile_definitions(test_plugin PRIVATE WETLB_PLUGIN_PATH="$<TARGET_FILE:wetlbplugin>")
 add_dependencies(test_plugin wetlbplugin)
+target_compile_options(test_plugin PRIVATE ${WETLB_WARNINGS})
 add_test(NAME plugin.registers_every_style COMMAND test_plugin)
 
 # LAMMPS through the built lmp: log-based regression cases and bad-input cases (regress.py)

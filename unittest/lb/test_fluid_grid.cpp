@@ -204,7 +204,9 @@ TEST(FluidGrid, PoiseuilleConvergesAtSecondOrderForBGK)
     }
     const double err = std::sqrt(err2 / norm2);
     std::printf("  Poiseuille BGK tau %.1f nz %d: L2 error %.3e\n", tau, nz, err);
-    if (previous > 0.0) EXPECT_NEAR(previous / err, 4.0, 0.4) << "nz " << nz;
+    if (previous > 0.0) {
+      EXPECT_NEAR(previous / err, 4.0, 0.4) << "nz " << nz;
+    }
     previous = err;
   }
 }

@@ -209,7 +209,9 @@ TEST(FluidGridAA, UsqLimitFlagsTheStepInBothParities)
     aa.set_equilibrium(1.0, kZero);
     Box box;
     const auto p = CollisionParameters::make(CollisionOperator::TRT, 0.8);
-    if (parity) EXPECT_TRUE(step(aa, box, p, kZero, 0.01));
+    if (parity) {
+      EXPECT_TRUE(step(aa, box, p, kZero, 0.01));
+    }
     const double fast[3] = {0.2, 0.0, 0.0};
     // one fast node in the state the next step reads: its post-collision populations
     if (parity == 0) {

@@ -131,7 +131,7 @@ void coupled_step(std::vector<Block> &blocks, const std::vector<Sphere> &spheres
       for (Block &b : blocks) *first_slip = std::max(*first_slip, b.coupler->last_slip());
     }
   }
-  std::vector<std::int64_t> total(ExactSum::kLimbs * kSums * spheres.size(), 0), limbs(4);
+  std::vector<std::int64_t> total(ExactSum::kLimbs * kSums * spheres.size(), 0), limbs(ExactSum::kLimbs);
   for (Block &b : blocks) {
     b.coupler->accumulate();
     const auto &sums = b.coupler->sums();
@@ -173,10 +173,10 @@ TEST(ExactSum, IndependentOfOrderAndGrouping)
   for (double v : x) forward.add(v);
   for (auto it = x.rbegin(); it != x.rend(); ++it) backward.add(*it);
   for (std::size_t k = 0; k < x.size(); k++) (k % 3 ? a : b).add(x[k]);
-  std::int64_t la[4], lb[4], sum[4];
+  std::int64_t la[ExactSum::kLimbs], lb[ExactSum::kLimbs], sum[ExactSum::kLimbs];
   a.to_limbs(la);
   b.to_limbs(lb);
-  for (int k = 0; k < 4; k++) sum[k] = la[k] + lb[k];
+  for (int k = 0; k < ExactSum::kLimbs; k++) sum[k] = la[k] + lb[k];
   const double split = ExactSum::from_limbs(sum).value();
   EXPECT_EQ(forward.value(), backward.value());
   EXPECT_EQ(forward.value(), split);
@@ -185,6 +185,36 @@ TEST(ExactSum, IndependentOfOrderAndGrouping)
   negative.add(-2.5e-7);
   negative.add(-1.25);
   EXPECT_EQ(negative.value(), -1.25 - 2.5e-7);
+}
+
+TEST(ExactSum, NonFiniteOrOutOfRangeTermMakesTheSumNaN)
+{
+  // the largest terms in range are summed exactly (the slow __int128 path, above 2^-1)
+  ExactSum large;
+  large.add(0x1p61);
+  large.add(-0x1.8p60);
+  large.add(0.75);
+  EXPECT_EQ(large.value(), 0x1p61 - 0x1.8p60 + 0.75);
+  EXPECT_EQ(large.invalid_terms(), 0);
+  const double bad[] = {NAN, -NAN, INFINITY, -INFINITY, ExactSum::kMaxTerm, -ExactSum::kMaxTerm,
+                        1e300};
+  for (double x : bad) {
+    ExactSum s;
+    s.add(1.0);
+    s.add(x);
+    s.add(2.0);
+    EXPECT_TRUE(std::isnan(s.value())) << "term " << x << " gave " << s.value();
+    EXPECT_EQ(s.invalid_terms(), 1) << "term " << x;
+    // split over two ranks: the NaN survives the reduction of the limbs
+    ExactSum clean, poisoned;
+    clean.add(1.0);
+    poisoned.add(x);
+    std::int64_t lc[ExactSum::kLimbs], lp[ExactSum::kLimbs], sum[ExactSum::kLimbs];
+    clean.to_limbs(lc);
+    poisoned.to_limbs(lp);
+    for (int k = 0; k < ExactSum::kLimbs; k++) sum[k] = lc[k] + lp[k];
+    EXPECT_TRUE(std::isnan(ExactSum::from_limbs(sum).value())) << "term " << x;
+  }
 }
 
 TEST(SolidFraction, VolumeOfTheCellsIsTheSphereVolume)

@@ -5,6 +5,7 @@
 
 #include "atom.h"
 #include "compute.h"
+#include "fix.h"
 #include "force.h"
 #include "input.h"
 #include "lammps.h"
@@ -16,6 +17,8 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#include <array>
+#include <map>
 #include <set>
 #include <string>
 
@@ -83,6 +86,16 @@ TEST(Plugin, RegistersEveryStyleAndTheyRun)
   const double st = mass * 0.5 / (6 * pi * mu * (d / 2) * (d / 2));    // Eq. 3 with m* = m, R* = R
   const double e = 0.97 * (1 - 10.0 / st);                             // Eq. 2
   EXPECT_NEAR(lmp->atom->v[0][2], e * 0.5, 1e-13);
+
+  // without a fluid nothing takes the impulses' velocity jumps, so none are kept (they would pile
+  // up for the whole run): the map fix lb/ibm would read is empty after the impact
+  const int icollide = lmp->modify->find_fix("WET_STEREO_COLLIDE");
+  ASSERT_GE(icollide, 0);
+  int dim = -1;
+  auto *jumps = static_cast<std::map<tagint, std::array<double, 6>> *>(
+      lmp->modify->fix[icollide]->extract("impulse_jumps", dim));
+  ASSERT_NE(jumps, nullptr);
+  EXPECT_EQ(jumps->size(), 0u) << "velocity jumps kept without a fluid";
   delete lmp;
 }
 
