@@ -12,7 +12,8 @@ published or analytic numbers, with stated tolerances. Prints every measured fig
                                                        shear: Omega / (gamma / 2), H/d 3 (--full: 3, 4)
   ib_validation.py --lmp build/lmp stability             light spheres (d = 8 dx, density ratio 1
                                                        and 2) with virtual-mass coefficients 0 to 2:
-                                                       the default (2) must be stable
+                                                       each stable or diverging as documented (the
+                                                       default 2 stable); a crash fails
   ib_validation.py --lmp build/lmp settling [--full]     terminal velocity of the Table 1 PVC sphere
                                                        (d = 12 dx) against Abraham's drag law, in a
                                                        periodic box of width 6 d (--full: 6 and 8 d,
@@ -141,24 +142,42 @@ def shear(lmp, full):
     return failures
 
 
+# Verdicts of the explicit coupling for in.ib_stability (doc/fix_lb_ibm.rst, "Motion and
+# stability"): True = runs its 300 steps, False = the Mach guard stops it. Measured: without the
+# virtual mass both densities diverge within 14 steps; neutrally buoyant spheres diverge with C_v 0.5
+# and 1 (steps 12, 37) and need the default 2; density ratio 2 diverges with 0.5 (step 42) and is
+# stable from 1.
+STABLE = {(2.0, 0.0): False, (2.0, 0.5): False, (2.0, 1.0): True, (2.0, 2.0): True,
+          (1.0, 0.0): False, (1.0, 0.5): False, (1.0, 1.0): False, (1.0, 2.0): True}
+MACH_GUARD = "lattice Mach number"
+
+
 def stability(lmp, full):
     failures = []
     print("Two light spheres, d = 8 dx, set moving in fluid at rest (in.ib_stability), 300 steps:")
-    for ratio in (2.0, 1.0):
-        for cv in (0.0, 0.5, 1.0, 2.0):
-            with tempfile.TemporaryDirectory() as work:
-                cmd = mpirun(1) + [lmp, "-in", os.path.join(INPUTS, "in.ib_stability"), "-log",
-                                   "none", "-var", "ratio", str(ratio), "-var", "cv", str(cv)]
-                out = subprocess.run(cmd, cwd=work, capture_output=True, text=True).stdout
-            error = [line for line in out.splitlines() if line.startswith("ERROR")]
-            if error:
-                step = error[0].split(" at step ")[1].split()[0] if " at step " in error[0] else "?"
-                verdict = f"diverges (Mach guard at step {step})"
-            else:
-                verdict = "stable"
-            print(f"  density ratio {ratio:g}, C_v = {cv:g}: {verdict}")
-            if cv == 2.0 and error:
-                failures.append(f"density ratio {ratio:g}: the default C_v = 2 diverges")
+    for (ratio, cv), expected in STABLE.items():
+        with tempfile.TemporaryDirectory() as work:
+            cmd = mpirun(1) + [lmp, "-in", os.path.join(INPUTS, "in.ib_stability"), "-log",
+                               "none", "-var", "ratio", str(ratio), "-var", "cv", str(cv)]
+            out = subprocess.run(cmd, cwd=work, capture_output=True, text=True, timeout=300)
+        error = [line for line in out.stdout.splitlines() if line.startswith("ERROR")]
+        finished = "Total wall time" in out.stdout
+        if out.returncode == 0 and finished and not error:
+            stable, verdict = True, "stable"
+        elif error and MACH_GUARD in error[0]:
+            step = error[0].split(" at step ")[1].split()[0] if " at step " in error[0] else "?"
+            stable, verdict = False, f"diverges (Mach guard at step {step})"
+        else:
+            # a crash, a signal or any other error is not a verdict on the coupling's stability
+            print(f"  density ratio {ratio:g}, C_v = {cv:g}: lmp failed (exit {out.returncode})")
+            failures.append(f"density ratio {ratio:g}, C_v = {cv:g}: lmp exited "
+                            f"{out.returncode} without the Mach guard:\n"
+                            + (error[0] if error else (out.stdout[-1500:] + out.stderr[-1500:])))
+            continue
+        print(f"  density ratio {ratio:g}, C_v = {cv:g}: {verdict}")
+        if stable != expected:
+            failures.append(f"density ratio {ratio:g}, C_v = {cv:g}: {verdict}, documented as "
+                            + ("stable" if expected else "diverging"))
     return failures
 
 
