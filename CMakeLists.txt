@@ -12,10 +12,14 @@ endif()
 option(WETLB_ENABLE_TESTS "Build the unit and regression tests" ON)
 option(WETLB_NATIVE "Compile the lattice-Boltzmann kernels for this machine's CPU (-march=native)" ON)
 option(WETLB_SANITIZE "Instrument every target with AddressSanitizer and UndefinedBehaviorSanitizer \
-(undefined behaviour aborts: -fno-sanitize-recover); for the tests, not for production" OFF)
+(any report aborts: -fno-sanitize-recover); for the tests, not for production" OFF)
+# -O1 (over the build type's and the kernels' -O3): instrumented -O3 of the Eigen-heavy kernels
+# compiles several times slower for no more findings
+set(WETLB_OPT -O3)
 if(WETLB_SANITIZE)
+  set(WETLB_OPT -O1)
   add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -g)
+                      -fno-omit-frame-pointer -g -O1)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 option(WETLB_WERROR "Turn the warnings of the project's own code (-Wall -Wextra) into errors" OFF)
@@ -52,7 +56,7 @@ add_library(wetlb_lb STATIC
   lb_coupling/ib/ib_coupling.cpp)
 target_include_directories(wetlb_lb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling/lattice
                            ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling/ib)
-target_compile_options(wetlb_lb PRIVATE ${WETLB_WARNINGS} -O3)
+target_compile_options(wetlb_lb PRIVATE ${WETLB_WARNINGS} ${WETLB_OPT})
 if(WETLB_NATIVE)
   target_compile_options(wetlb_lb PRIVATE -march=native)
 endif()
@@ -94,4 +98,4 @@ endif()
 # benchmarks (their figures are printed, never asserted)
 add_executable(lb_kernel_bench bench/lb_kernel_bench.cpp)
 target_link_libraries(lb_kernel_bench PRIVATE wetlb_lb)
-target_compile_options(lb_kernel_bench PRIVATE ${WETLB_WARNINGS} -O3)
+target_compile_options(lb_kernel_bench PRIVATE ${WETLB_WARNINGS} ${WETLB_OPT})
