@@ -9,6 +9,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "finite_numeric.h"
 #include "force.h"
 #include "group.h"
 #include "memory.h"
@@ -66,9 +67,9 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
 {
   if (narg < 6)
     error->all(FLERR, "Illegal fix lb/ibm command: expected rho_f mu dx [keyword value ...]");
-  rho_f_ = utils::numeric(FLERR, arg[3], false, lmp);
-  mu_ = utils::numeric(FLERR, arg[4], false, lmp);
-  dx_ = utils::numeric(FLERR, arg[5], false, lmp);
+  rho_f_ = WetlbInput::finite_numeric(FLERR, arg[3], lmp);
+  mu_ = WetlbInput::finite_numeric(FLERR, arg[4], lmp);
+  dx_ = WetlbInput::finite_numeric(FLERR, arg[5], lmp);
   if (rho_f_ <= 0.0)
     error->all(FLERR, "{}: rho_f (fluid density) must be > 0 (got {})", kStyle, rho_f_);
   if (mu_ <= 0.0) error->all(FLERR, "{}: mu (dynamic viscosity) must be > 0 (got {})", kStyle, mu_);
@@ -104,13 +105,13 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
       iarg += 2;
     } else if (strcmp(key, "magic") == 0) {
       need(1);
-      magic_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      magic_ = WetlbInput::finite_numeric(FLERR, arg[iarg + 1], lmp);
       if (magic_ <= 0.0) error->all(FLERR, "{}: magic must be > 0 (got {})", kStyle, magic_);
       iarg += 2;
     } else if (strcmp(key, "bodyforce") == 0) {
       need(3);
       for (int d = 0; d < 3; d++)
-        body_force_[d] = utils::numeric(FLERR, arg[iarg + 1 + d], false, lmp);
+        body_force_[d] = WetlbInput::finite_numeric(FLERR, arg[iarg + 1 + d], lmp);
       iarg += 4;
     } else if (strcmp(key, "wall_velocity") == 0) {
       need(4);
@@ -122,14 +123,14 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
                    kStyle, arg[iarg + 1]);
       for (int d = 0; d < 3; d++)
         wall_velocity_[face / 2][face % 2][d] =
-            utils::numeric(FLERR, arg[iarg + 2 + d], false, lmp);
+            WetlbInput::finite_numeric(FLERR, arg[iarg + 2 + d], lmp);
       if (wall_velocity_[face / 2][face % 2][face / 2] != 0.0)
         error->all(FLERR, "{}: a wall can only move in its own plane ({} has a normal velocity)",
                    kStyle, kFaces[face]);
       iarg += 5;
     } else if (strcmp(key, "umax") == 0) {
       need(1);
-      umax_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      umax_ = WetlbInput::finite_numeric(FLERR, arg[iarg + 1], lmp);
       if (umax_ < 0.0) error->all(FLERR, "{}: umax must be >= 0 (got {})", kStyle, umax_);
       iarg += 2;
     } else if (strcmp(key, "check") == 0) {
@@ -149,7 +150,7 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
       if (strcmp(arg[iarg + 1], "shear_wave") != 0)
         error->all(FLERR, "{}: initial must be followed by shear_wave U (got {})", kStyle,
                    arg[iarg + 1]);
-      shear_wave_ = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      shear_wave_ = WetlbInput::finite_numeric(FLERR, arg[iarg + 2], lmp);
       iarg += 3;
     } else if (strcmp(key, "precision") == 0) {
       need(1);
@@ -177,7 +178,7 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
       iarg += 2;
     } else if (strcmp(key, "retraction") == 0) {
       need(1);
-      ib_options_.retraction = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      ib_options_.retraction = WetlbInput::finite_numeric(FLERR, arg[iarg + 1], lmp);
       if (ib_options_.retraction < 0.0 || ib_options_.retraction > 1.0)
         error->all(FLERR, "{}: retraction (in dx) must be in [0, 1] (got {})", kStyle,
                    ib_options_.retraction);
@@ -197,27 +198,27 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
       iarg += 2;
     } else if (strcmp(key, "impulse_reach") == 0) {
       need(1);
-      ib_options_.impulse_reach = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      ib_options_.impulse_reach = WetlbInput::finite_numeric(FLERR, arg[iarg + 1], lmp);
       if (ib_options_.impulse_reach < 1.0 || ib_options_.impulse_reach > 10.0)
         error->all(FLERR, "{}: impulse_reach (in sphere radii) must be in [1, 10] (got {})",
                    kStyle, ib_options_.impulse_reach);
       iarg += 2;
     } else if (strcmp(key, "impulse_min") == 0) {
       need(1);
-      impulse_min_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      impulse_min_ = WetlbInput::finite_numeric(FLERR, arg[iarg + 1], lmp);
       if (impulse_min_ < 0.0)
         error->all(FLERR, "{}: impulse_min must be >= 0 (got {})", kStyle, impulse_min_);
       iarg += 2;
     } else if (strcmp(key, "impulse_shell") == 0) {
       need(1);
-      ib_options_.impulse_shell = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      ib_options_.impulse_shell = WetlbInput::finite_numeric(FLERR, arg[iarg + 1], lmp);
       if (ib_options_.impulse_shell < 0.0 || ib_options_.impulse_shell > 3.0)
         error->all(FLERR, "{}: impulse_shell (in dx) must be in [0, 3] (got {})", kStyle,
                    ib_options_.impulse_shell);
       iarg += 2;
     } else if (strcmp(key, "virtual_mass") == 0) {
       need(1);
-      virtual_mass_ = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      virtual_mass_ = WetlbInput::finite_numeric(FLERR, arg[iarg + 1], lmp);
       if (virtual_mass_ < 0.0)
         error->all(FLERR, "{}: virtual_mass must be >= 0 (got {})", kStyle, virtual_mass_);
       iarg += 2;

@@ -7,6 +7,7 @@
 
 #include "domain.h"
 #include "error.h"
+#include "finite_numeric.h"
 #include "fix_wet_stereo_collide.h"
 #include "force.h"
 #include "pair_wet_stereo.h"
@@ -27,8 +28,8 @@ FixWallWetStereo::FixWallWetStereo(LAMMPS *lmp, int narg, char **arg) : Fix(lmp,
     error->all(FLERR,
                "Illegal fix wall/wet/stereo command: expected e_dry f wallstyle lo hi "
                "[wallstyle lo hi ...] [keyword value ...]");
-  e_dry_ = utils::numeric(FLERR, arg[3], false, lmp);
-  friction_ = utils::numeric(FLERR, arg[4], false, lmp);
+  e_dry_ = WetlbInput::finite_numeric(FLERR, arg[3], lmp);
+  friction_ = WetlbInput::finite_numeric(FLERR, arg[4], lmp);
   if (e_dry_ < 0.0 || e_dry_ > 1.0)
     error->all(FLERR, "{}: e_dry (dry restitution) must be between 0 and 1 (got {})", kStyle,
                e_dry_);
@@ -48,7 +49,8 @@ FixWallWetStereo::FixWallWetStereo(LAMMPS *lmp, int narg, char **arg) : Fix(lmp,
       for (int k = 0; k < 2; k++) {
         const char *value = arg[iarg + 1 + k];
         if (strcmp(value, "NULL") == 0) continue;
-        planes_.push_back(Plane{dim, k == 0 ? -1 : 1, utils::numeric(FLERR, value, false, lmp)});
+        const double position = WetlbInput::finite_numeric(FLERR, value, lmp);
+        planes_.push_back(Plane{dim, k == 0 ? -1 : 1, position});
       }
       iarg += 3;
       continue;

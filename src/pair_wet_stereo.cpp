@@ -8,6 +8,7 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
+#include "finite_numeric.h"
 #include "fix_wet_stereo_collide.h"
 #include "fix_wet_stereo_collide_last.h"
 #include "force.h"
@@ -72,10 +73,10 @@ void PairWetStereo::settings(int narg, char **arg)
   if (strcmp(arg[0], "fluid") == 0)
     s.mu_from_fluid = true;
   else
-    s.mu = utils::numeric(FLERR, arg[0], false, lmp);
+    s.mu = WetlbInput::finite_numeric(FLERR, arg[0], lmp);
   if (!s.mu_from_fluid && s.mu <= 0.0)
     error->all(FLERR, "{}: mu (fluid dynamic viscosity) must be > 0 (got {})", kStyle, s.mu);
-  s.critical_stokes = utils::numeric(FLERR, arg[1], false, lmp);
+  s.critical_stokes = WetlbInput::finite_numeric(FLERR, arg[1], lmp);
   if (s.critical_stokes < 0.0)
     error->all(FLERR, "{}: St_c (critical Stokes number) must be >= 0 (got {})", kStyle,
                s.critical_stokes);
@@ -97,8 +98,8 @@ void PairWetStereo::coeff(int narg, char **arg)
   int ilo, ihi, jlo, jhi;
   utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
-  const double e = utils::numeric(FLERR, arg[2], false, lmp);
-  const double f = utils::numeric(FLERR, arg[3], false, lmp);
+  const double e = WetlbInput::finite_numeric(FLERR, arg[2], lmp);
+  const double f = WetlbInput::finite_numeric(FLERR, arg[3], lmp);
   if (e < 0.0 || e > 1.0)
     error->all(FLERR, "{}: e_dry (dry restitution) must be between 0 and 1 (got {})", kStyle, e);
   if (f < 0.0) error->all(FLERR, "{}: f (friction coefficient) must be >= 0 (got {})", kStyle, f);

@@ -6,6 +6,7 @@
 
 #include "comm.h"
 #include "error.h"
+#include "finite_numeric.h"
 #include "fix.h"
 #include "modify.h"
 #include "utils.h"
@@ -72,7 +73,7 @@ int WetStereoSettings::parse(LAMMPS *lmp, const char *style, int narg, char **ar
   }
   if (strcmp(key, "gap") == 0) {
     need(1);
-    gap = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    gap = WetlbInput::finite_numeric(FLERR, arg[iarg + 1], lmp);
     if (gap < 0.0) error->all(FLERR, "{}: gap must be >= 0 (got {})", style, gap);
     return 2;
   }
@@ -84,7 +85,7 @@ int WetStereoSettings::parse(LAMMPS *lmp, const char *style, int narg, char **ar
     else if (strcmp(value, "radius") == 0)
       approach = -1.0;
     else {
-      approach = utils::is_double(value) ? utils::numeric(FLERR, value, false, lmp) : -1.0;
+      approach = utils::is_double(value) ? WetlbInput::finite_numeric(FLERR, value, lmp) : -1.0;
       if (!(approach > 0.0))
         error->all(FLERR, "{}: approach must be none, radius or a gap > 0 (got {})", style,
                    value);
@@ -104,13 +105,13 @@ int WetStereoSettings::parse(LAMMPS *lmp, const char *style, int narg, char **ar
       mu_from_fluid = true;
       return 2;
     }
-    mu = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    mu = WetlbInput::finite_numeric(FLERR, arg[iarg + 1], lmp);
     if (mu <= 0.0) error->all(FLERR, "{}: mu must be > 0 (got {})", style, mu);
     return 2;
   }
   if (allow_fluid && strcmp(key, "stc") == 0) {
     need(1);
-    critical_stokes = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    critical_stokes = WetlbInput::finite_numeric(FLERR, arg[iarg + 1], lmp);
     if (critical_stokes < 0.0)
       error->all(FLERR, "{}: St_c must be >= 0 (got {})", style, critical_stokes);
     return 2;

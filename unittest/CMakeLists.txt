@@ -76,6 +76,12 @@ add_test(NAME examples.wet_rebound
                  --lmp $<TARGET_FILE:lmp> --set test --no-plot
                  --out ${CMAKE_CURRENT_BINARY_DIR}/wet_rebound)
 set_tests_properties(examples.wet_rebound PROPERTIES PROCESSORS 2 TIMEOUT 900)
+# every argument and keyword value of every style spoilt (negative, zero, nan, inf, 1e999, missing,
+# extra): an ERROR, never a crash, a hang or silent acceptance (bad_input_sweep.py, the table there)
+add_test(NAME error.bad_input_sweep
+         COMMAND ${WETLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/bad_input_sweep.py
+                 --lmp $<TARGET_FILE:lmp> --jobs 2)
+set_tests_properties(error.bad_input_sweep PROPERTIES PROCESSORS 2 TIMEOUT 900)
 # validation of the immersed-boundary coupling against published and analytic numbers
 foreach(_case zick_homsy torque shear stability settling)
   add_test(NAME ib.${_case}
