@@ -7,11 +7,13 @@ add_executable(test_collision
   collision/test_stereo_impact.cpp
   collision/test_contact_solver.cpp)
 target_link_libraries(test_collision PRIVATE wetlb_kernels GTest::gtest_main)
+target_compile_options(test_collision PRIVATE ${WETLB_WARNINGS})
 gtest_discover_tests(test_collision TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
 add_executable(test_lb lb/test_d3q19.cpp lb/test_fluid_grid.cpp lb/test_fluid_grid_aa.cpp lb/test_ib.cpp
                lb/test_ib_coupling.cpp)
 target_link_libraries(test_lb PRIVATE wetlb_lb GTest::gtest_main)
+target_compile_options(test_lb PRIVATE ${WETLB_WARNINGS})
 gtest_discover_tests(test_lb TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
 add_executable(test_spectrum lb/test_spectrum.cpp)
@@ -24,6 +26,7 @@ target_link_libraries(test_plugin PRIVATE WETLB::lammps_headers WETLB::lammps_li
                       ${CMAKE_DL_LIBS})
 target_compile_definitions(test_plugin PRIVATE WETLB_PLUGIN_PATH="$<TARGET_FILE:wetlbplugin>")
 add_dependencies(test_plugin wetlbplugin)
+target_compile_options(test_plugin PRIVATE ${WETLB_WARNINGS})
 add_test(NAME plugin.registers_every_style COMMAND test_plugin)
 
 # LAMMPS through the built lmp: log-based regression cases and bad-input cases (regress.py)
@@ -87,6 +90,12 @@ add_test(NAME examples.wet_rebound
                  --lmp $<TARGET_FILE:lmp> --set test --no-plot
                  --out ${CMAKE_CURRENT_BINARY_DIR}/wet_rebound)
 set_tests_properties(examples.wet_rebound PROPERTIES PROCESSORS 2 TIMEOUT 900)
+# every argument and keyword value of every style spoilt (negative, zero, nan, inf, 1e999, missing,
+# extra): an ERROR, never a crash, a hang or silent acceptance (bad_input_sweep.py, the table there)
+add_test(NAME error.bad_input_sweep
+         COMMAND ${WETLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/bad_input_sweep.py
+                 --lmp $<TARGET_FILE:lmp> --jobs 2)
+set_tests_properties(error.bad_input_sweep PROPERTIES PROCESSORS 2 TIMEOUT 900)
 # validation of the immersed-boundary coupling against published and analytic numbers
 foreach(_case zick_homsy torque shear stability settling)
   add_test(NAME ib.${_case}
