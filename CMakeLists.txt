@@ -72,6 +72,9 @@ target_include_directories(wetlbplugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
 target_link_libraries(wetlbplugin PRIVATE wetlb_kernels wetlb_lb WETLB::lammps_headers MPI::MPI_CXX)
 set_target_properties(wetlbplugin PROPERTIES PREFIX "" SUFFIX ".so")
 
+# Product 3: liggghts, Debian's LIGGGHTS library with the collision styles (if libliggghts-dev is there)
+include(cmake/LIGGGHTS.cmake)
+
 if(WETLB_ENABLE_TESTS)
   enable_testing()
   add_subdirectory(unittest)

@@ -12,13 +12,13 @@ ComputeStyle(wet/stereo/atom,ComputeWetStereoAtom);
 #ifndef LMP_COMPUTE_WET_STEREO_H
 #define LMP_COMPUTE_WET_STEREO_H
 
-#include "compute.h"
+#include "wetlb_host.h"
 
 namespace LAMMPS_NS {
 
 // Statistics of the wet stereomechanical impacts: a global vector for thermo and one local row per
 // impact of the last step.
-class ComputeWetStereo : public Compute {
+class ComputeWetStereo : public WetHostCompute {
  public:
   ComputeWetStereo(class LAMMPS *, int, char **);
   ~ComputeWetStereo() override;
@@ -36,7 +36,7 @@ class ComputeWetStereo : public Compute {
 // v + dt/2 F/m and omega + dt/2 T/I, after the impulses when evaluated by thermo and dump output)
 // and the impacts it took part in at the step. A style of its own rather than per-atom output of
 // wet/stereo: compute reduce and fix ave/histo would take that over its local rows.
-class ComputeWetStereoAtom : public Compute {
+class ComputeWetStereoAtom : public WetHostCompute {
  public:
   static constexpr int kColumns = 7;
 

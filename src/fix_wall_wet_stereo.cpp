@@ -10,7 +10,6 @@
 #include "fix_wet_stereo_collide.h"
 #include "force.h"
 #include "pair_wet_stereo.h"
-#include "utils.h"
 
 #include <cmath>
 #include <cstring>
@@ -21,19 +20,19 @@ using namespace FixConst;
 static const char *const kStyle = "Fix wall/wet/stereo";
 
 // fix ID group wall/wet/stereo e_dry f wallstyle lo hi [wallstyle lo hi ...] [keyword value ...]
-FixWallWetStereo::FixWallWetStereo(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg)
+FixWallWetStereo::FixWallWetStereo(LAMMPS *lmp, int narg, char **arg) : WetHostFix(lmp, narg, arg)
 {
   if (narg < 8)
-    error->all(FLERR,
+    host::all(error, FLERR,
                "Illegal fix wall/wet/stereo command: expected e_dry f wallstyle lo hi "
                "[wallstyle lo hi ...] [keyword value ...]");
   e_dry_ = utils::numeric(FLERR, arg[3], false, lmp);
   friction_ = utils::numeric(FLERR, arg[4], false, lmp);
   if (e_dry_ < 0.0 || e_dry_ > 1.0)
-    error->all(FLERR, "{}: e_dry (dry restitution) must be between 0 and 1 (got {})", kStyle,
+    host::all(error, FLERR, "{}: e_dry (dry restitution) must be between 0 and 1 (got {})", kStyle,
                e_dry_);
   if (friction_ < 0.0)
-    error->all(FLERR, "{}: f (friction coefficient) must be >= 0 (got {})", kStyle, friction_);
+    host::all(error, FLERR, "{}: f (friction coefficient) must be >= 0 (got {})", kStyle, friction_);
 
   int iarg = 5;
   while (iarg < narg) {
@@ -44,7 +43,7 @@ FixWallWetStereo::FixWallWetStereo(LAMMPS *lmp, int narg, char **arg) : Fix(lmp,
     if (strcmp(word, "zplane") == 0) dim = 2;
     if (dim >= 0) {
       if (iarg + 2 >= narg)
-        error->all(FLERR, "{}: {} needs lo and hi (a position or NULL)", kStyle, word);
+        host::all(error, FLERR, "{}: {} needs lo and hi (a position or NULL)", kStyle, word);
       for (int k = 0; k < 2; k++) {
         const char *value = arg[iarg + 1 + k];
         if (strcmp(value, "NULL") == 0) continue;
@@ -54,10 +53,10 @@ FixWallWetStereo::FixWallWetStereo(LAMMPS *lmp, int narg, char **arg) : Fix(lmp,
       continue;
     }
     const int used = settings_.parse(lmp, kStyle, narg, arg, iarg, true);
-    if (used == 0) error->all(FLERR, "{}: unknown keyword {}", kStyle, word);
+    if (used == 0) host::all(error, FLERR, "{}: unknown keyword {}", kStyle, word);
     iarg += used;
   }
-  if (planes_.empty()) error->all(FLERR, "{}: no wall given (all positions are NULL)", kStyle);
+  if (planes_.empty()) host::all(error, FLERR, "{}: no wall given (all positions are NULL)", kStyle);
 }
 
 int FixWallWetStereo::setmask()
@@ -75,18 +74,18 @@ void FixWallWetStereo::init()
   static const char *const names[3] = {"xplane", "yplane", "zplane"};
   for (const Plane &p : planes_) {
     if (domain->periodicity[p.dim])
-      error->all(FLERR, "{}: cannot use {} along the periodic {} dimension", kStyle, names[p.dim],
+      host::all(error, FLERR, "{}: cannot use {} along the periodic {} dimension", kStyle, names[p.dim],
                  "xyz"[p.dim]);
     const double lo = domain->boxlo[p.dim], hi = domain->boxhi[p.dim];
     const double tol = 1e-12 * (hi - lo);
     if (p.position < lo - tol || p.position > hi + tol)
-      error->all(FLERR, "{}: {} wall at {} is outside the box ({} to {})", kStyle, names[p.dim],
+      host::all(error, FLERR, "{}: {} wall at {} is outside the box ({} to {})", kStyle, names[p.dim],
                  p.position, lo, hi);
   }
   for (const Plane &a : planes_)
     for (const Plane &b : planes_)
       if (a.dim == b.dim && a.side < 0 && b.side > 0 && a.position >= b.position)
-        error->all(FLERR, "{}: {} lo ({}) must be below hi ({})", kStyle, names[a.dim], a.position,
+        host::all(error, FLERR, "{}: {} lo ({}) must be below hi ({})", kStyle, names[a.dim], a.position,
                    b.position);
 
   WetStereoSettings fallback;

@@ -11,14 +11,14 @@ FixStyle(wall/wet/stereo,FixWallWetStereo);
 #ifndef LMP_FIX_WALL_WET_STEREO_H
 #define LMP_FIX_WALL_WET_STEREO_H
 
-#include "fix.h"
+#include "wetlb_host.h"
 #include "wet_stereo_settings.h"
 
 namespace LAMMPS_NS {
 
 // Flat walls for the wet stereomechanical impact law: the M = 0 limit of Sec. 2.3. This fix only
 // describes the walls; the impulses are applied by the internal fix WET_STEREO_COLLIDE.
-class FixWallWetStereo : public Fix {
+class FixWallWetStereo : public WetHostFix {
  public:
   struct Plane {
     int dim;            // 0, 1, 2 for xplane, yplane, zplane

@@ -16,7 +16,6 @@
 #include "neigh_list.h"
 #include "pair_wet_stereo.h"
 #include "update.h"
-#include "utils.h"
 
 #include <algorithm>
 #include <cmath>
@@ -84,7 +83,7 @@ void allgather(MPI_Comm world, int nprocs, const std::vector<double> &mine,
 }    // namespace
 
 FixWetStereoCollide::FixWetStereoCollide(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), pair_(nullptr), iterations_(WetStereoSettings::kDefaultIterations),
+    WetHostFix(lmp, narg, arg), pair_(nullptr), iterations_(WetStereoSettings::kDefaultIterations),
     nmax_(0), vdrift_(nullptr), wdrift_(nullptr), impacts_total_(0.0), energy_total_(0.0),
     unresolved_total_(0.0), max_overlap_total_(0.0), shock_total_(0.0), warned_unresolved_(0),
     velocity_tolerance_(0.0), resting_velocity_(0.0), up_axis_(2), up_sign_(1.0)
@@ -106,7 +105,9 @@ FixWetStereoCollide::~FixWetStereoCollide()
 
 void FixWetStereoCollide::ensure(LAMMPS *lmp)
 {
-  if (lmp->modify->find_fix(kId) < 0) lmp->modify->add_fix(fmt::format("{} all {}", kId, kId));
+  if (host::find_fix(lmp, kId) < 0) host::add_fix(lmp, host::format("{} all {}", kId, kId));
+  // where fixes cannot be added during the initialisation of a run, the last fix comes now
+  if (host::kFixListsBeforeInit) FixWetStereoCollideLast::place_last(lmp);
 }
 
 int FixWetStereoCollide::setmask()
@@ -117,11 +118,11 @@ int FixWetStereoCollide::setmask()
 void FixWetStereoCollide::init()
 {
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
-    error->all(FLERR,
+    host::all(error, FLERR,
                "Wet stereomechanical collisions require atom attributes radius, rmass, omega "
                "and torque (atom style sphere)");
   if (utils::strmatch(update->integrate_style, "^respa"))
-    error->all(FLERR, "Wet stereomechanical collisions do not support run_style respa");
+    host::all(error, FLERR, "Wet stereomechanical collisions do not support run_style respa");
   // the impulses must see the complete force of the step (fix gravity, the fluid, ...) at the start
   // of the run and at the end of every step, so they are run by a fix at the end of the list
   FixWetStereoCollideLast::keep_last(lmp);
@@ -153,13 +154,13 @@ void FixWetStereoCollide::start_run()
   if (!track_approach_) approach_.clear();
   if (comm->me == 0) {
     auto describe = [](const WETLB::Collision::ImpactModel &m) {
-      return fmt::format("restitution {}, mu = {}, detection gap = {}", m.law.describe(), m.mu,
+      return host::format("restitution {}, mu = {}, detection gap = {}", m.law.describe(), m.mu,
                          m.gap_threshold);
     };
     std::string msg = "Wet stereomechanical collisions:";
     if (pair_) msg += "\n  pair_style wet/stereo: " + describe(models_[0]);
     for (std::size_t k = 0; k < walls_.size(); k++)
-      msg += fmt::format("\n  fix {} wall/wet/stereo: {}", walls_[k]->id, describe(models_[1 + k]));
+      msg += host::format("\n  fix {} wall/wet/stereo: {}", walls_[k]->id, describe(models_[1 + k]));
     utils::logmesg(lmp, msg + "\n");
   }
 
@@ -431,9 +432,9 @@ void FixWetStereoCollide::resolve(bool check_overlap)
         tagint pair[2] = {worst_pair_[0], worst_pair_[1]};
         MPI_Bcast(pair, 2, MPI_LMP_TAGINT, worst.rank, world);
         const std::string what = pair[1] > 0
-            ? fmt::format("atoms {} and {} overlap", pair[0], pair[1])
-            : fmt::format("atom {} crosses a wall of fix wall/wet/stereo", pair[0]);
-        error->all(FLERR,
+            ? host::format("atoms {} and {} overlap", pair[0], pair[1])
+            : host::format("atom {} crosses a wall of fix wall/wet/stereo", pair[0]);
+        host::all(error, FLERR,
                    "Wet stereomechanical collisions: {} by {:.3g} of the reduced radius at "
                    "the start of the run; the impact law needs separated surfaces (remove the "
                    "overlap, e.g. with delete_atoms overlap, or move the wall)",
@@ -575,7 +576,7 @@ void FixWetStereoCollide::resolve(bool check_overlap)
   if (step_[UNRESOLVED_STEP] > 0 && comm->me == 0) {
     const auto total = static_cast<bigint>(unresolved_total_);
     if (total >= 2 * warned_unresolved_ || warned_unresolved_ == 0) {
-      error->warning(FLERR,
+      host::warning(error, FLERR,
                      "Wet stereomechanical collisions: {} contact(s) still approaching after "
                      "{} iterations at step {} ({} so far); raise the iterations keyword",
                      static_cast<bigint>(step_[UNRESOLVED_STEP]), iterations_, update->ntimestep,

@@ -12,7 +12,7 @@ FixStyle(WET_STEREO_COLLIDE,FixWetStereoCollide);
 #define LMP_FIX_WET_STEREO_COLLIDE_H
 
 #include "contact_solver.h"
-#include "fix.h"
+#include "wetlb_host.h"
 
 #include <array>
 #include <map>
@@ -25,7 +25,7 @@ namespace LAMMPS_NS {
 // by repeated impacts in the order of atom IDs, identically on every rank. Its start_run() and
 // end_of_step() are called by the internal fix WET_STEREO_COLLIDE_LAST, the last fix of the list
 // (fix_wet_stereo_collide_last.h); this one stays where it was created.
-class FixWetStereoCollide : public Fix {
+class FixWetStereoCollide : public WetHostFix {
  public:
   static constexpr const char *kId = "WET_STEREO_COLLIDE";
 

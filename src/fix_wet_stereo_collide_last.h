@@ -11,7 +11,7 @@ FixStyle(WET_STEREO_COLLIDE_LAST,FixWetStereoCollideLast);
 #ifndef LMP_FIX_WET_STEREO_COLLIDE_LAST_H
 #define LMP_FIX_WET_STEREO_COLLIDE_LAST_H
 
-#include "fix.h"
+#include "wetlb_host.h"
 
 namespace LAMMPS_NS {
 
@@ -22,7 +22,7 @@ namespace LAMMPS_NS {
 // after it; WET_STEREO_COLLIDE itself (counters, restart state, impulses not yet taken by the fluid)
 // never moves. Modify's arrays are only changed through add_fix, delete_fix and replace_fix, at
 // times when no other object holds a fix index that this could invalidate.
-class FixWetStereoCollideLast : public Fix {
+class FixWetStereoCollideLast : public WetHostFix {
  public:
   static constexpr const char *kId = "WET_STEREO_COLLIDE_LAST";
 

@@ -15,7 +15,6 @@
 #include "modify.h"
 #include "neigh_request.h"
 #include "neighbor.h"
-#include "utils.h"
 
 #include <cmath>
 #include <cstring>
@@ -25,7 +24,7 @@ using namespace LAMMPS_NS;
 static const char *const kStyle = "Pair style wet/stereo";
 
 PairWetStereo::PairWetStereo(LAMMPS *lmp) :
-    Pair(lmp), e_dry_(nullptr), friction_(nullptr), maxrad_(nullptr)
+    WetHostPair(lmp), e_dry_(nullptr), friction_(nullptr), maxrad_(nullptr)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -66,7 +65,7 @@ void PairWetStereo::compute(int eflag, int vflag)
 void PairWetStereo::settings(int narg, char **arg)
 {
   if (narg < 2)
-    error->all(FLERR,
+    host::all(error, FLERR,
                "Illegal pair_style wet/stereo command: expected mu St_c [keyword value ...]");
   WetStereoSettings s;
   if (strcmp(arg[0], "fluid") == 0)
@@ -74,15 +73,15 @@ void PairWetStereo::settings(int narg, char **arg)
   else
     s.mu = utils::numeric(FLERR, arg[0], false, lmp);
   if (!s.mu_from_fluid && s.mu <= 0.0)
-    error->all(FLERR, "{}: mu (fluid dynamic viscosity) must be > 0 (got {})", kStyle, s.mu);
+    host::all(error, FLERR, "{}: mu (fluid dynamic viscosity) must be > 0 (got {})", kStyle, s.mu);
   s.critical_stokes = utils::numeric(FLERR, arg[1], false, lmp);
   if (s.critical_stokes < 0.0)
-    error->all(FLERR, "{}: St_c (critical Stokes number) must be >= 0 (got {})", kStyle,
+    host::all(error, FLERR, "{}: St_c (critical Stokes number) must be >= 0 (got {})", kStyle,
                s.critical_stokes);
   int iarg = 2;
   while (iarg < narg) {
     const int used = s.parse(lmp, kStyle, narg, arg, iarg, false);
-    if (used == 0) error->all(FLERR, "{}: unknown keyword {}", kStyle, arg[iarg]);
+    if (used == 0) host::all(error, FLERR, "{}: unknown keyword {}", kStyle, arg[iarg]);
     iarg += used;
   }
   settings_ = s;
@@ -91,7 +90,7 @@ void PairWetStereo::settings(int narg, char **arg)
 // pair_coeff I J e_dry f
 void PairWetStereo::coeff(int narg, char **arg)
 {
-  if (narg != 4) error->all(FLERR, "Incorrect args for pair coefficients: expected I J e_dry f");
+  if (narg != 4) host::all(error, FLERR, "Incorrect args for pair coefficients: expected I J e_dry f");
   if (!allocated) allocate();
 
   int ilo, ihi, jlo, jhi;
@@ -100,8 +99,8 @@ void PairWetStereo::coeff(int narg, char **arg)
   const double e = utils::numeric(FLERR, arg[2], false, lmp);
   const double f = utils::numeric(FLERR, arg[3], false, lmp);
   if (e < 0.0 || e > 1.0)
-    error->all(FLERR, "{}: e_dry (dry restitution) must be between 0 and 1 (got {})", kStyle, e);
-  if (f < 0.0) error->all(FLERR, "{}: f (friction coefficient) must be >= 0 (got {})", kStyle, f);
+    host::all(error, FLERR, "{}: e_dry (dry restitution) must be between 0 and 1 (got {})", kStyle, e);
+  if (f < 0.0) host::all(error, FLERR, "{}: f (friction coefficient) must be >= 0 (got {})", kStyle, f);
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++)
@@ -111,13 +110,13 @@ void PairWetStereo::coeff(int narg, char **arg)
       setflag[i][j] = 1;
       count++;
     }
-  if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients");
+  if (count == 0) host::all(error, FLERR, "Incorrect args for pair coefficients");
 }
 
 void PairWetStereo::init_style()
 {
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
-    error->all(FLERR,
+    host::all(error, FLERR,
                "{} requires atom attributes radius, rmass, omega and torque (atom style sphere)",
                kStyle);
 
@@ -125,9 +124,7 @@ void PairWetStereo::init_style()
 
   // full list: each rank sees every neighbor of its own atoms, and the pair is kept by the owner
   // of the lower atom ID, so every pair is found exactly once whatever the newton setting
-  int irequest = neighbor->request(this, instance_me);
-  neighbor->requests[irequest]->half = 0;
-  neighbor->requests[irequest]->full = 1;
+  host::request_full_list(lmp, this);
 
   // largest radius of each type, for the cutoff
   const int ntypes = atom->ntypes;

@@ -11,7 +11,7 @@ PairStyle(wet/stereo,PairWetStereo);
 #ifndef LMP_PAIR_WET_STEREO_H
 #define LMP_PAIR_WET_STEREO_H
 
-#include "pair.h"
+#include "wetlb_host.h"
 #include "wet_stereo_settings.h"
 
 namespace LAMMPS_NS {
@@ -19,7 +19,7 @@ namespace LAMMPS_NS {
 // Sphere-sphere collisions by the wet stereomechanical impact law. The pair style holds the
 // coefficients and the neighbor list; it computes no force. The impulses are applied by the internal
 // fix WET_STEREO_COLLIDE, which it creates.
-class PairWetStereo : public Pair {
+class PairWetStereo : public WetHostPair {
  public:
   PairWetStereo(class LAMMPS *);
   ~PairWetStereo() override;

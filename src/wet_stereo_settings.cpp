@@ -8,7 +8,6 @@
 #include "error.h"
 #include "fix.h"
 #include "modify.h"
-#include "utils.h"
 
 #include <algorithm>
 #include <cstring>
@@ -56,7 +55,7 @@ int WetStereoSettings::parse(LAMMPS *lmp, const char *style, int narg, char **ar
   Error *error = lmp->error;
   const char *key = arg[iarg];
   auto need = [&](int n) {
-    if (iarg + n >= narg) error->all(FLERR, "{}: keyword {} needs {} value(s)", style, key, n);
+    if (iarg + n >= narg) host::all(error, FLERR, "{}: keyword {} needs {} value(s)", style, key, n);
   };
   if (strcmp(key, "restitution") == 0) {
     need(1);
@@ -66,14 +65,14 @@ int WetStereoSettings::parse(LAMMPS *lmp, const char *style, int narg, char **ar
         words, [lmp, style](const std::string &path, std::string &text) {
           return read_on_rank0(lmp, style, path, text);
         });
-    if (!parsed.error.empty()) error->all(FLERR, "{}: {}", style, parsed.error);
+    if (!parsed.error.empty()) host::all(error, FLERR, "{}: {}", style, parsed.error);
     law = parsed.spec;
     return 1 + parsed.used;
   }
   if (strcmp(key, "gap") == 0) {
     need(1);
     gap = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-    if (gap < 0.0) error->all(FLERR, "{}: gap must be >= 0 (got {})", style, gap);
+    if (gap < 0.0) host::all(error, FLERR, "{}: gap must be >= 0 (got {})", style, gap);
     return 2;
   }
   if (strcmp(key, "approach") == 0) {
@@ -86,7 +85,7 @@ int WetStereoSettings::parse(LAMMPS *lmp, const char *style, int narg, char **ar
     else {
       approach = utils::is_double(value) ? utils::numeric(FLERR, value, false, lmp) : -1.0;
       if (!(approach > 0.0))
-        error->all(FLERR, "{}: approach must be none, radius or a gap > 0 (got {})", style,
+        host::all(error, FLERR, "{}: approach must be none, radius or a gap > 0 (got {})", style,
                    value);
     }
     return 2;
@@ -95,7 +94,7 @@ int WetStereoSettings::parse(LAMMPS *lmp, const char *style, int narg, char **ar
     need(1);
     iterations = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
     if (iterations < 1)
-      error->all(FLERR, "{}: iterations must be >= 1 (got {})", style, iterations);
+      host::all(error, FLERR, "{}: iterations must be >= 1 (got {})", style, iterations);
     return 2;
   }
   if (allow_fluid && strcmp(key, "mu") == 0) {
@@ -105,14 +104,14 @@ int WetStereoSettings::parse(LAMMPS *lmp, const char *style, int narg, char **ar
       return 2;
     }
     mu = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-    if (mu <= 0.0) error->all(FLERR, "{}: mu must be > 0 (got {})", style, mu);
+    if (mu <= 0.0) host::all(error, FLERR, "{}: mu must be > 0 (got {})", style, mu);
     return 2;
   }
   if (allow_fluid && strcmp(key, "stc") == 0) {
     need(1);
     critical_stokes = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
     if (critical_stokes < 0.0)
-      error->all(FLERR, "{}: St_c must be >= 0 (got {})", style, critical_stokes);
+      host::all(error, FLERR, "{}: St_c must be >= 0 (got {})", style, critical_stokes);
     return 2;
   }
   return 0;
@@ -144,7 +143,7 @@ struct Fluid {
 // the fluid, if a fix lb/ibm is defined, read through Fix::extract
 std::optional<Fluid> find_fluid(LAMMPS *lmp)
 {
-  const int ifix = lmp->modify->find_fix_by_style("^lb/ibm");
+  const int ifix = host::find_fix_by_style_prefix(lmp, "lb/ibm");
   if (ifix < 0) return std::nullopt;
   Fix *fix = lmp->modify->fix[ifix];
   int dim = -1;
@@ -152,7 +151,7 @@ std::optional<Fluid> find_fluid(LAMMPS *lmp)
   const bool dx_ok = dx && dim == 0;
   const auto *mu = static_cast<const double *>(fix->extract("viscosity", dim));
   if (!dx_ok || !mu || dim != 0)
-    lmp->error->all(FLERR, "Fix {} (style {}) does not provide dx and viscosity", fix->id,
+    host::all(lmp->error, FLERR, "Fix {} (style {}) does not provide dx and viscosity", fix->id,
                     fix->style);
   return Fluid{*dx, *mu};
 }
@@ -165,11 +164,11 @@ ImpactModel WetStereoSettings::model(LAMMPS *lmp, const char *style) const
   double mu = this->mu;
   if (mu_from_fluid) {
     if (!fluid)
-      lmp->error->all(FLERR, "{}: mu = fluid needs a fix lb/ibm (define it before the run)", style);
+      host::all(lmp->error, FLERR, "{}: mu = fluid needs a fix lb/ibm (define it before the run)", style);
     mu = fluid->viscosity();
   }
   if (mu <= 0.0)
-    lmp->error->all(FLERR,
+    host::all(lmp->error, FLERR,
                     "{}: the fluid viscosity mu is not set: define pair_style wet/stereo "
                     "or use the keyword mu (must be > 0)",
                     style);
@@ -179,7 +178,7 @@ ImpactModel WetStereoSettings::model(LAMMPS *lmp, const char *style) const
   WETLB::Collision::LawContext context;
   context.critical_stokes = critical_stokes;
   const std::string error = WETLB::Collision::make_law(spec, context, m.law);
-  if (!error.empty()) lmp->error->all(FLERR, "{}: {}", style, error);
+  if (!error.empty()) host::all(lmp->error, FLERR, "{}: {}", style, error);
   // Sec. 2.3: in a resolved fluid, a gap below one grid spacing triggers the collision correction
   m.gap_threshold = gap >= 0.0 ? gap : (fluid ? fluid->lattice_spacing() : 0.0);
   // in a resolved fluid the lattice slows the approach before the hand-off; the measured e(St) is
@@ -217,7 +216,7 @@ void WetStereoSettings::read(LAMMPS *lmp, FILE *fp)
   if (me0) utils::sfread(FLERR, values, sizeof(double), 1, fp, nullptr, lmp->error);
   MPI_Bcast(values, 1, MPI_DOUBLE, 0, lmp->world);
   if (values[0] != kRestartFormat)
-    lmp->error->all(FLERR,
+    host::all(lmp->error, FLERR,
                     "The wet stereomechanical settings in the restart file are not in format {}: "
                     "it was written by another version of WETLB, which this one cannot read",
                     kRestartFormat);
@@ -244,7 +243,7 @@ void WetStereoSettings::read(LAMMPS *lmp, FILE *fp)
   if (!law.coeffs.empty())
     MPI_Bcast(law.coeffs.data(), static_cast<int>(law.coeffs.size()), MPI_DOUBLE, 0, lmp->world);
   if (!law.name.empty() && !WETLB::Collision::is_law(law.name))
-    lmp->error->all(FLERR,
+    host::all(lmp->error, FLERR,
                     "The restart file names restitution law {}, which this build does not "
                     "have ({})",
                     law.name, WETLB::Collision::law_usage());

@@ -6,7 +6,7 @@
 #define LMP_WET_STEREO_SETTINGS_H
 
 #include "contact_solver.h"
-#include "pointers.h"
+#include "wetlb_host.h"    // pointers.h, utils:: and the rest of the host layer
 
 namespace LAMMPS_NS {
 
