@@ -87,27 +87,39 @@ void PairWetStereo::settings(int narg, char **arg)
   settings_ = s;
 }
 
-// pair_coeff I J e_dry f
+// pair_coeff I J e_dry f; on LIGGGHTS also pair_coeff I J, e_dry and f then from its material
+// properties (fix property/global coefficientRestitution / coefficientFriction peratomtypepair)
 void PairWetStereo::coeff(int narg, char **arg)
 {
-  if (narg != 4) host::all(error, FLERR, "Incorrect args for pair coefficients: expected I J e_dry f");
+  const bool from_material = narg == 2 && host::kMaterialProperties;
+  if (narg != 4 && !from_material)
+    host::all(error, FLERR,
+              host::kMaterialProperties
+                  ? "Incorrect args for pair coefficients: expected I J [e_dry f]"
+                  : "Incorrect args for pair coefficients: expected I J e_dry f");
   if (!allocated) allocate();
 
   int ilo, ihi, jlo, jhi;
   utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
-  const double e = utils::numeric(FLERR, arg[2], false, lmp);
-  const double f = utils::numeric(FLERR, arg[3], false, lmp);
-  if (e < 0.0 || e > 1.0)
+  const double e = from_material ? kFromMaterial : utils::numeric(FLERR, arg[2], false, lmp);
+  const double f = from_material ? kFromMaterial : utils::numeric(FLERR, arg[3], false, lmp);
+  if (from_material) {
+    // checked when the run resolves them (resolve_material)
+  } else if (e < 0.0 || e > 1.0)
     host::all(error, FLERR, "{}: e_dry (dry restitution) must be between 0 and 1 (got {})", kStyle, e);
   if (f < 0.0) host::all(error, FLERR, "{}: f (friction coefficient) must be >= 0 (got {})", kStyle, f);
 
   int count = 0;
+  const int n = atom->ntypes;
+  if (host::kMaterialProperties && static_cast<int>(from_material_.size()) != (n + 1) * (n + 1))
+    from_material_.assign((n + 1) * (n + 1), 0);
   for (int i = ilo; i <= ihi; i++)
     for (int j = MAX(jlo, i); j <= jhi; j++) {
       e_dry_[i][j] = e;
       friction_[i][j] = f;
       setflag[i][j] = 1;
+      if (host::kMaterialProperties) from_material_[i * (n + 1) + j] = from_material ? 1 : 0;
       count++;
     }
   if (count == 0) host::all(error, FLERR, "Incorrect args for pair coefficients");
@@ -121,10 +133,11 @@ void PairWetStereo::init_style()
                kStyle);
 
   model_ = settings_.model(lmp, kStyle);
+  if (host::kMaterialProperties) resolve_material();
 
   // full list: each rank sees every neighbor of its own atoms, and the pair is kept by the owner
   // of the lower atom ID, so every pair is found exactly once whatever the newton setting
-  host::request_full_list(lmp, this);
+  host::request_full_list(lmp, this, instance_me);
 
   // largest radius of each type, for the cutoff
   const int ntypes = atom->ntypes;
@@ -139,6 +152,43 @@ void PairWetStereo::init_style()
   // init_style runs in Force::init, before Modify::init and so before computes and fixes look up
   // fix indices: the fix that runs the impulses can be re-created at the end of the list here
   FixWetStereoCollideLast::place_last(lmp);
+}
+
+// e_dry and f of the pairs given without them (pair_coeff I J, LIGGGHTS): from fix property/global
+// coefficientRestitution and coefficientFriction, every run (the fixes may have changed)
+void PairWetStereo::resolve_material()
+{
+  const int n = atom->ntypes;
+  if (static_cast<int>(from_material_.size()) != (n + 1) * (n + 1)) {
+    // from a restart file written before any run: the markers themselves
+    from_material_.assign((n + 1) * (n + 1), 0);
+    for (int i = 1; i <= n; i++)
+      for (int j = i; j <= n; j++)
+        if (setflag[i][j] && e_dry_[i][j] == kFromMaterial) from_material_[i * (n + 1) + j] = 1;
+  }
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) {
+      if (!setflag[i][j] || !from_material_[i * (n + 1) + j]) continue;
+      double e = 0.0, f = 0.0;
+      if (!host::material_coefficient(lmp, "coefficientRestitution", i, j, e, kStyle) ||
+          !host::material_coefficient(lmp, "coefficientFriction", i, j, f, kStyle))
+        host::all(error, FLERR,
+                  "{}: pair_coeff {} {} gives no e_dry and f, and there is no fix property/global "
+                  "coefficientRestitution and coefficientFriction peratomtypepair {} to take "
+                  "them from",
+                  kStyle, i, j, n);
+      if (e < 0.0 || e > 1.0)
+        host::all(error, FLERR,
+                  "{}: e_dry (dry restitution, coefficientRestitution) must be between 0 and 1 "
+                  "(got {})",
+                  kStyle, e);
+      if (f < 0.0)
+        host::all(error, FLERR,
+                  "{}: f (friction coefficient, coefficientFriction) must be >= 0 (got {})",
+                  kStyle, f);
+      e_dry_[i][j] = e;
+      friction_[i][j] = f;
+    }
 }
 
 double PairWetStereo::init_one(int i, int j)

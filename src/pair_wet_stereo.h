@@ -14,6 +14,8 @@ PairStyle(wet/stereo,PairWetStereo);
 #include "wetlb_host.h"
 #include "wet_stereo_settings.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 // Sphere-sphere collisions by the wet stereomechanical impact law. The pair style holds the
@@ -44,6 +46,12 @@ class PairWetStereo : public WetHostPair {
   WETLB::Collision::ImpactModel model_;
   double **e_dry_, **friction_;
   double *maxrad_;    // largest radius of each type, for the neighbor cutoff
+
+  // pairs whose e_dry and f come from LIGGGHTS's material properties (pair_coeff I J), by
+  // i * (ntypes + 1) + j; e_dry_ and friction_ hold kFromMaterial until a run resolves them
+  std::vector<char> from_material_;
+  static constexpr double kFromMaterial = -1.0;
+  void resolve_material();
 
   void allocate();
 };

@@ -89,10 +89,17 @@ inline int find_fix_by_style_prefix(LAMMPS *lmp, const std::string &prefix)
 {
   return lmp->modify->find_fix_by_style(("^" + prefix).c_str());
 }
-// a full neighbor list for the pair style, radius-independent cutoff from init_one
-inline void request_full_list(LAMMPS *lmp, Pair *pair)
+// LIGGGHTS's material properties (fix property/global NAME peratomtypepair ...): none in LAMMPS
+constexpr bool kMaterialProperties = false;
+inline bool material_coefficient(LAMMPS *, const char *, int, int, double &, const char *)
 {
-  const int irequest = lmp->neighbor->request(pair, pair->instance_me);
+  return false;
+}
+
+// a full neighbor list for the pair style, radius-independent cutoff from init_one
+inline void request_full_list(LAMMPS *lmp, Pair *pair, int instance)
+{
+  const int irequest = lmp->neighbor->request(pair, instance);
   lmp->neighbor->requests[irequest]->half = 0;
   lmp->neighbor->requests[irequest]->full = 1;
 }
@@ -102,6 +109,9 @@ inline void request_full_list(LAMMPS *lmp, Pair *pair)
 
 #else
 /* ============================== LIGGGHTS ============================== */
+
+#include "atom.h"
+#include "fix_property_global.h"
 
 #include <charconv>
 #include <cstdlib>
@@ -124,9 +134,11 @@ class WetHostFix : public Fix {
   virtual void unpack_forward_comm(int, int, double *) {}
 
   void post_create() override { post_constructor(); }
+  // LIGGGHTS's pack_comm returns the number of values per atom (LAMMPS's the total)
   int pack_comm(int n, int *list, double *buf, int pbc_flag, int *pbc) override
   {
-    return pack_forward_comm(n, list, buf, pbc_flag, pbc);
+    pack_forward_comm(n, list, buf, pbc_flag, pbc);
+    return comm_forward;
   }
   void unpack_comm(int n, int first, double *buf) override { unpack_forward_comm(n, first, buf); }
 };
@@ -144,6 +156,7 @@ class WetHostPair : public Pair {
   }
 
  protected:
+  int instance_me = 0;    // LAMMPS's instance number of a pair style (hybrid), one here
   void ev_init(int eflag, int vflag)
   {
     if (eflag || vflag)
@@ -284,7 +297,21 @@ inline int find_fix_by_style_prefix(LAMMPS *lmp, const std::string &prefix)
     if (strncmp(lmp->modify->fix[i]->style, prefix.c_str(), prefix.size()) == 0) return i;
   return -1;
 }
-inline void request_full_list(LAMMPS *lmp, Pair *pair)
+// the (itype, jtype) entry of fix property/global NAME peratomtypepair N ... (LIGGGHTS's material
+// properties, e.g. coefficientRestitution, coefficientFriction); false if there is none
+constexpr bool kMaterialProperties = true;
+inline bool material_coefficient(LAMMPS *lmp, const char *name, int itype, int jtype,
+                                 double &value, const char *caller)
+{
+  const int n = lmp->atom->ntypes;
+  Fix *fix = lmp->modify->find_fix_property(name, "property/global", "peratomtypepair", n, n,
+                                            caller, false);
+  if (!fix) return false;
+  value = static_cast<FixPropertyGlobal *>(fix)->compute_array(itype - 1, jtype - 1);
+  return true;
+}
+
+inline void request_full_list(LAMMPS *lmp, Pair *pair, int /*instance*/)
 {
   const int irequest = lmp->neighbor->request(pair);
   lmp->neighbor->requests[irequest]->half = 0;

@@ -53,6 +53,26 @@ foreach(i RANGE ${_last})
   set_tests_properties(error.${_err} PROPERTIES TIMEOUT 120)
 endforeach()
 
+# the collision cases on LIGGGHTS (build/liggghts), against the same reference logs; registered
+# whether or not LIGGGHTS is installed, and skipped (exit code 77) when build/liggghts is absent
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/lammps/liggghts.json _lig)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lammps/liggghts.json)
+string(JSON _nlig LENGTH "${_lig}" cases)
+math(EXPR _last "${_nlig} - 1")
+foreach(i RANGE ${_last})
+  string(JSON _case MEMBER "${_lig}" cases ${i})
+  string(JSON _nnp LENGTH "${_lig}" cases ${_case} np)
+  math(EXPR _lastnp "${_nnp} - 1")
+  foreach(k RANGE ${_lastnp})
+    string(JSON _np GET "${_lig}" cases ${_case} np ${k})
+    add_test(NAME liggghts.${_case}.np${_np}
+             COMMAND ${WETLB_PYTHON} ${_regress} --host liggghts --lmp ${CMAKE_BINARY_DIR}/liggghts
+                     --case ${_case} --np ${_np})
+    set_tests_properties(liggghts.${_case}.np${_np} PROPERTIES PROCESSORS ${_np} TIMEOUT 900
+                         SKIP_RETURN_CODE 77)
+  endforeach()
+endforeach()
+
 add_test(NAME lammps.lb_poiseuille_convergence
          COMMAND ${WETLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/lb_convergence.py --lmp $<TARGET_FILE:lmp>)
 set_tests_properties(lammps.lb_poiseuille_convergence PROPERTIES TIMEOUT 600)

@@ -15,6 +15,13 @@ Usage:
   regress.py --lmp build/lmp --case NAME [--np N]          run one case
   regress.py --lmp build/lmp --error NAME                   run one bad-input case
   regress.py --lmp build/lmp --case NAME --np N --update    write the reference log
+  regress.py --host liggghts --lmp build/liggghts --case NAME --np N
+                                                            the same case on LIGGGHTS (liggghts.json)
+
+On LIGGGHTS the input is derived from the LAMMPS one by the substitutions of liggghts.json (syntax
+LIGGGHTS lacks), the run is judged against the same reference log and checks, and LIGGGHTS's thermo
+header (c_/v_/f_ prefixes dropped, long names cut) is matched to the reference's column by column.
+An executable that does not exist is a skip (exit code 77), not a failure.
 """
 
 import argparse
@@ -30,6 +37,8 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CONFIG = os.path.join(HERE, "regression.json")
+HOST_CONFIGS = {"liggghts": os.path.join(HERE, "liggghts.json")}
+SKIP = 77
 REFERENCE_DIR = os.path.join(HERE, "reference")
 
 
@@ -210,11 +219,40 @@ def case_input(case):
     return os.path.join(HERE, case["input"])
 
 
+def host_input(case, host, workdir):
+    """the case's input for the host: the LAMMPS input itself, or (LIGGGHTS) the input with the host's
+    substitutions (regular expressions, in order: those of every case, then the case's own) applied,
+    written into workdir"""
+    path = case_input(case)
+    if host is None:
+        return path
+    text = open(path).read()
+    for pattern, replacement in host["substitutions"] + host["case"].get("substitutions", []):
+        text, n = re.subn(pattern, replacement, text, flags=re.M)
+    derived = os.path.join(workdir, os.path.basename(path) + ".liggghts")
+    with open(derived, "w") as fh:
+        fh.write(text)
+    return derived
+
+
+def align_header(header, ref_header):
+    """LIGGGHTS prints c_wet[1] as wet[1] and cuts long names (f_before[1] as before[1): the
+    reference's names if every column is the reference's, so shortened"""
+    if len(header) != len(ref_header):
+        return header
+    for h, r in zip(header, ref_header):
+        short = re.sub(r"^[cvf]_", "", r)
+        if h != r and not (h and short.startswith(h)):
+            return header
+    return list(ref_header)
+
+
 def run_case(args, name, case):
     np_ = args.np
     workdir = tempfile.mkdtemp(prefix=f"wetlb-{name}-{np_}-")
     failures, notes = [], []
     try:
+        case_in = host_input(case, args.host_config, workdir)
         extra = case.get("args", [])
         kind = case.get("kind", "thermo")
         start = time.time()
@@ -222,7 +260,7 @@ def run_case(args, name, case):
             """the input with mode full, first and second; returns the full and second logs"""
             logs = {}
             for mode in ("full", "first", "second"):
-                rc, text, screen = run_lammps(args.lmp, case_input(case), np_, workdir,
+                rc, text, screen = run_lammps(args.lmp, case_in, np_, workdir,
                                               extra + ["-var", "mode", mode])
                 if rc != 0:
                     failures.append(f"lmp ({mode}) exited with {rc}:\n{screen[-3000:]}")
@@ -254,7 +292,7 @@ def run_case(args, name, case):
                 if diff > case.get("max_difference", 0.0):
                     failures.append(f"restart differs by {diff!r} at {where}")
         else:
-            rc, log, screen = run_lammps(args.lmp, case_input(case), np_, workdir, extra)
+            rc, log, screen = run_lammps(args.lmp, case_in, np_, workdir, extra)
             if rc != 0:
                 failures.append(f"lmp exited with {rc}:\n{screen[-3000:]}")
             if "nan" in log.lower().split() or re.search(r"\bnan\b", log, re.I):
@@ -270,6 +308,13 @@ def run_case(args, name, case):
         if not blocks:
             failures.append("no thermo output in the log")
             return failures, notes
+        if args.host_config is not None:
+            # LIGGGHTS's header against the reference's (checks name the reference's columns)
+            ref = reference_log(case.get("reference_case", name), case.get("reference_np", np_))
+            if ref is not None:
+                ref_blocks = parse_thermo(open(ref).read())
+                blocks = [(align_header(h, rb[0]) if b < len(ref_blocks) else h, rows)
+                          for b, ((h, rows), rb) in enumerate(zip(blocks, ref_blocks + [None] * len(blocks)))]
         f, n = run_checks(blocks, case.get("checks", []))
         failures += f
         notes += n
@@ -277,7 +322,7 @@ def run_case(args, name, case):
             # the same input on one rank, then the dump must agree
             serial = os.path.join(workdir, "serial")
             os.makedirs(serial)
-            rc, _, screen = run_lammps(args.lmp, case_input(case), 1, serial, extra)
+            rc, _, screen = run_lammps(args.lmp, case_in, 1, serial, extra)
             if rc != 0:
                 failures.append(f"lmp on 1 rank exited with {rc}:\n{screen[-3000:]}")
             else:
@@ -292,7 +337,7 @@ def run_case(args, name, case):
             base = case["baseline"]
             bdir = os.path.join(workdir, "baseline")
             os.makedirs(bdir)
-            rc, base_log, screen = run_lammps(args.lmp, case_input(case), base.get("np", np_), bdir,
+            rc, base_log, screen = run_lammps(args.lmp, case_in, base.get("np", np_), bdir,
                                               base.get("args", []))
             if rc != 0:
                 failures.append(f"lmp (baseline) exited with {rc}:\n{screen[-3000:]}")
@@ -373,8 +418,28 @@ def main():
     parser.add_argument("--update", action="store_true", help="write the reference log")
     parser.add_argument("--keep", action="store_true", help="keep the work directory")
     parser.add_argument("--list", action="store_true", help="list cases as 'case np' lines")
+    parser.add_argument("--host", choices=["lammps", "liggghts"], default="lammps",
+                        help="the program --lmp is: LAMMPS (default) or LIGGGHTS")
     args = parser.parse_args()
     config = json.load(open(CONFIG))
+    args.host_config = None
+    if args.host != "lammps":
+        host = json.load(open(HOST_CONFIGS[args.host]))
+        if args.list:
+            for name, case in host["cases"].items():
+                for np_ in case["np"]:
+                    print(f"case {name} {np_}")
+            return 0
+        if not os.path.exists(args.lmp):
+            print(f"SKIP: {args.lmp} does not exist ({args.host} not installed or not built)")
+            return SKIP
+        if args.case and args.case not in host["cases"]:
+            print(f"SKIP: {args.case} is not a {args.host} case ({os.path.basename(HOST_CONFIGS[args.host])})")
+            return SKIP
+        if args.error or args.update:
+            parser.error(f"--host {args.host} runs --case only, against the LAMMPS reference logs")
+        args.host_config = {"substitutions": host.get("substitutions", []),
+                            "case": host["cases"].get(args.case, {})}
     if args.list:
         for name, case in config["cases"].items():
             for np_ in case["np"]:
@@ -383,8 +448,16 @@ def main():
             print(f"error {name}")
         return 0
     if args.case:
-        failures, notes = run_case(args, args.case, config["cases"][args.case])
+        case = config["cases"].get(args.case)
+        if args.host_config is not None and "base" in args.host_config["case"]:
+            # a host-only variant of a case: its input, reference log and checks
+            base = args.host_config["case"]["base"]
+            case = dict(config["cases"][base])
+            case.setdefault("reference_case", base)
+        failures, notes = run_case(args, args.case, case)
         label = f"{args.case} on {args.np} rank(s)"
+        if args.host != "lammps":
+            label += f" ({args.host})"
     elif args.error:
         failures, notes = run_error(args, args.error, config["errors"][args.error])
         label = f"bad input {args.error}"
