@@ -11,8 +11,9 @@ SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
 export DEBIAN_FRONTEND=noninteractive
 
-packages=(lammps liblammps-dev libopenmpi-dev openmpi-bin libeigen3-dev libgtest-dev cmake g++ make
-  dpkg-dev python3-numpy python3-matplotlib python3-vtk9)
+# liggghts, libliggghts-dev: build/liggghts, the collision styles on Debian's LIGGGHTS 3.8.0
+packages=(lammps liblammps-dev liggghts libliggghts-dev libopenmpi-dev openmpi-bin libeigen3-dev
+  libgtest-dev cmake g++ make dpkg-dev python3-numpy python3-matplotlib python3-vtk9)
 
 missing=()
 for p in "${packages[@]}"; do

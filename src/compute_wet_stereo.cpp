@@ -19,7 +19,8 @@ ComputeWetStereo::ComputeWetStereo(LAMMPS *lmp, int narg, char **arg) :
     WetHostCompute(lmp, narg, arg), collide_(nullptr), nmax_(0)
 {
   if (narg != 3)
-    host::all(error, FLERR, "Illegal compute wet/stereo command: expected compute ID group wet/stereo");
+    host::all(error, FLERR,
+              "Illegal compute wet/stereo command: expected compute ID group wet/stereo");
   vector_flag = 1;
   size_vector = FixWetStereoCollide::NUM_OUTPUTS;
   extvector = 0;
@@ -40,7 +41,8 @@ void ComputeWetStereo::init()
 {
   const int ifix = modify->find_fix(FixWetStereoCollide::kId);
   if (ifix < 0)
-    host::all(error, FLERR, "Compute wet/stereo requires pair_style wet/stereo or fix wall/wet/stereo");
+    host::all(error, FLERR,
+              "Compute wet/stereo requires pair_style wet/stereo or fix wall/wet/stereo");
   collide_ = dynamic_cast<FixWetStereoCollide *>(modify->fix[ifix]);
 }
 
@@ -89,9 +91,8 @@ ComputeWetStereoAtom::ComputeWetStereoAtom(LAMMPS *lmp, int narg, char **arg) :
     WetHostCompute(lmp, narg, arg), collide_(nullptr), nmax_(0)
 {
   if (narg != 3)
-    host::all(
-        error, FLERR,
-        "Illegal compute wet/stereo/atom command: expected compute ID group wet/stereo/atom");
+    host::all(error, FLERR,
+              "Illegal compute wet/stereo/atom command: expected compute ID group wet/stereo/atom");
   peratom_flag = 1;
   size_peratom_cols = kColumns;
 }
@@ -105,12 +106,12 @@ void ComputeWetStereoAtom::init()
 {
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     host::all(error, FLERR,
-               "Compute wet/stereo/atom requires atom attributes radius, rmass, omega and torque "
-               "(atom style sphere)");
+              "Compute wet/stereo/atom requires atom attributes radius, rmass, omega and torque "
+              "(atom style sphere)");
   const int ifix = modify->find_fix(FixWetStereoCollide::kId);
   if (ifix < 0)
     host::all(error, FLERR,
-               "Compute wet/stereo/atom requires pair_style wet/stereo or fix wall/wet/stereo");
+              "Compute wet/stereo/atom requires pair_style wet/stereo or fix wall/wet/stereo");
   collide_ = dynamic_cast<FixWetStereoCollide *>(modify->fix[ifix]);
 }
 

@@ -24,15 +24,16 @@ FixWallWetStereo::FixWallWetStereo(LAMMPS *lmp, int narg, char **arg) : WetHostF
 {
   if (narg < 8)
     host::all(error, FLERR,
-               "Illegal fix wall/wet/stereo command: expected e_dry f wallstyle lo hi "
-               "[wallstyle lo hi ...] [keyword value ...]");
+              "Illegal fix wall/wet/stereo command: expected e_dry f wallstyle lo hi "
+              "[wallstyle lo hi ...] [keyword value ...]");
   e_dry_ = utils::numeric(FLERR, arg[3], false, lmp);
   friction_ = utils::numeric(FLERR, arg[4], false, lmp);
   if (e_dry_ < 0.0 || e_dry_ > 1.0)
     host::all(error, FLERR, "{}: e_dry (dry restitution) must be between 0 and 1 (got {})", kStyle,
-               e_dry_);
+              e_dry_);
   if (friction_ < 0.0)
-    host::all(error, FLERR, "{}: f (friction coefficient) must be >= 0 (got {})", kStyle, friction_);
+    host::all(error, FLERR, "{}: f (friction coefficient) must be >= 0 (got {})", kStyle,
+              friction_);
 
   int iarg = 5;
   while (iarg < narg) {
@@ -56,7 +57,8 @@ FixWallWetStereo::FixWallWetStereo(LAMMPS *lmp, int narg, char **arg) : WetHostF
     if (used == 0) host::all(error, FLERR, "{}: unknown keyword {}", kStyle, word);
     iarg += used;
   }
-  if (planes_.empty()) host::all(error, FLERR, "{}: no wall given (all positions are NULL)", kStyle);
+  if (planes_.empty())
+    host::all(error, FLERR, "{}: no wall given (all positions are NULL)", kStyle);
 }
 
 int FixWallWetStereo::setmask()
@@ -74,19 +76,19 @@ void FixWallWetStereo::init()
   static const char *const names[3] = {"xplane", "yplane", "zplane"};
   for (const Plane &p : planes_) {
     if (domain->periodicity[p.dim])
-      host::all(error, FLERR, "{}: cannot use {} along the periodic {} dimension", kStyle, names[p.dim],
-                 "xyz"[p.dim]);
+      host::all(error, FLERR, "{}: cannot use {} along the periodic {} dimension", kStyle,
+                names[p.dim], "xyz"[p.dim]);
     const double lo = domain->boxlo[p.dim], hi = domain->boxhi[p.dim];
     const double tol = 1e-12 * (hi - lo);
     if (p.position < lo - tol || p.position > hi + tol)
-      host::all(error, FLERR, "{}: {} wall at {} is outside the box ({} to {})", kStyle, names[p.dim],
-                 p.position, lo, hi);
+      host::all(error, FLERR, "{}: {} wall at {} is outside the box ({} to {})", kStyle,
+                names[p.dim], p.position, lo, hi);
   }
   for (const Plane &a : planes_)
     for (const Plane &b : planes_)
       if (a.dim == b.dim && a.side < 0 && b.side > 0 && a.position >= b.position)
-        host::all(error, FLERR, "{}: {} lo ({}) must be below hi ({})", kStyle, names[a.dim], a.position,
-                   b.position);
+        host::all(error, FLERR, "{}: {} lo ({}) must be below hi ({})", kStyle, names[a.dim],
+                  a.position, b.position);
 
   WetStereoSettings fallback;
   auto pair = dynamic_cast<PairWetStereo *>(force->pair_match("wet/stereo", 1));

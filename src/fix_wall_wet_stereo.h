@@ -11,8 +11,8 @@ FixStyle(wall/wet/stereo,FixWallWetStereo);
 #ifndef LMP_FIX_WALL_WET_STEREO_H
 #define LMP_FIX_WALL_WET_STEREO_H
 
-#include "wetlb_host.h"
 #include "wet_stereo_settings.h"
+#include "wetlb_host.h"
 
 namespace LAMMPS_NS {
 

@@ -119,8 +119,8 @@ void FixWetStereoCollide::init()
 {
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     host::all(error, FLERR,
-               "Wet stereomechanical collisions require atom attributes radius, rmass, omega "
-               "and torque (atom style sphere)");
+              "Wet stereomechanical collisions require atom attributes radius, rmass, omega "
+              "and torque (atom style sphere)");
   if (utils::strmatch(update->integrate_style, "^respa"))
     host::all(error, FLERR, "Wet stereomechanical collisions do not support run_style respa");
   // the impulses must see the complete force of the step (fix gravity, the fluid, ...) at the start
@@ -155,12 +155,13 @@ void FixWetStereoCollide::start_run()
   if (comm->me == 0) {
     auto describe = [](const WETLB::Collision::ImpactModel &m) {
       return host::format("restitution {}, mu = {}, detection gap = {}", m.law.describe(), m.mu,
-                         m.gap_threshold);
+                          m.gap_threshold);
     };
     std::string msg = "Wet stereomechanical collisions:";
     if (pair_) msg += "\n  pair_style wet/stereo: " + describe(models_[0]);
     for (std::size_t k = 0; k < walls_.size(); k++)
-      msg += host::format("\n  fix {} wall/wet/stereo: {}", walls_[k]->id, describe(models_[1 + k]));
+      msg +=
+          host::format("\n  fix {} wall/wet/stereo: {}", walls_[k]->id, describe(models_[1 + k]));
     utils::logmesg(lmp, msg + "\n");
   }
 
@@ -435,10 +436,10 @@ void FixWetStereoCollide::resolve(bool check_overlap)
             ? host::format("atoms {} and {} overlap", pair[0], pair[1])
             : host::format("atom {} crosses a wall of fix wall/wet/stereo", pair[0]);
         host::all(error, FLERR,
-                   "Wet stereomechanical collisions: {} by {:.3g} of the reduced radius at "
-                   "the start of the run; the impact law needs separated surfaces (remove the "
-                   "overlap, e.g. with delete_atoms overlap, or move the wall)",
-                   what, max_overlap);
+                  "Wet stereomechanical collisions: {} by {:.3g} of the reduced radius at "
+                  "the start of the run; the impact law needs separated surfaces (remove the "
+                  "overlap, e.g. with delete_atoms overlap, or move the wall)",
+                  what, max_overlap);
       }
     }
     int ntotal = 0;
@@ -577,10 +578,10 @@ void FixWetStereoCollide::resolve(bool check_overlap)
     const auto total = static_cast<bigint>(unresolved_total_);
     if (total >= 2 * warned_unresolved_ || warned_unresolved_ == 0) {
       host::warning(error, FLERR,
-                     "Wet stereomechanical collisions: {} contact(s) still approaching after "
-                     "{} iterations at step {} ({} so far); raise the iterations keyword",
-                     static_cast<bigint>(step_[UNRESOLVED_STEP]), iterations_, update->ntimestep,
-                     total);
+                    "Wet stereomechanical collisions: {} contact(s) still approaching after "
+                    "{} iterations at step {} ({} so far); raise the iterations keyword",
+                    static_cast<bigint>(step_[UNRESOLVED_STEP]), iterations_, update->ntimestep,
+                    total);
       warned_unresolved_ = std::max<bigint>(1, total);
     }
   }

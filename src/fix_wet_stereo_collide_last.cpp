@@ -33,9 +33,9 @@ void FixWetStereoCollideLast::init()
   const int icollide = host::find_fix(lmp, FixWetStereoCollide::kId);
   if (icollide < 0)
     host::all(error, FLERR,
-               "Internal fix {} without fix {}: it was deleted; define pair_style wet/stereo or "
-               "fix wall/wet/stereo again",
-               id, FixWetStereoCollide::kId);
+              "Internal fix {} without fix {}: it was deleted; define pair_style wet/stereo or "
+              "fix wall/wet/stereo again",
+              id, FixWetStereoCollide::kId);
   collide_ = dynamic_cast<FixWetStereoCollide *>(modify->fix[icollide]);
 }
 
@@ -45,9 +45,9 @@ void FixWetStereoCollideLast::setup(int /*vflag*/)
   // impulses; that is an error rather than a silent change of order.
   if (modify->fix[modify->nfix - 1] != this)
     host::all(error, FLERR,
-               "Internal fix {} is not the last fix: fix {} (style {}) was created after it during "
-               "the initialisation of the run",
-               id, modify->fix[modify->nfix - 1]->id, modify->fix[modify->nfix - 1]->style);
+              "Internal fix {} is not the last fix: fix {} (style {}) was created after it during "
+              "the initialisation of the run",
+              id, modify->fix[modify->nfix - 1]->id, modify->fix[modify->nfix - 1]->style);
   collide_->start_run();
 }
 

@@ -66,7 +66,7 @@ void PairWetStereo::settings(int narg, char **arg)
 {
   if (narg < 2)
     host::all(error, FLERR,
-               "Illegal pair_style wet/stereo command: expected mu St_c [keyword value ...]");
+              "Illegal pair_style wet/stereo command: expected mu St_c [keyword value ...]");
   WetStereoSettings s;
   if (strcmp(arg[0], "fluid") == 0)
     s.mu_from_fluid = true;
@@ -77,7 +77,7 @@ void PairWetStereo::settings(int narg, char **arg)
   s.critical_stokes = utils::numeric(FLERR, arg[1], false, lmp);
   if (s.critical_stokes < 0.0)
     host::all(error, FLERR, "{}: St_c (critical Stokes number) must be >= 0 (got {})", kStyle,
-               s.critical_stokes);
+              s.critical_stokes);
   int iarg = 2;
   while (iarg < narg) {
     const int used = s.parse(lmp, kStyle, narg, arg, iarg, false);
@@ -104,11 +104,12 @@ void PairWetStereo::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
   const double e = from_material ? kFromMaterial : utils::numeric(FLERR, arg[2], false, lmp);
   const double f = from_material ? kFromMaterial : utils::numeric(FLERR, arg[3], false, lmp);
-  if (from_material) {
-    // checked when the run resolves them (resolve_material)
-  } else if (e < 0.0 || e > 1.0)
-    host::all(error, FLERR, "{}: e_dry (dry restitution) must be between 0 and 1 (got {})", kStyle, e);
-  if (f < 0.0) host::all(error, FLERR, "{}: f (friction coefficient) must be >= 0 (got {})", kStyle, f);
+  // (from the material properties: checked when a run resolves them, resolve_material)
+  if (!from_material && (e < 0.0 || e > 1.0))
+    host::all(error, FLERR, "{}: e_dry (dry restitution) must be between 0 and 1 (got {})", kStyle,
+              e);
+  if (!from_material && f < 0.0)
+    host::all(error, FLERR, "{}: f (friction coefficient) must be >= 0 (got {})", kStyle, f);
 
   int count = 0;
   const int n = atom->ntypes;
@@ -129,8 +130,8 @@ void PairWetStereo::init_style()
 {
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     host::all(error, FLERR,
-               "{} requires atom attributes radius, rmass, omega and torque (atom style sphere)",
-               kStyle);
+              "{} requires atom attributes radius, rmass, omega and torque (atom style sphere)",
+              kStyle);
 
   model_ = settings_.model(lmp, kStyle);
   if (host::kMaterialProperties) resolve_material();
@@ -184,8 +185,8 @@ void PairWetStereo::resolve_material()
                   kStyle, e);
       if (f < 0.0)
         host::all(error, FLERR,
-                  "{}: f (friction coefficient, coefficientFriction) must be >= 0 (got {})",
-                  kStyle, f);
+                  "{}: f (friction coefficient, coefficientFriction) must be >= 0 (got {})", kStyle,
+                  f);
       e_dry_[i][j] = e;
       friction_[i][j] = f;
     }

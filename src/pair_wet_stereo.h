@@ -11,8 +11,8 @@ PairStyle(wet/stereo,PairWetStereo);
 #ifndef LMP_PAIR_WET_STEREO_H
 #define LMP_PAIR_WET_STEREO_H
 
-#include "wetlb_host.h"
 #include "wet_stereo_settings.h"
+#include "wetlb_host.h"
 
 #include <vector>
 

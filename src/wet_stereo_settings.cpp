@@ -55,7 +55,8 @@ int WetStereoSettings::parse(LAMMPS *lmp, const char *style, int narg, char **ar
   Error *error = lmp->error;
   const char *key = arg[iarg];
   auto need = [&](int n) {
-    if (iarg + n >= narg) host::all(error, FLERR, "{}: keyword {} needs {} value(s)", style, key, n);
+    if (iarg + n >= narg)
+      host::all(error, FLERR, "{}: keyword {} needs {} value(s)", style, key, n);
   };
   if (strcmp(key, "restitution") == 0) {
     need(1);
@@ -86,7 +87,7 @@ int WetStereoSettings::parse(LAMMPS *lmp, const char *style, int narg, char **ar
       approach = utils::is_double(value) ? utils::numeric(FLERR, value, false, lmp) : -1.0;
       if (!(approach > 0.0))
         host::all(error, FLERR, "{}: approach must be none, radius or a gap > 0 (got {})", style,
-                   value);
+                  value);
     }
     return 2;
   }
@@ -152,7 +153,7 @@ std::optional<Fluid> find_fluid(LAMMPS *lmp)
   const auto *mu = static_cast<const double *>(fix->extract("viscosity", dim));
   if (!dx_ok || !mu || dim != 0)
     host::all(lmp->error, FLERR, "Fix {} (style {}) does not provide dx and viscosity", fix->id,
-                    fix->style);
+              fix->style);
   return Fluid{*dx, *mu};
 }
 }    // namespace
@@ -164,14 +165,15 @@ ImpactModel WetStereoSettings::model(LAMMPS *lmp, const char *style) const
   double mu = this->mu;
   if (mu_from_fluid) {
     if (!fluid)
-      host::all(lmp->error, FLERR, "{}: mu = fluid needs a fix lb/ibm (define it before the run)", style);
+      host::all(lmp->error, FLERR, "{}: mu = fluid needs a fix lb/ibm (define it before the run)",
+                style);
     mu = fluid->viscosity();
   }
   if (mu <= 0.0)
     host::all(lmp->error, FLERR,
-                    "{}: the fluid viscosity mu is not set: define pair_style wet/stereo "
-                    "or use the keyword mu (must be > 0)",
-                    style);
+              "{}: the fluid viscosity mu is not set: define pair_style wet/stereo "
+              "or use the keyword mu (must be > 0)",
+              style);
   m.mu = mu;
   // the linear law (Eq. 2) unless the restitution keyword names another
   const LawSpec spec = law.name.empty() ? LawSpec{"linear", {}} : law;
@@ -217,9 +219,9 @@ void WetStereoSettings::read(LAMMPS *lmp, FILE *fp)
   MPI_Bcast(values, 1, MPI_DOUBLE, 0, lmp->world);
   if (values[0] != kRestartFormat)
     host::all(lmp->error, FLERR,
-                    "The wet stereomechanical settings in the restart file are not in format {}: "
-                    "it was written by another version of WETLB, which this one cannot read",
-                    kRestartFormat);
+              "The wet stereomechanical settings in the restart file are not in format {}: "
+              "it was written by another version of WETLB, which this one cannot read",
+              kRestartFormat);
   if (me0)
     utils::sfread(FLERR, values + 1, sizeof(double), kRestartFields - 1, fp, nullptr, lmp->error);
   MPI_Bcast(values, kRestartFields, MPI_DOUBLE, 0, lmp->world);
@@ -244,7 +246,7 @@ void WetStereoSettings::read(LAMMPS *lmp, FILE *fp)
     MPI_Bcast(law.coeffs.data(), static_cast<int>(law.coeffs.size()), MPI_DOUBLE, 0, lmp->world);
   if (!law.name.empty() && !WETLB::Collision::is_law(law.name))
     host::all(lmp->error, FLERR,
-                    "The restart file names restitution law {}, which this build does not "
-                    "have ({})",
-                    law.name, WETLB::Collision::law_usage());
+              "The restart file names restitution law {}, which this build does not "
+              "have ({})",
+              law.name, WETLB::Collision::law_usage());
 }

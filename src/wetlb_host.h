@@ -43,66 +43,66 @@ using WetHostCompute = Compute;
 
 namespace host {
 
-constexpr const char *kName = "LAMMPS";
-// Modify::init builds its per-stage fix lists after the fixes' init(): a fix appended by another
-// fix's init is run in the same run
-constexpr bool kFixListsBeforeInit = false;
+  constexpr const char *kName = "LAMMPS";
+  // Modify::init builds its per-stage fix lists after the fixes' init(): a fix appended by another
+  // fix's init is run in the same run
+  constexpr bool kFixListsBeforeInit = false;
 
-template <class... Args> std::string format(const char *text, Args &&...args)
-{
-  return fmt::format(text, std::forward<Args>(args)...);
-}
+  template <class... Args> std::string format(const char *text, Args &&...args)
+  {
+    return fmt::format(text, std::forward<Args>(args)...);
+  }
 
-// error->all / error->warning with fmt-style arguments
-template <class... Args>
-void all(Error *error, const std::string &file, int line, const char *text, Args &&...args)
-{
-  error->all(file, line, text, std::forward<Args>(args)...);
-}
-template <class... Args>
-void warning(Error *error, const std::string &file, int line, const char *text, Args &&...args)
-{
-  error->warning(file, line, text, std::forward<Args>(args)...);
-}
+  // error->all / error->warning with fmt-style arguments
+  template <class... Args>
+  void all(Error *error, const std::string &file, int line, const char *text, Args &&...args)
+  {
+    error->all(file, line, text, std::forward<Args>(args)...);
+  }
+  template <class... Args>
+  void warning(Error *error, const std::string &file, int line, const char *text, Args &&...args)
+  {
+    error->warning(file, line, text, std::forward<Args>(args)...);
+  }
 
-// "ID group style args..." as the fix command would create it
-inline void add_fix(LAMMPS *lmp, const std::string &command)
-{
-  lmp->modify->add_fix(command);
-}
-inline void delete_fix(LAMMPS *lmp, int index)
-{
-  lmp->modify->delete_fix(index);
-}
-inline int find_fix(LAMMPS *lmp, const std::string &id)
-{
-  return lmp->modify->find_fix(id);
-}
-// replace fix id in its slot by a new one; false where the host cannot (LIGGGHTS)
-inline bool replace_fix(LAMMPS *lmp, const std::string &id, const std::string &command)
-{
-  lmp->modify->replace_fix(id, command, 1);
-  return true;
-}
-// index of the first fix whose style begins with prefix, -1 if none
-inline int find_fix_by_style_prefix(LAMMPS *lmp, const std::string &prefix)
-{
-  return lmp->modify->find_fix_by_style(("^" + prefix).c_str());
-}
-// LIGGGHTS's material properties (fix property/global NAME peratomtypepair ...): none in LAMMPS
-constexpr bool kMaterialProperties = false;
-inline bool material_coefficient(LAMMPS *, const char *, int, int, double &, const char *)
-{
-  return false;
-}
+  // "ID group style args..." as the fix command would create it
+  inline void add_fix(LAMMPS *lmp, const std::string &command)
+  {
+    lmp->modify->add_fix(command);
+  }
+  inline void delete_fix(LAMMPS *lmp, int index)
+  {
+    lmp->modify->delete_fix(index);
+  }
+  inline int find_fix(LAMMPS *lmp, const std::string &id)
+  {
+    return lmp->modify->find_fix(id);
+  }
+  // replace fix id in its slot by a new one; false where the host cannot (LIGGGHTS)
+  inline bool replace_fix(LAMMPS *lmp, const std::string &id, const std::string &command)
+  {
+    lmp->modify->replace_fix(id, command, 1);
+    return true;
+  }
+  // index of the first fix whose style begins with prefix, -1 if none
+  inline int find_fix_by_style_prefix(LAMMPS *lmp, const std::string &prefix)
+  {
+    return lmp->modify->find_fix_by_style(("^" + prefix).c_str());
+  }
+  // LIGGGHTS's material properties (fix property/global NAME peratomtypepair ...): none in LAMMPS
+  constexpr bool kMaterialProperties = false;
+  inline bool material_coefficient(LAMMPS *, const char *, int, int, double &, const char *)
+  {
+    return false;
+  }
 
-// a full neighbor list for the pair style, radius-independent cutoff from init_one
-inline void request_full_list(LAMMPS *lmp, Pair *pair, int instance)
-{
-  const int irequest = lmp->neighbor->request(pair, instance);
-  lmp->neighbor->requests[irequest]->half = 0;
-  lmp->neighbor->requests[irequest]->full = 1;
-}
+  // a full neighbor list for the pair style, radius-independent cutoff from init_one
+  inline void request_full_list(LAMMPS *lmp, Pair *pair, int instance)
+  {
+    const int irequest = lmp->neighbor->request(pair, instance);
+    lmp->neighbor->requests[irequest]->half = 0;
+    lmp->neighbor->requests[irequest]->full = 1;
+  }
 
 }    // namespace host
 }    // namespace LAMMPS_NS
@@ -150,10 +150,7 @@ class WetHostPair : public Pair {
   virtual void read_restart(FILE *) {}
   virtual void read_restart_settings(FILE *) {}
   void read_restart(FILE *fp, const int, const int) override { read_restart(fp); }
-  void read_restart_settings(FILE *fp, const int, const int) override
-  {
-    read_restart_settings(fp);
-  }
+  void read_restart_settings(FILE *fp, const int, const int) override { read_restart_settings(fp); }
 
  protected:
   int instance_me = 0;    // LAMMPS's instance number of a pair style (hybrid), one here
@@ -162,8 +159,8 @@ class WetHostPair : public Pair {
     if (eflag || vflag)
       ev_setup(eflag, vflag);
     else
-      evflag = eflag_either = eflag_global = eflag_atom = vflag_either = vflag_global =
-          vflag_atom = vflag_fdotr = 0;
+      evflag = eflag_either = eflag_global = eflag_atom = vflag_either = vflag_global = vflag_atom =
+          vflag_fdotr = 0;
   }
 };
 
@@ -184,201 +181,204 @@ class WetHostCompute : public Compute {
 
 namespace host {
 
-constexpr const char *kName = "LIGGGHTS";
-// Modify::init builds its per-stage fix lists before the fixes' init(): a fix appended by another
-// fix's init would be initialised but never run
-constexpr bool kFixListsBeforeInit = true;
+  constexpr const char *kName = "LIGGGHTS";
+  // Modify::init builds its per-stage fix lists before the fixes' init(): a fix appended by another
+  // fix's init would be initialised but never run
+  constexpr bool kFixListsBeforeInit = true;
 
-// fmt's "{}" and "{:spec}" (a printf conversion: "{:.3g}") for the argument types the styles use
-namespace detail {
-inline std::string text_of(const std::string &spec, double v)
-{
-  if (spec.empty()) {
-    char buf[64];
-    const auto res = std::to_chars(buf, buf + sizeof(buf), v);
-    return std::string(buf, res.ptr);
+  // fmt's "{}" and "{:spec}" (a printf conversion: "{:.3g}") for the argument types the styles use
+  namespace detail {
+    inline std::string text_of(const std::string &spec, double v)
+    {
+      if (spec.empty()) {
+        char buf[64];
+        const auto res = std::to_chars(buf, buf + sizeof(buf), v);
+        return std::string(buf, res.ptr);
+      }
+      char buf[64];
+      snprintf(buf, sizeof(buf), ("%" + spec).c_str(), v);
+      return buf;
+    }
+    inline std::string text_of(const std::string &, const char *v)
+    {
+      return v ? v : "(null)";
+    }
+    inline std::string text_of(const std::string &, const std::string &v)
+    {
+      return v;
+    }
+    template <class T> std::string text_of(const std::string &spec, const T &v)
+    {
+      if constexpr (std::is_floating_point<T>::value)
+        return text_of(spec, static_cast<double>(v));
+      else if constexpr (std::is_integral<T>::value)
+        return std::to_string(v);
+      else
+        return text_of(spec, std::string(v));
+    }
+  }    // namespace detail
+
+  template <class... Args> std::string format(const char *text, Args &&...args)
+  {
+    std::vector<std::pair<const void *, std::string (*)(const std::string &, const void *)>> items;
+    (items.emplace_back(static_cast<const void *>(&args),
+                        [](const std::string &spec, const void *p) {
+                          return detail::text_of(
+                              spec, *static_cast<const std::remove_reference_t<Args> *>(p));
+                        }),
+     ...);
+    std::string out;
+    std::size_t next = 0;
+    for (const char *c = text; *c; c++) {
+      if (c[0] == '{' && c[1] == '{') {
+        out += '{';
+        c++;
+      } else if (c[0] == '}' && c[1] == '}') {
+        out += '}';
+        c++;
+      } else if (*c == '{') {
+        const char *end = strchr(c, '}');
+        if (!end) break;
+        std::string spec(c + 1, end);
+        if (!spec.empty() && spec[0] == ':') spec.erase(0, 1);
+        if (next < items.size()) out += items[next].second(spec, items[next].first);
+        next++;
+        c = end;
+      } else
+        out += *c;
+    }
+    return out;
   }
-  char buf[64];
-  snprintf(buf, sizeof(buf), ("%" + spec).c_str(), v);
-  return buf;
-}
-inline std::string text_of(const std::string &, const char *v)
-{
-  return v ? v : "(null)";
-}
-inline std::string text_of(const std::string &, const std::string &v)
-{
-  return v;
-}
-template <class T> std::string text_of(const std::string &spec, const T &v)
-{
-  if constexpr (std::is_floating_point<T>::value)
-    return text_of(spec, static_cast<double>(v));
-  else if constexpr (std::is_integral<T>::value)
-    return std::to_string(v);
-  else
-    return text_of(spec, std::string(v));
-}
-}    // namespace detail
 
-template <class... Args> std::string format(const char *text, Args &&...args)
-{
-  std::vector<std::pair<const void *, std::string (*)(const std::string &, const void *)>> items;
-  (items.emplace_back(static_cast<const void *>(&args),
-                      [](const std::string &spec, const void *p) {
-                        return detail::text_of(
-                            spec, *static_cast<const std::remove_reference_t<Args> *>(p));
-                      }),
-   ...);
-  std::string out;
-  std::size_t next = 0;
-  for (const char *c = text; *c; c++) {
-    if (c[0] == '{' && c[1] == '{') {
-      out += '{';
-      c++;
-    } else if (c[0] == '}' && c[1] == '}') {
-      out += '}';
-      c++;
-    } else if (*c == '{') {
-      const char *end = strchr(c, '}');
-      if (!end) break;
-      std::string spec(c + 1, end);
-      if (!spec.empty() && spec[0] == ':') spec.erase(0, 1);
-      if (next < items.size()) out += items[next].second(spec, items[next].first);
-      next++;
-      c = end;
-    } else
-      out += *c;
+  template <class... Args>
+  void all(Error *error, const char *file, int line, const char *text, Args &&...args)
+  {
+    error->all(file, line, format(text, std::forward<Args>(args)...).c_str());
   }
-  return out;
-}
-
-template <class... Args>
-void all(Error *error, const char *file, int line, const char *text, Args &&...args)
-{
-  error->all(file, line, format(text, std::forward<Args>(args)...).c_str());
-}
-template <class... Args>
-void warning(Error *error, const char *file, int line, const char *text, Args &&...args)
-{
-  error->warning(file, line, format(text, std::forward<Args>(args)...).c_str());
-}
-
-inline void add_fix(LAMMPS *lmp, const std::string &command)
-{
-  std::vector<std::string> words;
-  std::size_t pos = 0;
-  while ((pos = command.find_first_not_of(' ', pos)) != std::string::npos) {
-    const std::size_t end = command.find(' ', pos);
-    words.push_back(command.substr(pos, end - pos));
-    pos = end;
+  template <class... Args>
+  void warning(Error *error, const char *file, int line, const char *text, Args &&...args)
+  {
+    error->warning(file, line, format(text, std::forward<Args>(args)...).c_str());
   }
-  std::vector<char *> args;
-  for (auto &w : words) args.push_back(&w[0]);
-  lmp->modify->add_fix(static_cast<int>(args.size()), args.data());
-}
-inline void delete_fix(LAMMPS *lmp, int index)
-{
-  const std::string id = lmp->modify->fix[index]->id;
-  lmp->modify->delete_fix(id.c_str());
-}
-inline int find_fix(LAMMPS *lmp, const std::string &id)
-{
-  return lmp->modify->find_fix(id.c_str());
-}
-// LIGGGHTS has neither Modify::replace_fix nor FixDummy
-inline bool replace_fix(LAMMPS *, const std::string &, const std::string &)
-{
-  return false;
-}
-inline int find_fix_by_style_prefix(LAMMPS *lmp, const std::string &prefix)
-{
-  for (int i = 0; i < lmp->modify->nfix; i++)
-    if (strncmp(lmp->modify->fix[i]->style, prefix.c_str(), prefix.size()) == 0) return i;
-  return -1;
-}
-// the (itype, jtype) entry of fix property/global NAME peratomtypepair N ... (LIGGGHTS's material
-// properties, e.g. coefficientRestitution, coefficientFriction); false if there is none
-constexpr bool kMaterialProperties = true;
-inline bool material_coefficient(LAMMPS *lmp, const char *name, int itype, int jtype,
-                                 double &value, const char *caller)
-{
-  const int n = lmp->atom->ntypes;
-  Fix *fix = lmp->modify->find_fix_property(name, "property/global", "peratomtypepair", n, n,
-                                            caller, false);
-  if (!fix) return false;
-  value = static_cast<FixPropertyGlobal *>(fix)->compute_array(itype - 1, jtype - 1);
-  return true;
-}
 
-inline void request_full_list(LAMMPS *lmp, Pair *pair, int /*instance*/)
-{
-  const int irequest = lmp->neighbor->request(pair);
-  lmp->neighbor->requests[irequest]->half = 0;
-  lmp->neighbor->requests[irequest]->full = 1;
-}
+  inline void add_fix(LAMMPS *lmp, const std::string &command)
+  {
+    std::vector<std::string> words;
+    std::size_t pos = 0;
+    while ((pos = command.find_first_not_of(' ', pos)) != std::string::npos) {
+      const std::size_t end = command.find(' ', pos);
+      words.push_back(command.substr(pos, end - pos));
+      pos = end;
+    }
+    std::vector<char *> args;
+    for (auto &w : words) args.push_back(&w[0]);
+    lmp->modify->add_fix(static_cast<int>(args.size()), args.data());
+  }
+  inline void delete_fix(LAMMPS *lmp, int index)
+  {
+    const std::string id = lmp->modify->fix[index]->id;
+    lmp->modify->delete_fix(id.c_str());
+  }
+  inline int find_fix(LAMMPS *lmp, const std::string &id)
+  {
+    return lmp->modify->find_fix(id.c_str());
+  }
+  // LIGGGHTS has neither Modify::replace_fix nor FixDummy
+  inline bool replace_fix(LAMMPS *, const std::string &, const std::string &)
+  {
+    return false;
+  }
+  inline int find_fix_by_style_prefix(LAMMPS *lmp, const std::string &prefix)
+  {
+    for (int i = 0; i < lmp->modify->nfix; i++)
+      if (strncmp(lmp->modify->fix[i]->style, prefix.c_str(), prefix.size()) == 0) return i;
+    return -1;
+  }
+  // the (itype, jtype) entry of fix property/global NAME peratomtypepair N ... (LIGGGHTS's material
+  // properties, e.g. coefficientRestitution, coefficientFriction); false if there is none
+  constexpr bool kMaterialProperties = true;
+  inline bool material_coefficient(LAMMPS *lmp, const char *name, int itype, int jtype,
+                                   double &value, const char *caller)
+  {
+    const int n = lmp->atom->ntypes;
+    Fix *fix = lmp->modify->find_fix_property(name, "property/global", "peratomtypepair", n, n,
+                                              caller, false);
+    if (!fix) return false;
+    value = static_cast<FixPropertyGlobal *>(fix)->compute_array(itype - 1, jtype - 1);
+    return true;
+  }
+
+  inline void request_full_list(LAMMPS *lmp, Pair *pair, int /*instance*/)
+  {
+    const int irequest = lmp->neighbor->request(pair);
+    lmp->neighbor->requests[irequest]->half = 0;
+    lmp->neighbor->requests[irequest]->full = 1;
+  }
 
 }    // namespace host
 
 // the part of LAMMPS's utils:: the styles use
 namespace utils {
-inline double numeric(const char *file, int line, const char *str, bool, LAMMPS *lmp)
-{
-  return lmp->force->numeric(file, line, str);
-}
-inline int inumeric(const char *file, int line, const char *str, bool, LAMMPS *lmp)
-{
-  return lmp->force->inumeric(file, line, str);
-}
-inline bool is_double(const char *str)
-{
-  if (!str || !*str) return false;
-  char *end = nullptr;
-  strtod(str, &end);
-  return *end == '\0';
-}
-// "^prefix" (the only patterns the styles use) or a substring
-inline bool strmatch(const std::string &text, const std::string &pattern)
-{
-  if (!pattern.empty() && pattern[0] == '^') return text.compare(0, pattern.size() - 1, pattern, 1, std::string::npos) == 0;
-  return text.find(pattern) != std::string::npos;
-}
-// N, *, N*, *N, M*N within nmin..nmax
-inline void bounds(const char *file, int line, const char *str, int nmin, int nmax, int &nlo,
-                   int &nhi, Error *error)
-{
-  const char *star = strchr(str, '*');
-  auto number = [&](const std::string &s, int fallback) {
-    if (s.empty()) return fallback;
-    char *end = nullptr;
-    const long v = strtol(s.c_str(), &end, 10);
-    if (*end != '\0') error->all(file, line, "Invalid range string");
-    return static_cast<int>(v);
-  };
-  if (!star)
-    nlo = nhi = number(str, -1);
-  else {
-    nlo = number(std::string(str, star), nmin);
-    nhi = number(std::string(star + 1), nmax);
+  inline double numeric(const char *file, int line, const char *str, bool, LAMMPS *lmp)
+  {
+    return lmp->force->numeric(file, line, str);
   }
-  if (nlo < nmin || nhi > nmax || nlo > nhi)
-    error->all(file, line, host::format("Numeric index {} is out of bounds ({}-{})", str, nmin, nmax).c_str());
-}
-template <class... Args> void logmesg(LAMMPS *lmp, const char *text, Args &&...args)
-{
-  const std::string msg = host::format(text, std::forward<Args>(args)...);
-  if (lmp->screen) fputs(msg.c_str(), lmp->screen);
-  if (lmp->logfile) fputs(msg.c_str(), lmp->logfile);
-}
-inline void logmesg(LAMMPS *lmp, const std::string &msg)
-{
-  logmesg(lmp, "{}", msg);
-}
-inline void sfread(const char *file, int line, void *ptr, size_t size, size_t num, FILE *fp,
-                   const char *, Error *error)
-{
-  if (fread(ptr, size, num, fp) != num) error->one(file, line, "Unexpected end of restart file");
-}
+  inline int inumeric(const char *file, int line, const char *str, bool, LAMMPS *lmp)
+  {
+    return lmp->force->inumeric(file, line, str);
+  }
+  inline bool is_double(const char *str)
+  {
+    if (!str || !*str) return false;
+    char *end = nullptr;
+    strtod(str, &end);
+    return *end == '\0';
+  }
+  // "^prefix" (the only patterns the styles use) or a substring
+  inline bool strmatch(const std::string &text, const std::string &pattern)
+  {
+    if (!pattern.empty() && pattern[0] == '^')
+      return text.compare(0, pattern.size() - 1, pattern, 1, std::string::npos) == 0;
+    return text.find(pattern) != std::string::npos;
+  }
+  // N, *, N*, *N, M*N within nmin..nmax
+  inline void bounds(const char *file, int line, const char *str, int nmin, int nmax, int &nlo,
+                     int &nhi, Error *error)
+  {
+    const char *star = strchr(str, '*');
+    auto number = [&](const std::string &s, int fallback) {
+      if (s.empty()) return fallback;
+      char *end = nullptr;
+      const long v = strtol(s.c_str(), &end, 10);
+      if (*end != '\0') error->all(file, line, "Invalid range string");
+      return static_cast<int>(v);
+    };
+    if (!star)
+      nlo = nhi = number(str, -1);
+    else {
+      nlo = number(std::string(str, star), nmin);
+      nhi = number(std::string(star + 1), nmax);
+    }
+    if (nlo < nmin || nhi > nmax || nlo > nhi)
+      error->all(
+          file, line,
+          host::format("Numeric index {} is out of bounds ({}-{})", str, nmin, nmax).c_str());
+  }
+  template <class... Args> void logmesg(LAMMPS *lmp, const char *text, Args &&...args)
+  {
+    const std::string msg = host::format(text, std::forward<Args>(args)...);
+    if (lmp->screen) fputs(msg.c_str(), lmp->screen);
+    if (lmp->logfile) fputs(msg.c_str(), lmp->logfile);
+  }
+  inline void logmesg(LAMMPS *lmp, const std::string &msg)
+  {
+    logmesg(lmp, "{}", msg);
+  }
+  inline void sfread(const char *file, int line, void *ptr, size_t size, size_t num, FILE *fp,
+                     const char *, Error *error)
+  {
+    if (fread(ptr, size, num, fp) != num) error->one(file, line, "Unexpected end of restart file");
+  }
 }    // namespace utils
 }    // namespace LAMMPS_NS
 
