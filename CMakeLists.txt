@@ -108,6 +108,9 @@ target_link_libraries(wetlbplugin PRIVATE wetlb_kernels wetlb_lb wetlb_spectrum 
 set_target_properties(wetlbplugin PROPERTIES PREFIX "" SUFFIX ".so")
 target_compile_options(wetlbplugin PRIVATE ${WETLB_WARNINGS})
 
+# Product 3: liggghts, Debian's LIGGGHTS library with the collision styles (if libliggghts-dev is there)
+include(cmake/LIGGGHTS.cmake)
+
 if(WETLB_ENABLE_TESTS)
   enable_testing()
   add_subdirectory(unittest)

@@ -7,7 +7,7 @@
 
 #include "error.h"
 #include "lammps.h"
-#include "utils.h"
+#include "wetlb_host.h"    // utils::numeric and host::all on LAMMPS and on LIGGGHTS
 
 #include <cmath>
 
@@ -20,7 +20,8 @@ namespace WetlbInput {
   {
     const double value = utils::numeric(file, line, str, false, lmp);
     if (!std::isfinite(value))
-      lmp->error->all(file, line, "Expected a finite floating point number instead of '{}'", str);
+      host::all(lmp->error, file, line, "Expected a finite floating point number instead of '{}'",
+                str);
     return value;
   }
 

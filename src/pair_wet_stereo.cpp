@@ -16,7 +16,6 @@
 #include "modify.h"
 #include "neigh_request.h"
 #include "neighbor.h"
-#include "utils.h"
 
 #include <cmath>
 #include <cstring>
@@ -26,7 +25,7 @@ using namespace LAMMPS_NS;
 static const char *const kStyle = "Pair style wet/stereo";
 
 PairWetStereo::PairWetStereo(LAMMPS *lmp) :
-    Pair(lmp), e_dry_(nullptr), friction_(nullptr), maxrad_(nullptr)
+    WetHostPair(lmp), e_dry_(nullptr), friction_(nullptr), maxrad_(nullptr)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -67,68 +66,80 @@ void PairWetStereo::compute(int eflag, int vflag)
 void PairWetStereo::settings(int narg, char **arg)
 {
   if (narg < 2)
-    error->all(FLERR,
-               "Illegal pair_style wet/stereo command: expected mu St_c [keyword value ...]");
+    host::all(error, FLERR,
+              "Illegal pair_style wet/stereo command: expected mu St_c [keyword value ...]");
   WetStereoSettings s;
   if (strcmp(arg[0], "fluid") == 0)
     s.mu_from_fluid = true;
   else
     s.mu = WetlbInput::finite_numeric(FLERR, arg[0], lmp);
   if (!s.mu_from_fluid && s.mu <= 0.0)
-    error->all(FLERR, "{}: mu (fluid dynamic viscosity) must be > 0 (got {})", kStyle, s.mu);
+    host::all(error, FLERR, "{}: mu (fluid dynamic viscosity) must be > 0 (got {})", kStyle, s.mu);
   s.critical_stokes = WetlbInput::finite_numeric(FLERR, arg[1], lmp);
   if (s.critical_stokes < 0.0)
-    error->all(FLERR, "{}: St_c (critical Stokes number) must be >= 0 (got {})", kStyle,
-               s.critical_stokes);
+    host::all(error, FLERR, "{}: St_c (critical Stokes number) must be >= 0 (got {})", kStyle,
+              s.critical_stokes);
   int iarg = 2;
   while (iarg < narg) {
     const int used = s.parse(lmp, kStyle, narg, arg, iarg, false);
-    if (used == 0) error->all(FLERR, "{}: unknown keyword {}", kStyle, arg[iarg]);
+    if (used == 0) host::all(error, FLERR, "{}: unknown keyword {}", kStyle, arg[iarg]);
     iarg += used;
   }
   settings_ = s;
 }
 
-// pair_coeff I J e_dry f
+// pair_coeff I J e_dry f; on LIGGGHTS also pair_coeff I J, e_dry and f then from its material
+// properties (fix property/global coefficientRestitution / coefficientFriction peratomtypepair)
 void PairWetStereo::coeff(int narg, char **arg)
 {
-  if (narg != 4) error->all(FLERR, "Incorrect args for pair coefficients: expected I J e_dry f");
+  const bool from_material = narg == 2 && host::kMaterialProperties;
+  if (narg != 4 && !from_material)
+    host::all(error, FLERR,
+              host::kMaterialProperties
+                  ? "Incorrect args for pair coefficients: expected I J [e_dry f]"
+                  : "Incorrect args for pair coefficients: expected I J e_dry f");
   if (!allocated) allocate();
 
   int ilo, ihi, jlo, jhi;
   utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
-  const double e = WetlbInput::finite_numeric(FLERR, arg[2], lmp);
-  const double f = WetlbInput::finite_numeric(FLERR, arg[3], lmp);
-  if (e < 0.0 || e > 1.0)
-    error->all(FLERR, "{}: e_dry (dry restitution) must be between 0 and 1 (got {})", kStyle, e);
-  if (f < 0.0) error->all(FLERR, "{}: f (friction coefficient) must be >= 0 (got {})", kStyle, f);
+  const double e = from_material ? kFromMaterial : WetlbInput::finite_numeric(FLERR, arg[2], lmp);
+  const double f = from_material ? kFromMaterial : WetlbInput::finite_numeric(FLERR, arg[3], lmp);
+  // (from the material properties: checked when a run resolves them, resolve_material)
+  if (!from_material && (e < 0.0 || e > 1.0))
+    host::all(error, FLERR, "{}: e_dry (dry restitution) must be between 0 and 1 (got {})", kStyle,
+              e);
+  if (!from_material && f < 0.0)
+    host::all(error, FLERR, "{}: f (friction coefficient) must be >= 0 (got {})", kStyle, f);
 
   int count = 0;
+  const int n = atom->ntypes;
+  if (host::kMaterialProperties && static_cast<int>(from_material_.size()) != (n + 1) * (n + 1))
+    from_material_.assign((n + 1) * (n + 1), 0);
   for (int i = ilo; i <= ihi; i++)
     for (int j = MAX(jlo, i); j <= jhi; j++) {
       e_dry_[i][j] = e;
       friction_[i][j] = f;
       setflag[i][j] = 1;
+      if (host::kMaterialProperties) from_material_[i * (n + 1) + j] = from_material ? 1 : 0;
       count++;
     }
-  if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients");
+  if (count == 0) host::all(error, FLERR, "Incorrect args for pair coefficients");
 }
 
 void PairWetStereo::init_style()
 {
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
-    error->all(FLERR,
-               "{} requires atom attributes radius, rmass, omega and torque (atom style sphere)",
-               kStyle);
+    host::all(error, FLERR,
+              "{} requires atom attributes radius, rmass, omega and torque (atom style sphere)",
+              kStyle);
 
   model_ = settings_.model(lmp, kStyle);
+  if (host::kMaterialProperties) resolve_material();
 
   // full list: each rank sees every neighbor of its own atoms, and the pair is kept by the owner
   // of the lower atom ID, so every pair is found exactly once whatever the newton setting
-  int irequest = neighbor->request(this, instance_me);
-  neighbor->requests[irequest]->half = 0;
-  neighbor->requests[irequest]->full = 1;
+  host::request_full_list(lmp, this, instance_me);
 
   // largest radius of each type, for the cutoff
   const int ntypes = atom->ntypes;
@@ -143,6 +154,43 @@ void PairWetStereo::init_style()
   // init_style runs in Force::init, before Modify::init and so before computes and fixes look up
   // fix indices: the fix that runs the impulses can be re-created at the end of the list here
   FixWetStereoCollideLast::place_last(lmp);
+}
+
+// e_dry and f of the pairs given without them (pair_coeff I J, LIGGGHTS): from fix property/global
+// coefficientRestitution and coefficientFriction, every run (the fixes may have changed)
+void PairWetStereo::resolve_material()
+{
+  const int n = atom->ntypes;
+  if (static_cast<int>(from_material_.size()) != (n + 1) * (n + 1)) {
+    // from a restart file written before any run: the markers themselves
+    from_material_.assign((n + 1) * (n + 1), 0);
+    for (int i = 1; i <= n; i++)
+      for (int j = i; j <= n; j++)
+        if (setflag[i][j] && e_dry_[i][j] == kFromMaterial) from_material_[i * (n + 1) + j] = 1;
+  }
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) {
+      if (!setflag[i][j] || !from_material_[i * (n + 1) + j]) continue;
+      double e = 0.0, f = 0.0;
+      if (!host::material_coefficient(lmp, "coefficientRestitution", i, j, e, kStyle) ||
+          !host::material_coefficient(lmp, "coefficientFriction", i, j, f, kStyle))
+        host::all(error, FLERR,
+                  "{}: pair_coeff {} {} gives no e_dry and f, and there is no fix property/global "
+                  "coefficientRestitution and coefficientFriction peratomtypepair {} to take "
+                  "them from",
+                  kStyle, i, j, n);
+      if (e < 0.0 || e > 1.0)
+        host::all(error, FLERR,
+                  "{}: e_dry (dry restitution, coefficientRestitution) must be between 0 and 1 "
+                  "(got {})",
+                  kStyle, e);
+      if (f < 0.0)
+        host::all(error, FLERR,
+                  "{}: f (friction coefficient, coefficientFriction) must be >= 0 (got {})", kStyle,
+                  f);
+      e_dry_[i][j] = e;
+      friction_[i][j] = f;
+    }
 }
 
 double PairWetStereo::init_one(int i, int j)
