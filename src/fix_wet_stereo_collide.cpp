@@ -154,7 +154,7 @@ void FixWetStereoCollide::start_run()
   if (!track_approach_) approach_.clear();
   // the velocity jumps are kept only for a fluid that takes them every lattice step: without one
   // the map would hold an entry for every sphere that ever had an impulse, for the whole run
-  record_jumps_ = modify->find_fix_by_style("^lb/ibm") >= 0;
+  record_jumps_ = host::find_fix_by_style_prefix(lmp, "lb/ibm") >= 0;
   if (!record_jumps_) impulse_jumps.clear();
   if (comm->me == 0) {
     auto describe = [](const WETLB::Collision::ImpactModel &m) {
