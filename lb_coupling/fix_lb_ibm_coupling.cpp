@@ -158,7 +158,7 @@ void FixLbIbm::couple()
   for (std::size_t k = 0; k < sums.size(); k++)
     sums[k] = WETLB::IB::ExactSum::from_limbs(&limbs_sum_[L * k]);
   std::vector<double> hforce, htorque;
-  coupler_->loads(hforce, htorque, &jumps);
+  coupler_->loads(hforce, htorque);
   // lattice force (density x cell volume) to LAMMPS force; torque has one more length dx
   const double fscale = dx_ * dx_ * dx_ / force_scale_, tscale = fscale * dx_;
   // The equation of motion with the virtual-mass stabilization (see apply_loads), run for every

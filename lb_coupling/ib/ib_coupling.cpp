@@ -137,7 +137,6 @@ namespace IB {
         }
 
     spheres_ = spheres;
-    flowed_.assign(spheres.size(), 0);
     boxes_.clear();
     markers_.clear();
     sums_.assign(kSums * spheres.size(), ExactSum());
@@ -288,13 +287,11 @@ namespace IB {
 
   void Coupler::impulse_flow(const std::vector<double> &jumps, LB::FluidBlock &grid)
   {
-    flowed_.assign(spheres_.size(), 0);
     if (options_.impulse_flow == ImpulseFlow::Forced) return;
     const double shell = options_.impulse_shell;
     for (std::size_t s = 0; s < spheres_.size(); s++) {
       const double *jump = &jumps[6 * s];
       if (!flows(spheres_[s], jump)) continue;
-      flowed_[s] = 1;
       const Sphere &sp = spheres_[s];
       const double body = sp.radius + shell;
       const double reach = options_.impulse_flow == ImpulseFlow::Potential
@@ -528,8 +525,7 @@ namespace IB {
     }
   }
 
-  void Coupler::loads(std::vector<double> &force, std::vector<double> &torque,
-                      const std::vector<double> *jumps)
+  void Coupler::loads(std::vector<double> &force, std::vector<double> &torque)
   {
     const std::size_t ns = spheres_.size();
     force.assign(3 * ns, 0.0);
@@ -546,15 +542,6 @@ namespace IB {
         for (int d = 0; d < 3; d++) {
           old[d] += sum[kJumpMomentum + d].value();
           old[3 + d] += sum[kJumpAngular + d].value();
-        }
-        // a jump left to the forcing: the inner fluid follows it over the next steps
-        const bool flowed = s < flowed_.size() && flowed_[s];
-        if (!flowed && jumps) {
-          const double volume = inner[6], r = spheres_[s].radius;
-          for (int d = 0; d < 3; d++) {
-            old[d] += volume * (*jumps)[6 * s + d];
-            old[3 + d] += 0.4 * volume * r * r * (*jumps)[6 * s + 3 + d];
-          }
         }
       }
       for (int d = 0; d < 3; d++) {

@@ -111,15 +111,15 @@ namespace IB {
     std::vector<ExactSum> &sums() { return sums_; }
     // force and torque of each sphere (lattice units) from the reduced sums; remembers the inner
     // integrals for the next step (a sphere seen for the first time has no inner-fluid term).
-    // jumps (optional, 6 per sphere): velocity and angular velocity changes since the last step that
-    // were not hydrodynamic (the impulses of the collision law). With ImpulseFlow::Forced the fluid
-    // inside a sphere follows such a jump over the next steps; the inner integral of the last step
-    // is shifted by the rigid motion of that fluid (momentum V dU, angular momentum 2/5 V R^2
-    // dOmega, density 1) so that the follow-up is not taken for a hydrodynamic force on the sphere.
-    // Otherwise impulse_flow moved the inner fluid at once and the shift is what it added
-    // (kJumpMomentum, kJumpAngular).
-    void loads(std::vector<double> &force, std::vector<double> &torque,
-               const std::vector<double> *jumps = nullptr);
+    // The inner-fluid term counts every change of the inner fluid's momentum except what
+    // impulse_flow put there (kJumpMomentum, kJumpAngular): a jump the forcing is left to
+    // (ImpulseFlow::Forced, or below impulse_min) reaches the inner fluid through the markers,
+    // whose force and the inner change then cancel, so the sphere is not charged for turning its
+    // own inner fluid around. (Shifting the last inner integral by V dU for such jumps, as an
+    // earlier version did, charges it twice: a sphere resting on a wall, whose plastic impulse
+    // each step only undoes that step's free-flight velocity, then felt rho_f V times its free
+    // acceleration - a feedback of gain rho_f / rho_p that drove the load towards -m g.)
+    void loads(std::vector<double> &force, std::vector<double> &torque);
 
     // velocity window halo exchange: faces of halo() layers, x then y then z (a face spans the
     // halos of the dimensions before it)
@@ -172,7 +172,6 @@ namespace IB {
     std::map<long, std::vector<double>> previous_;
     double slip_ = 0.0;
     LB::FluidBlock *grid_ = nullptr;
-    std::vector<char> flowed_;    // per sphere: impulse_flow set its jump into the fluid this step
     bool flows(const Sphere &s, const double *jump) const;
 
     // index in the block's force field (FluidBlock::field_index, with the block's size cached)

@@ -144,7 +144,7 @@ void coupled_step(std::vector<Block> &blocks, const std::vector<Sphere> &spheres
     auto &sums = b.coupler->sums();
     for (std::size_t k = 0; k < sums.size(); k++)
       sums[k] = ExactSum::from_limbs(&total[ExactSum::kLimbs * k]);
-    b.coupler->loads(force, torque, jumps);
+    b.coupler->loads(force, torque);
   }
   const auto p = CollisionParameters::make(CollisionOperator::TRT, 0.8);
   for (Block &b : blocks) b.grid->stream_collide(p, zero);
@@ -358,7 +358,7 @@ TEST(Coupler, ImpulseFlowLeavesTheMarkersLittleSlipAndTheSphereLittleLoad)
       if (it == 0) slip[f] = b[0].coupler->last_slip();
     }
     b[0].coupler->accumulate();
-    b[0].coupler->loads(force, torque, &jumps);
+    b[0].coupler->loads(force, torque);
     load[f] = force[2];
   }
   const double body = 4.0 / 3.0 * kPi * std::pow(6.0 + CouplingOptions().impulse_shell, 3);
