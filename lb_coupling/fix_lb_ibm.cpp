@@ -25,6 +25,7 @@ using namespace LAMMPS_NS::LbIbmDetail;
 FixLbIbm::~FixLbIbm()
 {
   memory->destroy(hydro_);
+  memory->destroy(fluid_force_);
   if (ghost_cutoff_ > 0.0 && comm->cutghostuser == ghost_cutoff_) comm->cutghostuser = 0.0;
 }
 
@@ -119,12 +120,19 @@ bool FixLbIbm::lattice_step()
 }
 
 // "dx": the lattice spacing, "viscosity": the dynamic viscosity mu (distance and viscosity units,
-// scalars); read by pair_style wet/stereo and fix wall/wet/stereo for the detection gap and mu fluid
+// scalars); read by pair_style wet/stereo and fix wall/wet/stereo for the detection gap and mu fluid.
+// "fluid_force" (dim 2): per local atom, the force the fluid gave it in this step beyond its weight
+// and the buoyancy (force units, 3 columns), valid from post_force to the end of the step; read by
+// the collision styles' rebound window.
 void *FixLbIbm::extract(const char *name, int &dim)
 {
   dim = 0;
   if (strcmp(name, "dx") == 0) return &dx_;
   if (strcmp(name, "viscosity") == 0) return &mu_;
+  if (strcmp(name, "fluid_force") == 0) {
+    dim = 2;
+    return fluid_force_;
+  }
   return nullptr;
 }
 

@@ -122,6 +122,10 @@ class FixLbIbm : public Fix {
   double pass_time_;        // of which in Coupler::iterate (the direct-forcing passes)
   int hydro_nmax_;
   double **hydro_;    // per-atom output: hydrodynamic force and torque of the last lattice step
+  // per atom: the force the fluid gave it in this step beyond its weight and the buoyancy (the
+  // hydrodynamic load through the virtual-mass scheme), for the collision styles' rebound window
+  // (extract "fluid_force")
+  double **fluid_force_;
   bigint coupling_steps_;
   bigint marker_passes_;    // markers times passes of this rank's iterate calls
 

@@ -226,9 +226,13 @@ void FixLbIbm::apply_loads()
     memory->destroy(hydro_);
     memory->create(hydro_, hydro_nmax_, 6, "lb/ibm:hydro");
     array_atom = hydro_;
+    memory->destroy(fluid_force_);
+    memory->create(fluid_force_, hydro_nmax_, 3, "lb/ibm:fluid_force");
   }
-  for (int i = 0; i < atom->nlocal; i++)
+  for (int i = 0; i < atom->nlocal; i++) {
     for (int c = 0; c < 6; c++) hydro_[i][c] = 0.0;
+    for (int d = 0; d < 3; d++) fluid_force_[i][d] = 0.0;
+  }
   if (!coupler_) return;
   const double volume_factor = 4.0 / 3.0 * kPi;
   for (int i = 0; i < atom->nlocal; i++) {
@@ -245,7 +249,12 @@ void FixLbIbm::apply_loads()
     }
     const std::array<double, 12> &l = found->second;
     for (int c = 0; c < 6; c++) hydro_[i][c] = l[c];
+    const double r = atom->radius[i];
+    double weight[3], buoyancy[3];
+    gravity_on(atom->mask[i], atom->rmass[i], rho_f_ * volume_factor * r * r * r, weight,
+               buoyancy);
     for (int d = 0; d < 3; d++) {
+      fluid_force_[i][d] = l[6 + d] - buoyancy[d];
       atom->f[i][d] += l[6 + d];
       atom->torque[i][d] += l[9 + d];
     }

@@ -84,7 +84,7 @@ void allgather(MPI_Comm world, int nprocs, const std::vector<double> &mine,
 
 FixWetStereoCollide::FixWetStereoCollide(LAMMPS *lmp, int narg, char **arg) :
     WetHostFix(lmp, narg, arg), pair_(nullptr), iterations_(WetStereoSettings::kDefaultIterations),
-    nmax_(0), vdrift_(nullptr), wdrift_(nullptr), impacts_total_(0.0), energy_total_(0.0),
+    nmax_(0), vdrift_(nullptr), wdrift_(nullptr), afluid_(nullptr), impacts_total_(0.0), energy_total_(0.0),
     unresolved_total_(0.0), max_overlap_total_(0.0), shock_total_(0.0), warned_unresolved_(0),
     velocity_tolerance_(0.0), resting_velocity_(0.0), up_axis_(2), up_sign_(1.0)
 {
@@ -93,7 +93,7 @@ FixWetStereoCollide::FixWetStereoCollide(LAMMPS *lmp, int narg, char **arg) :
   global_freq = 1;
   extvector = 0;
   restart_global = 1;
-  comm_forward = 6;
+  comm_forward = 9;
   for (double &s : step_) s = 0.0;
 }
 
@@ -101,6 +101,7 @@ FixWetStereoCollide::~FixWetStereoCollide()
 {
   memory->destroy(vdrift_);
   memory->destroy(wdrift_);
+  memory->destroy(afluid_);
 }
 
 void FixWetStereoCollide::ensure(LAMMPS *lmp)
@@ -154,8 +155,13 @@ void FixWetStereoCollide::start_run()
   if (!track_approach_) approach_.clear();
   // the velocity jumps are kept only for a fluid that takes them every lattice step: without one
   // the map would hold an entry for every sphere that ever had an impulse, for the whole run
-  record_jumps_ = host::find_fix_by_style_prefix(lmp, "lb/ibm") >= 0;
+  const int ifluid = host::find_fix_by_style_prefix(lmp, "lb/ibm");
+  record_jumps_ = ifluid >= 0;
   if (!record_jumps_) impulse_jumps.clear();
+  bool window = false;
+  for (const auto &m : models_) window |= m.rebound > 0.0;
+  ifluid_ = window ? ifluid : -1;
+  if (ifluid_ < 0) rebound_.clear();
   if (comm->me == 0) {
     auto describe = [](const WETLB::Collision::ImpactModel &m) {
       return host::format("restitution {}, mu = {}, detection gap = {}", m.law.describe(), m.mu,
@@ -183,8 +189,10 @@ void FixWetStereoCollide::grow_arrays()
     nmax_ = atom->nmax;
     memory->destroy(vdrift_);
     memory->destroy(wdrift_);
+    memory->destroy(afluid_);
     memory->create(vdrift_, nmax_, 3, "wet/stereo:vdrift");
     memory->create(wdrift_, nmax_, 3, "wet/stereo:wdrift");
+    memory->create(afluid_, nmax_, 3, "wet/stereo:afluid");
   }
 }
 
@@ -350,6 +358,110 @@ void FixWetStereoCollide::track_approaches()
   approach_.swap(next);
 }
 
+// the fluid's acceleration of each local atom in this step, from fix lb/ibm's "fluid_force"
+// (zero without a rebound window or before the fluid has given any)
+void FixWetStereoCollide::fluid_accelerations()
+{
+  const int nlocal = atom->nlocal;
+  double **fluid = nullptr;
+  if (ifluid_ >= 0) {
+    int dim = -1;
+    fluid = static_cast<double **>(modify->fix[ifluid_]->extract("fluid_force", dim));
+    if (fluid && dim != 2)
+      host::all(error, FLERR, "Fix {} does not provide its fluid_force", modify->fix[ifluid_]->id);
+  }
+  for (int i = 0; i < nlocal; i++)
+    for (int d = 0; d < 3; d++)
+      afluid_[i][d] = fluid ? fluid[i][d] * force->ftm2v / atom->rmass[i] : 0.0;
+}
+
+// The rebound window (see WETLB::Collision::rebound_impulse): every pair within its window gets the
+// impulse along n that undoes the normal part of this step's fluid acceleration of the pair. The
+// owner of atom 1 reports each such pair (gap, n, impulse, separation speed, inverse masses); every
+// rank applies the reports in the order of (atom ID, key) to the drift velocities of its atoms and
+// keeps the velocity jumps for the fluid (every rank holds them all). A window ends when the gap
+// reaches its end, the pair stops separating, or it is no longer a candidate contact.
+void FixWetStereoCollide::rebound_window()
+{
+  if (rebound_.empty()) return;
+  enum { R_TAG1, R_KEY2, R_TAG2, R_GAP, R_NX, R_NY, R_NZ, R_IMPULSE, R_SEPARATION, R_INVM1,
+         R_INVM2, R_SIZE };
+  const double dt = update->dt;
+  double *rmass = atom->rmass;
+  tagint *tag = atom->tag;
+  std::vector<double> mine, all;
+  for_each_contact([&](int i, int j, double key2, const Vec3 &n, double gap, int) {
+    const double tag1 = static_cast<double>(tag[i]);
+    if (rebound_.find({tag1, key2}) == rebound_.end()) return;
+    const double inv1 = 1.0 / rmass[i], inv2 = j >= 0 ? 1.0 / rmass[j] : 0.0;
+    const Vec3 a1(afluid_[i][0], afluid_[i][1], afluid_[i][2]);
+    const Vec3 a2 = j >= 0 ? Vec3(afluid_[j][0], afluid_[j][1], afluid_[j][2]) : Vec3::Zero();
+    const double rec[R_SIZE] = {tag1,
+                                key2,
+                                j >= 0 ? static_cast<double>(tag[j]) : 0.0,
+                                gap,
+                                n.x(),
+                                n.y(),
+                                n.z(),
+                                WETLB::Collision::rebound_impulse(inv1, inv2, n, a1, a2, dt),
+                                -approach_velocity(i, j, n),
+                                inv1,
+                                inv2};
+    mine.insert(mine.end(), rec, rec + R_SIZE);
+  });
+  allgather(world, comm->nprocs, mine, all);
+  std::map<std::pair<double, double>, const double *> reports;
+  for (std::size_t r = 0; r < all.size(); r += R_SIZE)
+    reports.emplace(std::make_pair(all[r + R_TAG1], all[r + R_KEY2]), &all[r]);
+  std::unordered_map<tagint, int> owned;
+  for (int i = 0; i < atom->nlocal; i++) owned[tag[i]] = i;
+  std::map<std::pair<double, double>, double> next;
+  for (const auto &entry : rebound_) {
+    const auto found = reports.find(entry.first);
+    if (found == reports.end()) continue;
+    const double *r = found->second;
+    if (r[R_GAP] >= entry.second || !(r[R_SEPARATION] > 0.0)) continue;
+    next.emplace(entry.first, entry.second);
+    const double p = r[R_IMPULSE];
+    if (p == 0.0) continue;
+    const Vec3 n(r[R_NX], r[R_NY], r[R_NZ]);
+    auto give = [&](double body_tag, double scale) {
+      const auto t = static_cast<tagint>(body_tag);
+      const Vec3 dv = scale * p * n;
+      if (record_jumps_) {
+        auto &jump = impulse_jumps.emplace(t, std::array<double, 6>{}).first->second;
+        for (int d = 0; d < 3; d++) jump[d] += dv[d];
+      }
+      const auto it = owned.find(t);
+      if (it == owned.end()) return;
+      for (int d = 0; d < 3; d++) vdrift_[it->second][d] += dv[d];
+    };
+    give(r[R_TAG1], -r[R_INVM1]);
+    if (r[R_TAG2] > 0.0) give(r[R_TAG2], r[R_INVM2]);
+  }
+  rebound_.swap(next);
+}
+
+// After a round of impacts: a rebounding impact (the law gave e > 0, not a plastic impact of shock
+// propagation) opens the pair's rebound window, from its gap at the impact over the model's rise
+// in diameters of the smaller sphere.
+void FixWetStereoCollide::open_rebound_windows(
+    const std::vector<double> &contacts, const std::vector<int> &order,
+    const std::vector<double> &bodies, const std::map<tagint, int> &index,
+    const std::vector<WETLB::Collision::ResolvedImpact> &impacts)
+{
+  if (ifluid_ < 0) return;
+  for (const auto &impact : impacts) {
+    const double *r = &contacts[order[impact.contact] * C_SIZE];
+    const double rise = models_[static_cast<int>(r[C_MODEL])].rebound;
+    if (impact.shock || !(impact.impact.restitution > 0.0) || !(rise > 0.0)) continue;
+    double radius = bodies[index.at(static_cast<tagint>(r[C_TAG1])) + B_RAD];
+    if (r[C_KEY2] > 0.0)
+      radius = std::min(radius, bodies[index.at(static_cast<tagint>(r[C_KEY2])) + B_RAD]);
+    rebound_[{r[C_TAG1], r[C_KEY2]}] = r[C_GAP] + rise * 2.0 * radius;
+  }
+}
+
 void FixWetStereoCollide::resolve(bool check_overlap)
 {
   for (double &s : step_) s = 0.0;
@@ -411,10 +523,12 @@ void FixWetStereoCollide::resolve(bool check_overlap)
     up_sign_ = acc[d] < 0.0 ? 1.0 : -1.0;
   }
 
-  if (track_approach_) {
-    comm->forward_comm_fix(this);
-    track_approaches();
-  }
+  fluid_accelerations();
+  if (track_approach_ || !rebound_.empty()) comm->forward_comm_fix(this);
+  if (track_approach_) track_approaches();
+  // the windows take each step's fluid force once: not again at the start of a run, whose step
+  // the end of the last one (or the run before a restart file) has already seen
+  if (!check_overlap) rebound_window();
 
   std::unordered_map<tagint, int> owned;    // atom ID -> local index, built when first needed
   std::vector<double> my_contacts, my_bodies, all_contacts, all_bodies;
@@ -513,6 +627,7 @@ void FixWetStereoCollide::resolve(bool check_overlap)
     step_[SHOCK_STEP] += result.shock_propagation;
     step_[ENERGY_STEP] += result.energy_dissipated * force->mvv2e;
     step_[SWEEPS_STEP] += result.sweeps;
+    open_rebound_windows(all_contacts, order, all_bodies, index, result.impacts);
 
     if (owned.empty())
       for (int i = 0; i < nlocal; i++) owned[tag[i]] = i;
@@ -596,12 +711,19 @@ double FixWetStereoCollide::compute_vector(int n)
   return step_[n];
 }
 
-// the totals, then the approach velocities: count, (atom ID, key, velocity) each
+// the totals, then the approach velocities: count, (atom ID, key, velocity) each; then the open
+// rebound windows: count, (atom ID, key, gap at which it ends) each
 void FixWetStereoCollide::write_restart(FILE *fp)
 {
   std::vector<double> list = {impacts_total_, energy_total_, unresolved_total_, max_overlap_total_,
                               shock_total_, static_cast<double>(approach_.size())};
   for (const auto &entry : approach_) {
+    list.push_back(entry.first.first);
+    list.push_back(entry.first.second);
+    list.push_back(entry.second);
+  }
+  list.push_back(static_cast<double>(rebound_.size()));
+  for (const auto &entry : rebound_) {
     list.push_back(entry.first.first);
     list.push_back(entry.first.second);
     list.push_back(entry.second);
@@ -625,6 +747,11 @@ void FixWetStereoCollide::restart(char *buf)
   const auto count = static_cast<std::size_t>(list[5]);
   for (std::size_t k = 0; k < count; k++)
     approach_[{list[6 + 3 * k], list[7 + 3 * k]}] = list[8 + 3 * k];
+  rebound_.clear();
+  const double *windows = list + 6 + 3 * count;
+  const auto nwindows = static_cast<std::size_t>(windows[0]);
+  for (std::size_t k = 0; k < nwindows; k++)
+    rebound_[{windows[1 + 3 * k], windows[2 + 3 * k]}] = windows[3 + 3 * k];
 }
 
 int FixWetStereoCollide::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/,
@@ -635,6 +762,7 @@ int FixWetStereoCollide::pack_forward_comm(int n, int *list, double *buf, int /*
     const int j = list[k];
     for (int d = 0; d < 3; d++) buf[m++] = vdrift_[j][d];
     for (int d = 0; d < 3; d++) buf[m++] = wdrift_[j][d];
+    for (int d = 0; d < 3; d++) buf[m++] = afluid_[j][d];
   }
   return m;
 }
@@ -645,6 +773,7 @@ void FixWetStereoCollide::unpack_forward_comm(int n, int first, double *buf)
   for (int i = first; i < first + n; i++) {
     for (int d = 0; d < 3; d++) vdrift_[i][d] = buf[m++];
     for (int d = 0; d < 3; d++) wdrift_[i][d] = buf[m++];
+    for (int d = 0; d < 3; d++) afluid_[i][d] = buf[m++];
   }
 }
 
@@ -652,7 +781,7 @@ double FixWetStereoCollide::memory_usage()
 {
   // a map node: the key and value beside the tree's three pointers and colour
   constexpr double kJumpNode = sizeof(tagint) + sizeof(std::array<double, 6>) + 4 * sizeof(void *);
-  return 6.0 * nmax_ * sizeof(double) + kJumpNode * static_cast<double>(impulse_jumps.size());
+  return 9.0 * nmax_ * sizeof(double) + kJumpNode * static_cast<double>(impulse_jumps.size());
 }
 
 // "impulse_jumps": &impulse_jumps, a std::map<tagint, std::array<double, 6>> (dim 0), for fix

@@ -92,6 +92,7 @@ class FixWetStereoCollide : public WetHostFix {
 
   int nmax_;
   double **vdrift_, **wdrift_;    // drift velocities v + dt/2 F/m and omega + dt/2 T/I
+  double **afluid_;               // the fluid's acceleration of each atom in this step (F_fluid / m)
 
   double step_[NUM_OUTPUTS];
   double impacts_total_, energy_total_, unresolved_total_, max_overlap_total_, shock_total_;
@@ -113,6 +114,17 @@ class FixWetStereoCollide : public WetHostFix {
   std::map<std::pair<double, double>, double> approach_;
   bool track_approach_ = false;
   bool record_jumps_ = false;    // a fix lb/ibm is defined (set at the start of each run)
+
+  // The rebound window (ImpactModel::rebound, WETLB::Collision::rebound_impulse): the pairs that
+  // rebounded from an impact and are within their window, (atom ID, key) -> the gap at which it
+  // ends. The same on every rank; saved in restart files.
+  std::map<std::pair<double, double>, double> rebound_;
+  int ifluid_ = -1;    // the fix lb/ibm whose "fluid_force" the window undoes (-1: none)
+  void fluid_accelerations();
+  void rebound_window();
+  void open_rebound_windows(const std::vector<double> &contacts, const std::vector<int> &order,
+                            const std::vector<double> &bodies, const std::map<tagint, int> &index,
+                            const std::vector<WETLB::Collision::ResolvedImpact> &impacts);
   double approach_gap(const WETLB::Collision::ImpactModel &model, double r1, double r2) const;
   void track_approaches();
   template <class Visit> void for_each_contact(Visit &&visit);

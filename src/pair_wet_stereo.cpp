@@ -204,11 +204,13 @@ double PairWetStereo::init_one(int i, int j)
   friction_[j][i] = friction_[i][j];
   // pairs are candidates once their surfaces are within the detection gap; the neighbor skin
   // covers the motion of one step (the predicted-overlap test of Sec. 2.3). Pairs within the
-  // approach gap are followed for their approach velocity.
+  // approach gap are followed for their approach velocity, and those within their rebound window
+  // (which ends a rise of rebound diameters above the detection gap) for the window.
   const double approach = model_.approach_gap < 0.0
       ? -model_.approach_gap * MIN(maxrad_[i], maxrad_[j])
       : model_.approach_gap;
-  return maxrad_[i] + maxrad_[j] + MAX(model_.gap_threshold, approach);
+  const double window = model_.gap_threshold + 2.0 * model_.rebound * MIN(maxrad_[i], maxrad_[j]);
+  return maxrad_[i] + maxrad_[j] + MAX(window, approach);
 }
 
 void PairWetStereo::write_restart(FILE *fp)

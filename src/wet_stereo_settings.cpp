@@ -92,6 +92,19 @@ int WetStereoSettings::parse(LAMMPS *lmp, const char *style, int narg, char **ar
     }
     return 2;
   }
+  if (strcmp(key, "rebound") == 0) {
+    need(1);
+    const char *value = arg[iarg + 1];
+    if (strcmp(value, "none") == 0)
+      rebound = 0.0;
+    else {
+      rebound = utils::is_double(value) ? WetlbInput::finite_numeric(FLERR, value, lmp) : -1.0;
+      if (!(rebound >= 0.0 && rebound <= 1.0))
+        host::all(error, FLERR, "{}: rebound must be none or a rise 0 <= w <= 1 (diameters; got {})",
+                  style, value);
+    }
+    return 2;
+  }
   if (strcmp(key, "iterations") == 0) {
     need(1);
     iterations = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
@@ -131,6 +144,7 @@ WetStereoSettings WetStereoSettings::merged(const WetStereoSettings &fallback) c
   out.law = WETLB::Collision::merge_law(law, fallback.law);
   if (out.iterations < 0) out.iterations = fallback.iterations;
   if (out.approach == kUnset) out.approach = fallback.approach;
+  if (out.rebound == kUnset) out.rebound = fallback.rebound;
   return out;
 }
 
@@ -187,13 +201,16 @@ ImpactModel WetStereoSettings::model(LAMMPS *lmp, const char *style) const
   // in a resolved fluid the lattice slows the approach before the hand-off; the measured e(St) is
   // relative to the velocity before that (stereomechanical_impact), taken at a gap of one radius
   m.approach_gap = approach != kUnset ? approach : (fluid ? -1.0 : 0.0);
+  // and over the first 0.05 d of rise after it, where experiments time the rebound, the lattice's
+  // normal force on the pair is not counted a second time (ImpactModel::rebound)
+  m.rebound = rebound != kUnset ? rebound : (fluid ? kDefaultRebound : 0.0);
   return m;
 }
 
 namespace {
 // first value of the settings in a restart file: a format other than this one is an error
-constexpr double kRestartFormat = 2.0;
-constexpr int kRestartFields = 9;
+constexpr double kRestartFormat = 3.0;
+constexpr int kRestartFields = 10;
 }    // namespace
 
 void WetStereoSettings::write(FILE *fp) const
@@ -206,7 +223,8 @@ void WetStereoSettings::write(FILE *fp) const
                                          mu_from_fluid ? 1.0 : 0.0,
                                          approach,
                                          static_cast<double>(law.name.size()),
-                                         static_cast<double>(law.coeffs.size())};
+                                         static_cast<double>(law.coeffs.size()),
+                                         rebound};
   fwrite(values, sizeof(double), kRestartFields, fp);
   fwrite(law.name.data(), sizeof(char), law.name.size(), fp);
   fwrite(law.coeffs.data(), sizeof(double), law.coeffs.size(), fp);
@@ -234,6 +252,7 @@ void WetStereoSettings::read(LAMMPS *lmp, FILE *fp)
   approach = values[6];
   law.name.assign(static_cast<std::size_t>(values[7]), ' ');
   law.coeffs.assign(static_cast<std::size_t>(values[8]), 0.0);
+  rebound = values[9];
   if (me0) {
     if (!law.name.empty())
       utils::sfread(FLERR, &law.name[0], sizeof(char), law.name.size(), fp, nullptr, lmp->error);

@@ -22,6 +22,10 @@ struct WetStereoSettings {
   // (the velocity at the impact), < 0 that many times the smaller radius, > 0 a distance;
   // kUnset if not given (then: one radius with a fix lb/ibm, none without)
   double approach = kUnset;
+  // rise after a rebounding impact over which the normal relative motion is the law's
+  // (ImpactModel::rebound), in diameters of the smaller sphere; 0 none; kUnset if not given
+  // (then: 0.05 with a fix lb/ibm, none without)
+  double rebound = kUnset;
   // the restitution keyword: the law's name (empty if not given) and its own coefficients, as the
   // law parsed them (St_c, the pair style's second argument, is critical_stokes above)
   WETLB::Collision::LawSpec law;
@@ -29,6 +33,7 @@ struct WetStereoSettings {
   static constexpr double kUnset = -1e300;
 
   static constexpr int kDefaultIterations = 50;
+  static constexpr double kDefaultRebound = 0.05;
 
   // Parse one keyword at arg[iarg]; return the number of words used, 0 if the keyword is unknown.
   // allow_fluid: also accept mu and stc (the wall fix's way to set them without a pair style).

@@ -19,6 +19,14 @@ namespace Collision {
     return gap < gap_threshold || gap - normal_approach_velocity * dt < 0.0;
   }
 
+  double rebound_impulse(double inv_mass1, double inv_mass2, const Vec3 &n, const Vec3 &a1,
+                         const Vec3 &a2, double dt)
+  {
+    const double inv_sum = inv_mass1 + inv_mass2;
+    if (!(inv_sum > 0.0)) return 0.0;
+    return -dt * n.dot(a2 - a1) / inv_sum;
+  }
+
   namespace {
 
     // Euclidean projection of p onto {v : a_k . v <= b_k} in 3D. Parallel constraints are merged (the

@@ -22,6 +22,9 @@ namespace Collision {
     // film, see stereomechanical_impact): 0, the velocity at the impact itself (Sec. 2.3); < 0,
     // -approach_gap times the smaller radius of the pair (for a wall, the sphere's)
     double approach_gap = 0.0;
+    // rise after a rebounding impact, in diameters of the smaller sphere, over which the normal
+    // relative motion of the pair is the law's (rebound_impulse); 0: none
+    double rebound = 0.0;
   };
 
   // A contact between bodies[body1] and bodies[body2], or bodies[body1] and a wall (body2 < 0).
@@ -43,6 +46,20 @@ namespace Collision {
   // never below that prediction, so a pair that passes this test cannot overlap at the next step.
   bool needs_correction(double gap, double normal_approach_velocity, double dt,
                         double gap_threshold, double velocity_tolerance = 0.0);
+
+  // The rebound window. The measured e(St) (Eq. 2) is the ratio of the normal speeds before and
+  // after contact as experiments time them: from a gap of one radius before (approach_gap) to the
+  // first fraction of a diameter of rise after. A resolved fluid cannot follow that film: below a
+  // kernel width its normal force on the pair is not the film's, and charged to the spheres it
+  // takes the rebound a second time. Over the window the pair's normal relative velocity is
+  // therefore the law's: each step the normal part of the fluid's relative acceleration is
+  // undone by an impulse along n, equal and opposite on the two spheres (internal to the pair:
+  // their total momentum keeps what the fluid gave them) and taken by the wall for a sphere-wall
+  // contact (inv_mass2 = 0). a1, a2: the accelerations the fluid gave bodies 1 and 2 in this step
+  // (velocity / time); n from body 1 to body 2. Returns the impulse on body 2 along n (body 1 gets
+  // minus it), such that (v2 - v1) . n is what it was before the fluid's change dt (a2 - a1) . n.
+  double rebound_impulse(double inv_mass1, double inv_mass2, const Vec3 &n, const Vec3 &a1,
+                         const Vec3 &a2, double dt);
 
   struct ResolvedImpact {
     int contact = -1;    // index into the contact list

@@ -261,3 +261,28 @@ TEST(ContactSolver, FastImpactsAreNotLeftToShockPropagation)
   EXPECT_NEAR(bodies[5].v.x(), 1.0, 1e-15);
   for (int i = 0; i < 5; i++) EXPECT_NEAR(bodies[i].v.norm(), 0.0, 1e-15);
 }
+
+// The rebound window's impulse undoes the normal part of the fluid's relative acceleration and
+// nothing else: the pair's momentum, the tangential relative velocity and, for a wall, the sphere's
+// tangential velocity are those the fluid gave.
+TEST(ReboundImpulse, UndoesTheNormalRelativeChangeAndConservesThePairsMomentum)
+{
+  const double m1 = 2.0, m2 = 0.5, dt = 0.1;
+  const Vec3 n = Vec3(1.0, 2.0, -2.0).normalized();
+  const Vec3 a1(0.3, -0.7, 0.2), a2(-1.1, 0.4, 0.9);
+  const Vec3 v1(0.2, 0.1, 0.0), v2(0.5, -0.3, 0.4);
+  // the fluid's change over the step, then the impulse
+  const Vec3 u1 = v1 + dt * a1, u2 = v2 + dt * a2;
+  const double p = rebound_impulse(1.0 / m1, 1.0 / m2, n, a1, a2, dt);
+  const Vec3 w1 = u1 - p / m1 * n, w2 = u2 + p / m2 * n;
+  EXPECT_NEAR((w2 - w1).dot(n), (v2 - v1).dot(n), 1e-15);
+  const Vec3 t_before = (u2 - u1) - (u2 - u1).dot(n) * n, t_after = (w2 - w1) - (w2 - w1).dot(n) * n;
+  EXPECT_NEAR((t_after - t_before).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((m1 * w1 + m2 * w2 - m1 * u1 - m2 * u2).norm(), 0.0, 1e-15);
+  // a wall (body 2, infinite mass, no acceleration): the sphere's normal velocity is restored
+  const double q = rebound_impulse(1.0 / m1, 0.0, n, a1, Vec3::Zero(), dt);
+  const Vec3 s = u1 - q / m1 * n;
+  EXPECT_NEAR(s.dot(n), v1.dot(n), 1e-15);
+  EXPECT_NEAR((s - s.dot(n) * n - (u1 - u1.dot(n) * n)).norm(), 0.0, 1e-15);
+  EXPECT_EQ(rebound_impulse(0.0, 0.0, n, a1, a2, dt), 0.0);
+}

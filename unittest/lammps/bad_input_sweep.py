@@ -79,7 +79,7 @@ SLOTS = []
 # pair_style wet/stereo mu St_c [keywords] and pair_coeff I J e_dry f
 SLOTS += [slot("pair", PAIR, 2), slot("pair", PAIR, 3, ok={"zero"})]
 for words, ok in [(["gap", "0.001"], {"zero"}), (["approach", "0.001"], set()),
-                  (["iterations", "10"], set()),
+                  (["rebound", "0.05"], {"zero"}), (["iterations", "10"], set()),
                   (["restitution", "exponential", "35"], {"missing"})]:    # k is optional
     SLOTS.append(slot("pair", with_keyword(PAIR, *words), len(PAIR) + len(words) - 1, ok=ok))
 # the same on the wall, and its own arguments: e_dry f wallstyle lo hi, mu, stc
@@ -87,7 +87,7 @@ SLOTS += [slot("coeff", COEFF, 3, ok={"zero"}), slot("coeff", COEFF, 4, ok={"zer
 SLOTS += [slot("wall", WALL, 4, ok={"zero"}), slot("wall", WALL, 5, ok={"zero"}),
           slot("wall", WALL, 7, ok={"zero"})]
 for words, ok in [(["gap", "0.001"], {"zero"}), (["approach", "0.001"], set()),
-                  (["iterations", "10"], set()),
+                  (["rebound", "0.05"], {"zero"}), (["iterations", "10"], set()),
                   (["restitution", "exponential", "35"], {"missing"}),
                   (["mu", "0.05748"], set()), (["stc", "10"], {"zero"})]:
     SLOTS.append(slot("wall", with_keyword(WALL, *words), len(WALL) + len(words) - 1, ok=ok))
