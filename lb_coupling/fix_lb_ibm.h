@@ -110,7 +110,8 @@ class FixLbIbm : public Fix {
   std::map<tagint, std::array<double, 6>> pending_jumps_;
   std::vector<double> sphere_mass_;    // mass and group mask of spheres_[s]
   std::vector<int> sphere_mask_;
-  double virtual_mass_;    // C_v of Schwarz, Kempe & Froehlich (2015)
+  double virtual_mass_;    // C_v of Schwarz, Kempe & Froehlich (2015); < 0: by density ratio
+  double ratio_min_ = 0.0, ratio_max_ = 0.0;    // density ratios of the group at the set-up
   double impulse_min_ = -1.0;    // keyword impulse_min (velocity units), < 0: from umax
   std::vector<double> window_send_, window_recv_;
   std::vector<std::int64_t> limbs_, limbs_sum_;

@@ -28,7 +28,7 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nevery_(1), op_(CollisionOperator::TRT), magic_(WETLB::LB::kMagicTRT),
     umax_(0.0), check_every_(1000), vtk_every_(0), shear_wave_(0.0), single_precision_(false),
     streaming_aa_(true), lattice_steps_(0), mass0_(0.0), diagnostics_step_(-1), buoyancy_(true),
-    virtual_mass_(2.0), coupling_time_(0.0), lattice_time_(0.0), pass_time_(0.0), hydro_nmax_(0),
+    virtual_mass_(-1.0), coupling_time_(0.0), lattice_time_(0.0), pass_time_(0.0), hydro_nmax_(0),
     hydro_(nullptr), coupling_steps_(0), marker_passes_(0)
 {
   if (narg < 6)

@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <mpi.h>
+#include <string>
 #include <vector>
 
 using namespace LAMMPS_NS;
@@ -54,15 +55,23 @@ void FixLbIbm::make_coupler()
                "{}: the spheres of group {} need atom_style sphere (radius, rmass, omega, "
                "torque); use an empty group for the fluid alone",
                kStyle, group->names[igroup]);
-  double rmin = INFINITY, rmax = 0.0;
+  // smallest and largest radius and density ratio rho_p / rho_f of the group
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {0.0, 0.0};
   for (int i = 0; i < atom->nlocal; i++)
     if (atom->mask[i] & groupbit) {
-      rmin = std::min(rmin, atom->radius[i]);
-      rmax = std::max(rmax, atom->radius[i]);
+      const double r = atom->radius[i];
+      const double ratio = r > 0.0 ? atom->rmass[i] / (rho_f_ * 4.0 / 3.0 * kPi * r * r * r) : 0.0;
+      lo[0] = std::min(lo[0], r);
+      hi[0] = std::max(hi[0], r);
+      lo[1] = std::min(lo[1], ratio);
+      hi[1] = std::max(hi[1], ratio);
     }
-  double all_min, all_max;
-  MPI_Allreduce(&rmin, &all_min, 1, MPI_DOUBLE, MPI_MIN, world);
-  MPI_Allreduce(&rmax, &all_max, 1, MPI_DOUBLE, MPI_MAX, world);
+  double all_lo[2], all_hi[2];
+  MPI_Allreduce(lo, all_lo, 2, MPI_DOUBLE, MPI_MIN, world);
+  MPI_Allreduce(hi, all_hi, 2, MPI_DOUBLE, MPI_MAX, world);
+  const double all_min = all_lo[0], all_max = all_hi[0];
+  ratio_min_ = all_lo[1];
+  ratio_max_ = all_hi[1];
   if (std::isfinite(all_min) && 2.0 * all_min < kMinDiameter * dx_)
     error->all(FLERR,
                "{}: a sphere of diameter {} is {:.3g} dx across; the immersed boundary needs at "
@@ -94,20 +103,29 @@ void FixLbIbm::make_coupler()
                                                   ib_options_);
   if (!pending_inner_.empty()) coupler_->previous_inner() = pending_inner_;
   pending_inner_.clear();
+  std::string cv;
+  if (virtual_mass_ >= 0.0)
+    cv = fmt::format("{}", virtual_mass_);
+  else if (default_virtual_mass(ratio_min_) == default_virtual_mass(ratio_max_))
+    cv = fmt::format("{:.4g} (from the density ratio)", default_virtual_mass(ratio_min_));
+  else
+    cv = fmt::format("{:.4g} to {:.4g} (from the density ratios)",
+                     default_virtual_mass(ratio_max_), default_virtual_mass(ratio_min_));
   if (comm->me == 0)
     utils::logmesg(lmp,
                    "{}: immersed boundary on the spheres of group {}: kernel {}, {} direct-forcing "
                    "pass(es), markers retracted by {} dx, virtual mass C_v = {}, impulse flow {}, "
-                   "buoyancy {}; sphere diameters {:.4g} to {:.4g} dx\n",
+                   "buoyancy {}; sphere diameters {:.4g} to {:.4g} dx, density ratios {:.4g} to "
+                   "{:.4g}\n",
                    kStyle, group->names[igroup],
                    ib_options_.kernel == WETLB::IB::DeltaKernel::Roma3 ? "roma3" : "peskin4",
-                   ib_options_.iterations, ib_options_.retraction, virtual_mass_,
+                   ib_options_.iterations, ib_options_.retraction, cv,
                    ib_options_.impulse_flow == WETLB::IB::ImpulseFlow::Potential
                        ? fmt::format("potential (out to {} R)", ib_options_.impulse_reach)
                        : (ib_options_.impulse_flow == WETLB::IB::ImpulseFlow::Rigid ? "rigid"
                                                                                   : "forced"),
                    buoyancy_ ? (gravity_.empty() ? "on (no fix gravity)" : "on") : "off",
-                   2.0 * all_min / dx_, 2.0 * all_max / dx_);
+                   2.0 * all_min / dx_, 2.0 * all_max / dx_, ratio_min_, ratio_max_);
 }
 
 // One lattice step of the immersed boundary (see WETLB::IB::Coupler): the force field of this step
@@ -169,7 +187,8 @@ void FixLbIbm::couple()
     const WETLB::IB::Sphere &sp = spheres_[s];
     const double r = sp.radius * dx_, m = sphere_mass_[s];
     const double displaced = rho_f_ * volume_factor * r * r * r;
-    const double mv = virtual_mass_ * displaced, inertia = 0.4 * m * r * r,
+    const double cv = virtual_mass_ >= 0.0 ? virtual_mass_ : default_virtual_mass(m / displaced);
+    const double mv = cv * displaced, inertia = 0.4 * m * r * r,
                  inertia_v = 0.4 * mv * r * r;
     double weight[3], buoyancy[3];
     gravity_on(sphere_mask_[s], m, displaced, weight, buoyancy);

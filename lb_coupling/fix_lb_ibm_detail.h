@@ -36,6 +36,20 @@ namespace LbIbmDetail {
   // 6 velocity changes by impulses not yet seen by a lattice step
   inline constexpr int kRestartValues = 32;
 
+  // The virtual-mass coefficient C_v of a sphere of density ratio r = rho_p / rho_f when the input
+  // sets none. Measured (bench/stability_map.py, doc/stability.md): the explicit coupling is stable
+  // when r + C_v exceeds about 2.3 at d = 12 dx, 2.8 at 8, 3.3 at 6 and 4.3 at 4. C_v = 2 (Schwarz,
+  // Kempe & Froehlich 2015 use 1-2) keeps r >= 1 stable from d = 6-8 dx; lighter spheres get
+  // C_v = 2 + 2 (1 - r), so that r + C_v = 4 - r >= 3.5 for r <= 1/2. The coefficient only lags the
+  // fluid's added mass by a lattice step: steady motion and constant accelerations stay exact.
+  inline constexpr double kVirtualMass = 2.0;
+  inline constexpr double kVirtualMassLight = 2.0;    // per unit of 1 - r below r = 1
+  inline double default_virtual_mass(double density_ratio)
+  {
+    return density_ratio >= 1.0 ? kVirtualMass
+                                : kVirtualMass + kVirtualMassLight * (1.0 - density_ratio);
+  }
+
 }    // namespace LbIbmDetail
 }    // namespace LAMMPS_NS
 

@@ -80,7 +80,7 @@ void FixLbIbm::check_state()
                "velocities, the time step or the body force",
                kStyle,
                std::isfinite(worst.value)
-                   ? fmt::format("lattice Mach number {:.3g} above {}", worst.value, kMachLimit)
+                   ? fmt::format("lattice Mach number {:.4g} above {}", worst.value, kMachLimit)
                    : std::string("NaN in the fluid"),
                update->ntimestep, where[0], where[1], where[2], x[0], x[1], x[2]);
   }

@@ -64,11 +64,12 @@ D3Q19_C = np.array([[0, 0, 0], [1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0,
 D3Q19_W = np.array([1 / 3] + [1 / 18] * 6 + [1 / 36] * 12)
 
 
-def write_state(path, nu, noise=0.0, seed=12, amplitude=U):
-    """Fluid state file of fix lb/ibm (write_restart_file's layout) for one rank, fix ID fluid."""
-    n = (N, N, 2)
+def write_state(path, nu, noise=0.0, seed=12, amplitude=U, nodes=N):
+    """Fluid state file of fix lb/ibm (write_restart_file's layout) for one rank, fix ID fluid, a
+    nodes x nodes x 2 lattice (also used by bench/stability_map.py)."""
+    n = (nodes, nodes, 2)
     A = amplitude
-    k = 2 * math.pi / N
+    k = 2 * math.pi / nodes
     x = np.arange(n[0]) + 0.5
     y = np.arange(n[1]) + 0.5
     X, Y = np.meshgrid(x, y, indexing="xy")          # [j, i]
@@ -230,17 +231,18 @@ def ranks():
     return ok
 
 
-parser = argparse.ArgumentParser(description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-parser.add_argument("--lmp", required=True)
-parser.add_argument("cases", nargs="*", help="taylor_green, noise, diverging, ranks (default: all)")
-args = parser.parse_args()
-passed = True
-for case in args.cases or ["taylor_green", "noise", "diverging", "ranks"]:
-    if case == "taylor_green":
-        passed &= taylor_green("bgk") & taylor_green("trt")
-    elif case in ("noise", "diverging", "ranks"):
-        passed &= {"noise": noise, "diverging": diverging, "ranks": ranks}[case]()
-    else:
-        sys.exit(f"lb_spectrum: unknown case {case}")
-sys.exit(0 if passed else "FAIL lb_spectrum")
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--lmp", required=True)
+    parser.add_argument("cases", nargs="*", help="taylor_green, noise, diverging, ranks (default: all)")
+    args = parser.parse_args()
+    passed = True
+    for case in args.cases or ["taylor_green", "noise", "diverging", "ranks"]:
+        if case == "taylor_green":
+            passed &= taylor_green("bgk") & taylor_green("trt")
+        elif case in ("noise", "diverging", "ranks"):
+            passed &= {"noise": noise, "diverging": diverging, "ranks": ranks}[case]()
+        else:
+            sys.exit(f"lb_spectrum: unknown case {case}")
+    sys.exit(0 if passed else "FAIL lb_spectrum")
