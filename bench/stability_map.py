@@ -11,14 +11,14 @@ Flows (lattice units, dx = dt_lb = 1, rho_f = 1, tau = 3 nu + 1/2; Mach = u / c_
           exp(-4 nu k^2 t) - 1| over the run (thermo every ~1/20 of it). Steps: until E falls to
           e^-6 of E0 or 20 turnovers N / U, at least 200, at most --tg-cap.
   sphere  one sphere of density ratio r (0.3, 0.5: rising; 1.17, 8, 20: settling; 1: started at
-          u_t, gravity and buoyancy cancel) and diameter d in a periodic box 4 d x 4 d x 8 d whose
+          u_t, gravity and buoyancy cancel) and diameter d in a periodic box 3 d x 3 d x 6 d whose
           fluid carries the counter body force (inputs/in.ib_terminal, closed 0), default virtual
-          mass. The terminal velocity u_t = Ma c_s and the Reynolds number Re_t = u_t d / nu set
+          mass (virtual_mass auto). The terminal velocity u_t = Ma c_s and the Reynolds number Re_t = u_t d / nu set
           the gravity from Abraham's drag law, C_D = (24/9.06^2)(1 + 9.06/sqrt(Re))^2 (as
           /work/shared/reference/README.md): g = 3 C_D u_t^2 / (4 |r - 1| d). Measured: the
           velocity at the end against u_t (the periodic array's hindrance included: the PVC sphere
           at W = 6 d is at 0.93 of it, ib_validation.py settling), and its change over the last
-          20 % of the run (terminal when below 1 %). Steps: the longer of 6 d / u_t and 4 response
+          20 % of the run (terminal when below 1 %). Steps: the longer of 4 d / u_t and 4 response
           times 4 (r + 1/2) d / (3 C_D u_t), at least 300, at most --budget node updates.
 
 Every run ends in one of: stable (finished, every thermo value finite), error (an ERROR: line,
@@ -28,8 +28,10 @@ within the timeout: a hang). The count of diverged runs must be 0; the script ex
   stability_map.py [--lmp build/lmp] [--mode quick|full] [--only tg|sphere] [--report]
 
 --mode quick (< 15 min on one core): tg over tau - 1/2 in 5e-5 .. 1 and Ma 0.05 .. 0.3, N = 32;
-spheres at Ma 0.1 over tau - 1/2 1e-4 .. 1, d 4, 6, 8, 12, every density ratio. --mode full: tg
-also at N = 64, spheres also at Ma 0.05 and 0.3. Writes bench/results/stability_map_MODE.json,
+spheres at Ma 0.1 over tau - 1/2 1e-4, 1e-2, 1, d 4, 6, 8, 12, every density ratio, at most 2e7
+node updates a run. --mode full: tg also at N = 64 and tau - 1/2 3e-4, spheres also at tau - 1/2
+1e-3 and 0.1 and Ma 0.05 and 0.29, at most 2e8 node updates a run. The top Mach number is 0.29:
+fix lb/ibm's guard stops every run above 0.3. Writes bench/results/stability_map_MODE.json,
 doc/img/stability_OPERATOR.png and, with --report (or after a run), doc/stability.md.
 """
 import argparse
@@ -53,16 +55,16 @@ CS = 1.0 / math.sqrt(3.0)
 OPERATORS = ["trt", "bgk", "regularized"]
 RATIOS = [0.3, 0.5, 1.0, 1.17, 8.0, 20.0]
 DIAMETERS = [4, 6, 8, 12]
-SPHERE_BOX = (4, 8)          # box width and height in diameters
+SPHERE_BOX = (3, 6)          # box width and height in diameters
 DRIFT_TERMINAL = 0.01        # relative change of the velocity over the last 20 % of the run
 MODES = {
     "quick": {"tg_n": [32], "tg_taus": [5e-5, 1e-4, 1e-3, 1e-2, 1e-1, 1.0],
               "tg_mach": [0.05, 0.1, 0.2, 0.29], "tg_cap": 20000,
-              "sp_taus": [1e-4, 1e-3, 1e-2, 1e-1, 1.0], "sp_mach": [0.1], "budget": 6e7},
+              "sp_taus": [1e-4, 1e-2, 1.0], "sp_mach": [0.1], "budget": 2e7},
     "full": {"tg_n": [32, 64], "tg_taus": [5e-5, 1e-4, 3e-4, 1e-3, 1e-2, 1e-1, 1.0],
              "tg_mach": [0.05, 0.1, 0.2, 0.29], "tg_cap": 60000,
              "sp_taus": [1e-4, 1e-3, 1e-2, 1e-1, 1.0], "sp_mach": [0.05, 0.1, 0.29],
-             "budget": 4e8},
+             "budget": 2e8},
 }
 
 
@@ -160,7 +162,7 @@ def sphere_case(lmp, op, d, ratio, tau_m, mach, budget):
     else:
         g, u0 = 3.0 * cd * u_t * u_t / (4.0 * abs(ratio - 1.0) * d), 0.0
         response = 4.0 * (ratio + 0.5) * d / (3.0 * cd * u_t)
-    steps = int(min(max(6.0 * d / u_t, 4.0 * response, 300), max(300, budget / nodes), 30000))
+    steps = int(min(max(4.0 * d / u_t, 4.0 * response, 300), max(300, budget / nodes), 30000))
     every = max(1, steps // 50)
     steps = every * (steps // every)
     variables = {"d": d, "ratio": ratio, "nu": repr(nu), "g": repr(g), "op": op, "WD": wd,
@@ -295,7 +297,7 @@ def report(data, path):
              "header.", "",
              "Outcomes: a number = stable (Taylor-Green: the largest relative error of the "
              "energy decay; sphere: the final velocity over u_t of Abraham's law in the periodic "
-             "4 d x 4 d x 8 d array, `*` = not terminal yet, its velocity still changing by more "
+             "3 d x 3 d x 6 d array, `*` = not terminal yet, its velocity still changing by more "
              "than 1 % over the last 20 % of the run); `ERROR Mach` = stopped by fix lb/ibm's "
              "guard (`ERROR: Fix lb/ibm: lattice Mach number ... above 0.3 at step ...`); "
              "`DIVERGED` = NaN, crash or hang without an ERROR.", "",

@@ -184,9 +184,15 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
       iarg += 2;
     } else if (strcmp(key, "virtual_mass") == 0) {
       need(1);
-      virtual_mass_ = WetlbInput::finite_numeric(FLERR, arg[iarg + 1], lmp);
-      if (virtual_mass_ < 0.0)
-        error->all(FLERR, "{}: virtual_mass must be >= 0 (got {})", kStyle, virtual_mass_);
+      // auto: by density ratio (default_virtual_mass), stored as a negative value
+      if (strcmp(arg[iarg + 1], "auto") == 0) {
+        virtual_mass_ = -1.0;
+      } else {
+        virtual_mass_ = WetlbInput::finite_numeric(FLERR, arg[iarg + 1], lmp);
+        if (virtual_mass_ < 0.0)
+          error->all(FLERR, "{}: virtual_mass must be >= 0 or auto (got {})", kStyle,
+                     virtual_mass_);
+      }
       iarg += 2;
     } else if (strcmp(key, "buoyancy") == 0) {
       need(1);

@@ -18,6 +18,11 @@ published or analytic numbers, with stated tolerances. Prints every measured fig
                                                        (d = 12 dx) against Abraham's drag law, in a
                                                        periodic box of width 6 d (--full: 6 and 8 d,
                                                        extrapolated in 1/W, and nevery 4)
+  ib_validation.py --lmp build/lmp rising                a light sphere (density ratio 0.3, d = 8 dx,
+                                                       virtual mass by density ratio) rising at
+                                                       Re 30 to the lid of a closed box: stable, its
+                                                       terminal velocity against Abraham's law, at
+                                                       rest under the lid
 All inputs are in unittest/lammps/inputs/in.ib_*.
 """
 import argparse
@@ -226,15 +231,82 @@ def settling(lmp, full):
     return failures
 
 
+def abraham_cd(re):
+    """Abraham (1970): C_D = (24 / 9.06^2) (1 + 9.06 / sqrt(Re))^2 (/work/shared/reference)"""
+    return 24.0 / 9.06 ** 2 * (1.0 + 9.06 / math.sqrt(re)) ** 2
+
+
+def terminal_gravity(re, u, ratio, d):
+    """lattice units (rho_f = 1): the gravity for which Abraham's law gives the terminal Reynolds
+    number re at the speed u for a sphere of diameter d and density ratio ratio:
+    |r - 1| g V = C_D (pi d^2 / 4) u^2 / 2"""
+    return 3.0 * abraham_cd(re) * u * u / (4.0 * abs(ratio - 1.0) * d)
+
+
+def rise_to_lid(lmp, d, ratio, re, u, width, height, np_=1, start=1.5, rest_steps=600):
+    """inputs/in.ib_terminal closed: a light sphere from start diameters above the floor to the
+    lid; the plateau speed, the travel over which it holds within 1 %, and the end at the lid"""
+    nu = u * d / re
+    steps_rise = int((height - start - 0.5) * d / (0.85 * u))
+    every = 10
+    steps = every * ((steps_rise + rest_steps) // every)
+    row = run(lmp, "in.ib_terminal", {
+        "d": d, "ratio": ratio, "nu": repr(nu), "g": repr(terminal_gravity(re, u, ratio, d)),
+        "WD": width, "HD": height, "closed": 1, "z0": repr(start / height), "umax": repr(u),
+        "steps": steps, "every": every}, np_=np_)
+    names = ["Step", "v_vz", "v_z", "v_gap", "v_h", "v_v", "f_fluid[5]", "f_fluid[7]",
+             "f_fluid[1]"]
+    hist = [dict(zip(names, h)) for h in row["_history"]]
+    vmax = max(h["v_vz"] for h in hist)
+    plateau = [h for h in hist if h["v_vz"] > 0.99 * vmax]
+    travel = (plateau[-1]["v_z"] - plateau[0]["v_z"]) / d
+    at_lid = [h for h in hist if h["v_gap"] < 1.1]
+    return {"u_term": vmax, "u_abraham": u, "ratio_abraham": vmax / u, "plateau_d": travel,
+            "lid_step": at_lid[0]["Step"] if at_lid else None, "end": hist[-1],
+            "largest_mach": max(h["f_fluid[7]"] for h in hist), "history": hist}
+
+
+# measured (d = 8 dx, box 4 d x 4 d x 8 d, Re 30, u = 0.04): see rising() for the numbers
+RISING = {"d": 8, "ratio": 0.3, "re": 30.0, "u": 0.04, "width": 4, "height": 8}
+
+
+def rising(lmp, full):
+    failures = []
+    c = RISING
+    print(f"Light sphere, density ratio {c['ratio']}, d = {c['d']} dx, rising at Abraham's "
+          f"Re {c['re']:g} (u = {c['u']}) in a {c['width']} d x {c['width']} d x {c['height']} d box "
+          "(periodic sides, floor and lid), virtual mass by density ratio:")
+    r = rise_to_lid(lmp, c["d"], c["ratio"], c["re"], c["u"], c["width"], c["height"])
+    end = r["end"]
+    print(f"  terminal (plateau) velocity {r['u_term']:.5f} = {r['ratio_abraham']:.4f} of "
+          f"Abraham's, held within 1 % over {r['plateau_d']:.2f} d; at the lid (gap < 1.1 dx) "
+          f"from step {r['lid_step']}; at the end (step {end['Step']:.0f}): gap {end['v_gap']:.3f} "
+          f"dx, speed {end['v_v']:.2e}, largest Mach {r['largest_mach']:.3f}")
+    # tolerance: W = 4 d hinders more than the 6 d of the PVC case (0.931 at Re 31); measured
+    # 0.892 here (d = 8) and 0.90 at d = 12 (bench/light_heavy.py): within 0.03 of 0.89
+    if abs(r["ratio_abraham"] - 0.89) > 0.03:
+        failures.append(f"terminal velocity {r['ratio_abraham']:.4f} of Abraham's, outside "
+                        "0.89 +- 0.03")
+    if r["plateau_d"] < 1.0:
+        failures.append(f"no terminal plateau (within 1 % over {r['plateau_d']:.2f} d < 1 d)")
+    if r["lid_step"] is None:
+        failures.append("the sphere did not reach the lid")
+    if not (0.9 < end["v_gap"] < 1.1 and end["v_v"] < 1e-3 * c["u"]):
+        failures.append(f"not at rest under the lid: gap {end['v_gap']:.3f} dx, speed "
+                        f"{end['v_v']:.2e}")
+    return failures
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--lmp", required=True)
-    parser.add_argument("case", choices=["zick_homsy", "torque", "shear", "stability", "settling"])
+    parser.add_argument("case", choices=["zick_homsy", "torque", "shear", "stability", "settling",
+                                         "rising"])
     parser.add_argument("--full", action="store_true", help="the full resolution study")
     args = parser.parse_args()
     failures = {"zick_homsy": zick_homsy, "torque": torque, "shear": shear,
-                "stability": stability, "settling": settling}[args.case](
+                "stability": stability, "settling": settling, "rising": rising}[args.case](
         os.path.abspath(args.lmp), args.full)
     for f in failures:
         print("FAIL:", f)
