@@ -9,14 +9,16 @@ density ratio), terminal velocities against Abraham's drag law, lattice units
            of the rise (its largest upward speed; the travel over which it stays within 1 % is
            printed).
   falling  density ratio 20, d = 8 and 12 dx, in a periodic W x W x 16 d box whose fluid carries
-           the counter body force (a periodic array, as in.ib_settling), started at 0.93 of
-           Abraham's speed (the hindrance the PVC sphere measured at W = 6 d) because it would need
+           the counter body force (a periodic array, as in.ib_settling), started at 0.86 of
+           Abraham's speed (the light sphere's plateau in the 4 d box at d = 8) because it would need
            ~60 d of fall from rest: its velocity after 15 d, and that extrapolated to t -> infinity
-           from the last three thirds of the run (Aitken, exponential approach).
+           from its velocity at 1/3, 2/3 and the end of the run (Aitken, exponential approach).
 
 Abraham (1970): C_D = (24 / 9.06^2) (1 + 9.06 / sqrt(Re))^2; every case at Re_t = 31.4648 (the
-Table 1 PVC sphere's, so that U / U_Abraham compares with ib_validation.py settling: 0.931 at W = 6 d,
-d = 12 dx) and u_t = 0.04 (Ma 0.07): nu = u_t d / Re_t, g from the law. W = 6 d (--width).
+Table 1 PVC sphere's; ib_validation.py settling measured 0.931 of the law for it at W = 6 d, d = 12
+dx) and u_t = 0.04 (Ma 0.07): nu = u_t d / Re_t, g from the law. W = 4 d (--width), the box of the
+ctest case ib.rising; at the same Re and box the terminal velocity must not depend on the density
+ratio (a drag law has none), which compares the light spheres with the heavy one.
 
   light_heavy.py [--lmp build/lmp] [--width 6] [--only rising|falling] [--d 8,12]
 Writes bench/results/light_heavy.json and prints the table doc/fix_lb_ibm.rst quotes.
@@ -37,7 +39,7 @@ RE_T = 31.4648      # Table 1, PVC in 80 % glycerine (Abraham's law)
 U_T = 0.04
 
 
-def falling(lmp, d, ratio, width, height=16, travel=15.0, start=0.93):
+def falling(lmp, d, ratio, width, height=16, travel=15.0, start=0.86):
     nu = U_T * d / RE_T
     g = ib.terminal_gravity(RE_T, U_T, ratio, d)
     steps = int(travel * d / (start * U_T))
@@ -62,7 +64,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--lmp", default=os.path.join(ROOT, "build", "lmp"))
-    parser.add_argument("--width", type=float, default=6)
+    parser.add_argument("--width", type=float, default=4)
     parser.add_argument("--only", choices=["rising", "falling"])
     parser.add_argument("--d", default="8,12")
     args = parser.parse_args()
@@ -85,7 +87,8 @@ def main():
                 results.append(r)
                 print(f"rising  r {ratio:4.2f} d {d:2d}: U/U_Abraham {r['ratio_abraham']:.4f} "
                       f"(within 1 % over {r['plateau_d']:.2f} d), at the lid from step "
-                      f"{r['lid_step']}, end gap {end['v_gap']:.3f} dx speed {end['v_v']:.2e}, "
+                      f"{r['lid_step']}, end gap {end['v_gap']:.4f} dx (change over the last "
+                      f"{r['rest_window']} steps {r['gap_change_last']:.1e}), "
                       f"largest Mach {r['largest_mach']:.3f}, {r['wall']:.0f} s", flush=True)
     if args.only in (None, "falling"):
         for d in diameters:

@@ -9,7 +9,7 @@ Flows (lattice units, dx = dt_lb = 1, rho_f = 1, tau = 3 nu + 1/2; Mach = u / c_
           lb_spectrum.write_state), U = Ma c_s, grid Reynolds number U dx / nu. Its kinetic energy
           decays as E0 exp(-4 nu k^2 t), k = 2 pi / N; error = the largest |E(t)/E(0) /
           exp(-4 nu k^2 t) - 1| over the run (thermo every ~1/20 of it). Steps: until E falls to
-          e^-6 of E0 or 20 turnovers N / U, at least 200, at most --tg-cap.
+          e^-6 of E0 or 40 turnovers N / U (full: 100), at least 100, at most 50000 (250000).
   sphere  one sphere of density ratio r (0.3, 0.5: rising; 1.17, 8, 20: settling; 1: started at
           u_t, gravity and buoyancy cancel) and diameter d in a periodic box 3 d x 3 d x 6 d whose
           fluid carries the counter body force (inputs/in.ib_terminal, closed 0), default virtual
@@ -28,9 +28,9 @@ within the timeout: a hang). The count of diverged runs must be 0; the script ex
   stability_map.py [--lmp build/lmp] [--mode quick|full] [--only tg|sphere] [--report]
 
 --mode quick (< 15 min on one core): tg over tau - 1/2 in 5e-5 .. 1 and Ma 0.05 .. 0.3, N = 32;
-spheres at Ma 0.1 over tau - 1/2 1e-4, 1e-2, 1, d 4, 6, 8, 12, every density ratio, at most 2e7
+spheres at Ma 0.1 over tau - 1/2 1e-4, 1e-3, 1e-2, 1, d 4, 6, 8, 12, every density ratio, at most 2e7
 node updates a run. --mode full: tg also at N = 64 and tau - 1/2 3e-4, spheres also at tau - 1/2
-1e-3 and 0.1 and Ma 0.05 and 0.29, at most 2e8 node updates a run. The top Mach number is 0.29:
+0.1 and Ma 0.05 and 0.29, at most 2e8 node updates a run. The top Mach number is 0.29:
 fix lb/ibm's guard stops every run above 0.3. Writes bench/results/stability_map_MODE.json,
 doc/img/stability_OPERATOR.png and, with --report (or after a run), doc/stability.md.
 """
@@ -59,10 +59,10 @@ SPHERE_BOX = (3, 6)          # box width and height in diameters
 DRIFT_TERMINAL = 0.01        # relative change of the velocity over the last 20 % of the run
 MODES = {
     "quick": {"tg_n": [32], "tg_taus": [5e-5, 1e-4, 1e-3, 1e-2, 1e-1, 1.0],
-              "tg_mach": [0.05, 0.1, 0.2, 0.29], "tg_cap": 20000,
-              "sp_taus": [1e-4, 1e-2, 1.0], "sp_mach": [0.1], "budget": 2e7},
+              "tg_mach": [0.05, 0.1, 0.2, 0.29], "tg_turnovers": 40, "tg_cap": 50000,
+              "sp_taus": [1e-4, 1e-3, 1e-2, 1.0], "sp_mach": [0.1], "budget": 2e7},
     "full": {"tg_n": [32, 64], "tg_taus": [5e-5, 1e-4, 3e-4, 1e-3, 1e-2, 1e-1, 1.0],
-             "tg_mach": [0.05, 0.1, 0.2, 0.29], "tg_cap": 60000,
+             "tg_mach": [0.05, 0.1, 0.2, 0.29], "tg_turnovers": 100, "tg_cap": 250000,
              "sp_taus": [1e-4, 1e-3, 1e-2, 1e-1, 1.0], "sp_mach": [0.05, 0.1, 0.29],
              "budget": 2e8},
 }
@@ -120,12 +120,12 @@ def run_lmp(lmp, input_name, variables, timeout, state=None):
             "rows": rows, "warnings": warnings, "notes": notes}
 
 
-def tg_case(lmp, op, n, tau_m, mach, cap):
+def tg_case(lmp, op, n, tau_m, mach, turnovers, cap):
     nu = tau_m / 3.0
     u = mach * CS
     k = 2.0 * math.pi / n
     decay = 4.0 * nu * k * k
-    steps = int(min(max(min(6.0 / decay, 20.0 * n / u), 100), cap))
+    steps = int(min(max(min(6.0 / decay, turnovers * n / u), 100), cap))
     every = max(1, steps // 20)
     steps = every * (steps // every)
     variables = {"n": n, "nu": repr(nu), "op": op, "state": "tg", "U": repr(u), "steps": steps,
@@ -224,7 +224,7 @@ def plot(results, path_pattern):
     colours = {"stable": "tab:green", "error": "tab:orange", "diverged": "tab:red"}
     markers = {4: "v", 6: "s", 8: "o", 12: "D"}
     for op in OPERATORS:
-        fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 5))
+        fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 5.6))
         for r in results:
             if r["op"] != op:
                 continue
@@ -235,7 +235,8 @@ def plot(results, path_pattern):
                     c = "gold"
                 ax1.scatter(x, r["mach"], c=c, s=120 if r["n"] == 32 else 50,
                             edgecolors="k", zorder=3)
-                ax1.annotate(label(r) if r["status"] == "stable" else label(r)[:9],
+                ax1.annotate(label(r) if r["status"] == "stable" else "ERR" if r["status"] == "error"
+                             else "DIV",
                              (x, r["mach"]), textcoords="offset points", xytext=(0, 9),
                              ha="center", fontsize=6)
             else:
@@ -253,14 +254,14 @@ def plot(results, path_pattern):
         ax2.set_yticklabels([f"{r:g}" for r in RATIOS])
         ax2.set_xlabel("tau - 1/2 (markers of one cell: d = 4, 6, 8, 12 dx left to right)")
         ax2.set_ylabel("density ratio (offset: Ma 0.05 below, 0.3 above Ma 0.1)")
-        ax2.set_title(f"{op}: one sphere settling / rising, C_v = 2")
+        ax2.set_title(f"{op}: one sphere settling / rising, virtual_mass auto")
         ax2.grid(alpha=0.3)
         for status, c in list(colours.items()) + [("stable, error > 5 %", "gold")]:
             ax1.scatter([], [], c=c, edgecolors="k", label=status)
         for d, m in markers.items():
             ax2.scatter([], [], c="w", edgecolors="k", marker=m, label=f"d = {d} dx")
-        ax1.legend(fontsize=7, loc="lower left")
-        ax2.legend(fontsize=7, loc="lower left")
+        ax1.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=4)
+        ax2.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=4)
         fig.tight_layout()
         fig.savefig(path_pattern.format(op=op), dpi=110)
         plt.close(fig)
@@ -302,7 +303,26 @@ def report(data, path):
              "guard (`ERROR: Fix lb/ibm: lattice Mach number ... above 0.3 at step ...`); "
              "`DIVERGED` = NaN, crash or hang without an ERROR.", "",
              f"Runs ending without an ERROR in a NaN, a crash or a hang: "
-             f"**{sum(r['status'] == 'diverged' for r in results)}**.", ""]
+             f"**{sum(r['status'] == 'diverged' for r in results)}**.", "",
+             "## Stable region as measured", ""]
+    for op in OPERATORS:
+        tg = [r for r in results if r["flow"] == "tg" and r["op"] == op and r["n"] == 32]
+        parts = []
+        for t in sorted({r["tau_minus_half"] for r in tg}):
+            row = [r for r in tg if r["tau_minus_half"] == t]
+            ok = [r["grid_re"] for r in row if r["status"] == "stable"]
+            bad = [r["grid_re"] for r in row if r["status"] != "stable"]
+            parts.append(f"{t:g}: " + (f"stable to {max(ok):.3g}" if ok else "none stable")
+                         + (f", unstable from {min(bad):.3g}" if bad else ""))
+        sp = [r for r in results if r["flow"] == "sphere" and r["op"] == op]
+        bad = [r for r in sp if r["status"] != "stable"]
+        lines.append(f"- **{op}**: Taylor-Green vortex (32^2, grid Re by tau - 1/2) "
+                     + "; ".join(parts) + f". Spheres: {len(sp) - len(bad)} of {len(sp)} stable"
+                     + ("" if not bad else "; unstable: " + ", ".join(
+                         f"d {r['d']} r {r['ratio']:g} tau-1/2 {r['tau_minus_half']:g}"
+                         for r in sorted(bad, key=lambda r: (r["tau_minus_half"], r["d"],
+                                                             r["ratio"])))) + ".")
+    lines.append("")
     for op in OPERATORS:
         lines += [f"## {op}", "", f"![{op}](img/stability_{op}.png)", ""]
         for n in sorted({r["n"] for r in results if r["flow"] == "tg"}):
@@ -340,11 +360,10 @@ def report(data, path):
                     if any(cells):
                         lines.append(f"| {ratio:g} | {d} | " + " | ".join(cells) + " |")
             lines.append("")
-    msgs = sorted({r["message"] for r in results if r["status"] == "error"})
-    lines += ["## ERROR messages seen", ""] + [f"- `{re.sub(r'at step [0-9]+.*', 'at step ...', m)}`"
-                                               for m in sorted({re.sub(r'at step [0-9]+.*',
-                                                                       'at step', m)
-                                                                for m in msgs})] + [""]
+    msgs = sorted({re.sub(r" [0-9.]+ above", " ... above",
+                          re.sub(r" at step [0-9]+.*", " at step ...", r["message"]))
+                   for r in results if r["status"] == "error"})
+    lines += ["## ERROR messages seen", ""] + [f"- `{m}`" for m in msgs] + [""]
     open(path, "w").write("\n".join(lines))
 
 
@@ -368,7 +387,8 @@ def main():
                 for n in cfg["tg_n"]:
                     for tau_m in cfg["tg_taus"]:
                         for mach in cfg["tg_mach"]:
-                            r = tg_case(lmp, op, n, tau_m, mach, cfg["tg_cap"])
+                            r = tg_case(lmp, op, n, tau_m, mach, cfg["tg_turnovers"],
+                                        cfg["tg_cap"])
                             results.append(r)
                             print(f"tg {op:11s} N {n:3d} tau-1/2 {tau_m:8.1e} Ma {mach:4.2f} "
                                   f"Re {r['grid_re']:8.3g} {r['steps']:6d} steps: "

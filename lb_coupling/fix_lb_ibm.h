@@ -90,6 +90,8 @@ class FixLbIbm : public Fix {
   void exchange_halos();
   bool lattice_step();
   void check_state();
+  void coupling_map_note();    // the stability map's verdict on the group's spheres
+  std::string taylor_green_map_note(std::string &msg) const;    // and on the fluid
   void compute_diagnostics();
   void write_vtk();
   void read_fluid_state();

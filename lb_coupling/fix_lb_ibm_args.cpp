@@ -4,6 +4,7 @@
 
 #include "fix_lb_ibm.h"
 #include "fix_lb_ibm_detail.h"
+#include "stability_map.h"
 
 #include "comm.h"
 #include "domain.h"
@@ -18,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <string>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -295,11 +297,14 @@ void FixLbIbm::init()
     if (tau_ < kRiskyTau && op_ == CollisionOperator::Regularized)
       msg += "\n  tau close to 1/2 with the regularized operator: stable in the measured scenes "
              "(doc/scenes.md: grid Reynolds numbers up to 54, the 64-sphere scene)";
+    std::string map_warning;
+    if (umax_ > 0.0) map_warning = taylor_green_map_note(msg);
     utils::logmesg(lmp, msg + "\n");
+    if (!map_warning.empty()) error->warning(FLERR, map_warning);
     if (tau_ < kRiskyTau && op_ != CollisionOperator::Regularized)
       error->warning(FLERR,
                      "{}: tau = {:.4g} is close to 1/2: stable only for smooth flows; "
-                     "consider operator regularized or a finer lattice",
+                     "consider operator regularized or bgk, or a finer lattice",
                      kStyle, tau_);
     if (umax_ > 0.0 && umax_ / velocity_scale_ / std::sqrt(D3Q19::cs2) > 0.1)
       error->warning(FLERR,
@@ -325,4 +330,51 @@ void FixLbIbm::init()
     if (utils::strmatch(modify->fix[i]->style, "^gravity")) gravity_.push_back(modify->fix[i]);
   if (group->count(igroup) > 0 || !pending_inner_.empty()) make_coupler();
   set_ghost_cutoff();
+}
+
+// The set-up report's verdict of the Taylor-Green stability map (doc/stability.md) on this run's
+// operator, tau and grid Reynolds number of umax: a note appended to msg, or the text of a warning
+// (returned) when the run lies in the measured unstable region or below the map
+std::string FixLbIbm::taylor_green_map_note(std::string &msg) const
+{
+  using WETLB::LB::MapVerdict;
+  const double mach = umax_ / velocity_scale_ / std::sqrt(D3Q19::cs2);
+  const double grid_re = umax_ / velocity_scale_ / (D3Q19::cs2 * (tau_ - 0.5));
+  const auto look = WETLB::LB::taylor_green_lookup(op_, tau_ - 0.5, mach);
+  const std::string name = WETLB::LB::operator_name(op_);
+  if (look.verdict == MapVerdict::Stable) {
+    msg += fmt::format("\n  stability map (doc/stability.md): {} kept a Taylor-Green vortex "
+                       "stable at tau - 1/2 = {:g} up to lattice Mach number {:g}; this run "
+                       "(tau - 1/2 = {:.3g}, Mach {:.3g}) is inside the measured stable region",
+                       name, look.row.tau_minus_half, look.row.largest_stable_mach, tau_ - 0.5,
+                       mach);
+    return "";
+  }
+  if (look.verdict == MapVerdict::Between) {
+    msg += fmt::format("\n  stability map (doc/stability.md): this tau and Mach number were not "
+                       "measured ({} at tau - 1/2 = {:g}: stable up to Mach {:g}{})",
+                       name, look.row.tau_minus_half, look.row.largest_stable_mach,
+                       std::isfinite(look.row.smallest_unstable_mach)
+                           ? fmt::format(", diverged from {:g}", look.row.smallest_unstable_mach)
+                           : std::string());
+    return "";
+  }
+  if (look.verdict == MapVerdict::Outside)
+    return fmt::format("{}: stability map (doc/stability.md): tau - 1/2 = {:.3g} is below the "
+                       "measured range (from {:g})",
+                       kStyle, tau_ - 0.5, look.row.tau_minus_half);
+  std::string others;
+  for (auto other :
+       {CollisionOperator::TRT, CollisionOperator::BGK, CollisionOperator::Regularized})
+    if (other != op_ &&
+        WETLB::LB::taylor_green_lookup(other, tau_ - 0.5, mach).verdict == MapVerdict::Stable)
+      others += fmt::format("{}{}", others.empty() ? "" : " or ", WETLB::LB::operator_name(other));
+  return fmt::format("{}: stability map (doc/stability.md): operator {} diverged in a "
+                     "Taylor-Green vortex at tau - 1/2 = {:g} from lattice Mach number {:g}; this "
+                     "run (tau - 1/2 = {:.3g}, Mach {:.3g}, grid Reynolds number {:.3g} of umax) "
+                     "is in the measured unstable region: {}",
+                     kStyle, name, look.row.tau_minus_half, look.row.smallest_unstable_mach,
+                     tau_ - 0.5, mach, grid_re,
+                     others.empty() ? std::string("use a larger tau (time step) or a finer lattice")
+                                    : "operator " + others + " was stable there");
 }

@@ -5,6 +5,7 @@
 
 #include "fix_lb_ibm.h"
 #include "fix_lb_ibm_detail.h"
+#include "stability_map.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -83,6 +84,7 @@ void FixLbIbm::make_coupler()
                    "of the immersed boundary grows beyond a few percent",
                    kStyle, 2.0 * all_min / dx_, kWarnDiameter);
   if (coupler_) return;
+  coupling_map_note();
   const int halo = ib_options_.kernel == WETLB::IB::DeltaKernel::Roma3 ? 2 : 3;
   int thin = 0, any_thin = 0;
   for (int d = 0; d < 3; d++)
@@ -126,6 +128,54 @@ void FixLbIbm::make_coupler()
                                                                                   : "forced"),
                    buoyancy_ ? (gravity_.empty() ? "on (no fix gravity)" : "on") : "off",
                    2.0 * all_min / dx_, 2.0 * all_max / dx_, ratio_min_, ratio_max_);
+}
+
+// The set-up report's verdict of the stability map (doc/stability.md) on the group's spheres: with
+// TRT at tau - 1/2 <= kCouplingUnstableTau one sphere diverged when r + C_v (density ratio plus its
+// virtual-mass coefficient) was below WETLB::LB::coupling_threshold(d / dx); BGK and the
+// regularized operator kept every measured sphere stable at Ma 0.1, as did TRT at tau - 1/2 = 1.
+void FixLbIbm::coupling_map_note()
+{
+  if (op_ != CollisionOperator::TRT) return;
+  struct {
+    double margin;
+    int rank;
+  } mine = {INFINITY, comm->me}, worst;
+  double which[3] = {0.0, 0.0, 0.0};    // density ratio, diameter in dx, C_v of the worst sphere
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const double r = atom->radius[i];
+    const double ratio = atom->rmass[i] / (rho_f_ * 4.0 / 3.0 * kPi * r * r * r);
+    const double cv = virtual_mass_ >= 0.0 ? virtual_mass_ : default_virtual_mass(ratio);
+    const double margin = ratio + cv - WETLB::LB::coupling_threshold(2.0 * r / dx_);
+    if (margin < mine.margin) {
+      mine.margin = margin;
+      which[0] = ratio;
+      which[1] = 2.0 * r / dx_;
+      which[2] = cv;
+    }
+  }
+  MPI_Allreduce(&mine, &worst, 1, MPI_DOUBLE_INT, MPI_MINLOC, world);
+  if (!(worst.margin < 0.0)) return;
+  MPI_Bcast(which, 3, MPI_DOUBLE, worst.rank, world);
+  const double threshold = WETLB::LB::coupling_threshold(which[1]);
+  if (comm->me != 0) return;
+  if (tau_ - 0.5 <= kCouplingUnstableTau)
+    error->warning(FLERR,
+                   "{}: stability map (doc/stability.md): with operator trt at tau - 1/2 = {:.3g} "
+                   "a sphere of density ratio {:.3g}, d = {:.3g} dx and C_v = {:.3g} has r + C_v = "
+                   "{:.3g}, below the {:.3g} measured stable at that diameter: use operator "
+                   "regularized or bgk (stable in every measured sphere case), virtual_mass {:.3g} "
+                   "or a finer lattice",
+                   kStyle, tau_ - 0.5, which[0], which[1], which[2], which[0] + which[2],
+                   threshold, threshold - which[0]);
+  else if (tau_ - 0.5 < WETLB::LB::kCouplingStableTau)
+    utils::logmesg(lmp,
+                   "{}: stability map (doc/stability.md): a sphere of density ratio {:.3g}, d = "
+                   "{:.3g} dx has r + C_v = {:.3g}, below the {:.3g} TRT needed at tau - 1/2 <= "
+                   "{:g}; this tau was not measured\n",
+                   kStyle, which[0], which[1], which[0] + which[2], threshold,
+                   kCouplingUnstableTau);
 }
 
 // One lattice step of the immersed boundary (see WETLB::IB::Coupler): the force field of this step

@@ -42,6 +42,9 @@ namespace LbIbmDetail {
   // Kempe & Froehlich 2015 use 1-2) keeps r >= 1 stable from d = 6-8 dx; lighter spheres get
   // C_v = 2 + 2 (1 - r), so that r + C_v = 4 - r >= 3.5 for r <= 1/2. The coefficient only lags the
   // fluid's added mass by a lattice step: steady motion and constant accelerations stay exact.
+  // with TRT at tau - 1/2 up to this value the stability map measured unstable spheres below
+  // WETLB::LB::coupling_threshold (doc/stability.md)
+  inline constexpr double kCouplingUnstableTau = 0.01;
   inline constexpr double kVirtualMass = 2.0;
   inline constexpr double kVirtualMassLight = 2.0;    // per unit of 1 - r below r = 1
   inline double default_virtual_mass(double density_ratio)

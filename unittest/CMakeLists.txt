@@ -11,6 +11,7 @@ target_compile_options(test_collision PRIVATE ${WETLB_WARNINGS})
 gtest_discover_tests(test_collision TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
 add_executable(test_lb lb/test_d3q19.cpp lb/test_fluid_grid.cpp lb/test_fluid_grid_aa.cpp lb/test_ib.cpp
+               lb/test_stability_map.cpp
                lb/test_ib_coupling.cpp)
 target_link_libraries(test_lb PRIVATE wetlb_lb GTest::gtest_main)
 target_compile_options(test_lb PRIVATE ${WETLB_WARNINGS})
@@ -123,3 +124,15 @@ foreach(_case zick_homsy torque shear stability settling)
                    --lmp $<TARGET_FILE:lmp> ${_case})
   set_tests_properties(ib.${_case} PROPERTIES PROCESSORS 2 TIMEOUT 900)
 endforeach()
+# a light sphere (density ratio 0.3, d = 8 dx, virtual mass by density ratio) rising to the lid:
+# stable, its terminal velocity against Abraham's law, at rest under the lid (one rank)
+add_test(NAME ib.rising
+         COMMAND ${WETLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/ib_validation.py
+                 --lmp $<TARGET_FILE:lmp> rising)
+set_tests_properties(ib.rising PROPERTIES TIMEOUT 600)
+# 64 steel spheres settling into a bed inside the fluid, the first 8000 steps of bench/bed64_fluid.py
+# (1e5 there): overlap, no creep, the fluid's energy decaying, its mass (one rank)
+add_test(NAME lammps.bed64_fluid
+         COMMAND ${WETLB_PYTHON} ${CMAKE_SOURCE_DIR}/bench/bed64_fluid.py --lmp $<TARGET_FILE:lmp>
+                 --steps 8000 --check --short)
+set_tests_properties(lammps.bed64_fluid PROPERTIES TIMEOUT 900)

@@ -261,13 +261,21 @@ def rise_to_lid(lmp, d, ratio, re, u, width, height, np_=1, start=1.5, rest_step
     plateau = [h for h in hist if h["v_vz"] > 0.99 * vmax]
     travel = (plateau[-1]["v_z"] - plateau[0]["v_z"]) / d
     at_lid = [h for h in hist if h["v_gap"] < 1.1]
+    # at rest from positions: the velocity a resting sphere reports holds the step's push into the
+    # wall (the contact solver's plastic impulse), so the change of the gap over the last quarter
+    # of the time at the lid is the measure
+    rest = [h for h in hist if h["Step"] >= steps - rest_steps // 4]
+    creep = max(h["v_gap"] for h in rest) - min(h["v_gap"] for h in rest)
     return {"u_term": vmax, "u_abraham": u, "ratio_abraham": vmax / u, "plateau_d": travel,
             "lid_step": at_lid[0]["Step"] if at_lid else None, "end": hist[-1],
+            "gap_change_last": creep, "rest_window": rest_steps // 4,
             "largest_mach": max(h["f_fluid[7]"] for h in hist), "history": hist}
 
 
-# measured (d = 8 dx, box 4 d x 4 d x 8 d, Re 30, u = 0.04): see rising() for the numbers
+# d = 8 dx, box 4 d x 4 d x 8 d, Re 30, u = 0.04: the terminal velocity measured in it, as a
+# fraction of Abraham's, and the tolerance (see rising())
 RISING = {"d": 8, "ratio": 0.3, "re": 30.0, "u": 0.04, "width": 4, "height": 8}
+RISING_MEASURED, RISING_TOLERANCE = 0.861, 0.03
 
 
 def rising(lmp, full):
@@ -280,20 +288,26 @@ def rising(lmp, full):
     end = r["end"]
     print(f"  terminal (plateau) velocity {r['u_term']:.5f} = {r['ratio_abraham']:.4f} of "
           f"Abraham's, held within 1 % over {r['plateau_d']:.2f} d; at the lid (gap < 1.1 dx) "
-          f"from step {r['lid_step']}; at the end (step {end['Step']:.0f}): gap {end['v_gap']:.3f} "
-          f"dx, speed {end['v_v']:.2e}, largest Mach {r['largest_mach']:.3f}")
-    # tolerance: W = 4 d hinders more than the 6 d of the PVC case (0.931 at Re 31); measured
-    # 0.892 here (d = 8) and 0.90 at d = 12 (bench/light_heavy.py): within 0.03 of 0.89
-    if abs(r["ratio_abraham"] - 0.89) > 0.03:
+          f"from step {r['lid_step']}; at the end (step {end['Step']:.0f}): gap {end['v_gap']:.4f} "
+          f"dx, its change over the last {r['rest_window']} steps {r['gap_change_last']:.2e} dx; "
+          f"largest Mach {r['largest_mach']:.3f}")
+    # Measured 0.861 here (Re 30, d = 8 dx): the box 4 d wide hinders more than the 6 d of the PVC
+    # case (0.931 at d = 12). bench/light_heavy.py at Re 31.5 in the same box: density ratio 0.3
+    # and 0.5 at d = 8 give 0.868 and 0.867, at d = 12 0.893 and 0.891; the falling sphere of
+    # ratio 20 at d = 8 extrapolates to 0.865 (a drag law does not depend on the density). The
+    # tolerance, 0.03, is one step of resolution (d = 8 -> 12: +0.025).
+    if abs(r["ratio_abraham"] - RISING_MEASURED) > RISING_TOLERANCE:
         failures.append(f"terminal velocity {r['ratio_abraham']:.4f} of Abraham's, outside "
-                        "0.89 +- 0.03")
+                        f"{RISING_MEASURED} +- {RISING_TOLERANCE}")
     if r["plateau_d"] < 1.0:
         failures.append(f"no terminal plateau (within 1 % over {r['plateau_d']:.2f} d < 1 d)")
     if r["lid_step"] is None:
         failures.append("the sphere did not reach the lid")
-    if not (0.9 < end["v_gap"] < 1.1 and end["v_v"] < 1e-3 * c["u"]):
-        failures.append(f"not at rest under the lid: gap {end['v_gap']:.3f} dx, speed "
-                        f"{end['v_v']:.2e}")
+    # at rest: within the collision law's film (gap ~ 1 dx) and still; a sphere creeping at 1e-3
+    # of its rise speed would move 6e-3 dx in the window
+    if not (0.9 < end["v_gap"] < 1.1 and r["gap_change_last"] < 1e-3 * c["u"] * r["rest_window"]):
+        failures.append(f"not at rest under the lid: gap {end['v_gap']:.4f} dx, change "
+                        f"{r['gap_change_last']:.2e} dx over {r['rest_window']} steps")
     return failures
 
 
