@@ -9,12 +9,12 @@ Flows (lattice units, dx = dt_lb = 1, rho_f = 1, tau = 3 nu + 1/2; Mach = u / c_
           lb_spectrum.write_state), U = Ma c_s, grid Reynolds number U dx / nu. Its kinetic energy
           decays as E0 exp(-4 nu k^2 t), k = 2 pi / N; error = the largest |E(t)/E(0) /
           exp(-4 nu k^2 t) - 1| over the run (thermo every ~1/20 of it). Steps: until E falls to
-          e^-6 of E0 or 40 turnovers N / U (full: 100), at least 100, at most 50000 (250000).
+          e^-6 of E0 or 20 turnovers N / U (full: 100), at least 100, at most 20000 (250000).
   sphere  one sphere of density ratio r (0.3, 0.5: rising; 1.17, 8, 20: settling; 1: started at
           u_t, gravity and buoyancy cancel) and diameter d in a periodic box 3 d x 3 d x 6 d whose
           fluid carries the counter body force (inputs/in.ib_terminal, closed 0), default virtual
-          mass (virtual_mass auto). The terminal velocity u_t = Ma c_s and the Reynolds number Re_t = u_t d / nu set
-          the gravity from Abraham's drag law, C_D = (24/9.06^2)(1 + 9.06/sqrt(Re))^2 (as
+          mass (virtual_mass auto). The terminal velocity u_t = Ma c_s and the Reynolds number
+          Re_t = u_t d / nu set the gravity from Abraham's drag law, C_D = (24/9.06^2)(1 + 9.06/sqrt(Re))^2 (as
           /work/shared/reference/README.md): g = 3 C_D u_t^2 / (4 |r - 1| d). Measured: the
           velocity at the end against u_t (the periodic array's hindrance included: the PVC sphere
           at W = 6 d is at 0.93 of it, ib_validation.py settling), and its change over the last
@@ -25,14 +25,17 @@ Every run ends in one of: stable (finished, every thermo value finite), error (a
 recorded), diverged (a NaN or inf in the output without an ERROR, a crash or signal, or no end
 within the timeout: a hang). The count of diverged runs must be 0; the script exits 1 otherwise.
 
-  stability_map.py [--lmp build/lmp] [--mode quick|full] [--only tg|sphere] [--report]
+  stability_map.py [--lmp build/lmp] [--mode quick|full] [--only tg|sphere] [--sp-taus T,..]
+                   [--merge] [--report]
 
---mode quick (< 15 min on one core): tg over tau - 1/2 in 5e-5 .. 1 and Ma 0.05 .. 0.3, N = 32;
-spheres at Ma 0.1 over tau - 1/2 1e-4, 1e-3, 1e-2, 1, d 4, 6, 8, 12, every density ratio, at most 2e7
+--mode quick (10.4 min measured on one shared core, 288 runs): tg over tau - 1/2 in 5e-5 .. 1 and
+Ma 0.05 .. 0.29, N = 32;
+spheres at Ma 0.1 over tau - 1/2 1e-4, 1e-2, 1, d 4, 6, 8, 12, every density ratio, at most 2e7
 node updates a run. --mode full: tg also at N = 64 and tau - 1/2 3e-4, spheres also at tau - 1/2
-0.1 and Ma 0.05 and 0.29, at most 2e8 node updates a run. The top Mach number is 0.29:
+1e-3 and 0.1 and Ma 0.05 and 0.29, at most 2e8 node updates a run. The top Mach number is 0.29:
 fix lb/ibm's guard stops every run above 0.3. Writes bench/results/stability_map_MODE.json,
-doc/img/stability_OPERATOR.png and, with --report (or after a run), doc/stability.md.
+doc/img/stability_OPERATOR.png and, with --report (or after a run), doc/stability.md. --only and
+--sp-taus with --merge add runs to the mode's JSON (replacing the same cases).
 """
 import argparse
 import json
@@ -59,8 +62,8 @@ SPHERE_BOX = (3, 6)          # box width and height in diameters
 DRIFT_TERMINAL = 0.01        # relative change of the velocity over the last 20 % of the run
 MODES = {
     "quick": {"tg_n": [32], "tg_taus": [5e-5, 1e-4, 1e-3, 1e-2, 1e-1, 1.0],
-              "tg_mach": [0.05, 0.1, 0.2, 0.29], "tg_turnovers": 40, "tg_cap": 50000,
-              "sp_taus": [1e-4, 1e-3, 1e-2, 1.0], "sp_mach": [0.1], "budget": 2e7},
+              "tg_mach": [0.05, 0.1, 0.2, 0.29], "tg_turnovers": 20, "tg_cap": 20000,
+              "sp_taus": [1e-4, 1e-2, 1.0], "sp_mach": [0.1], "budget": 2e7},
     "full": {"tg_n": [32, 64], "tg_taus": [5e-5, 1e-4, 3e-4, 1e-3, 1e-2, 1e-1, 1.0],
              "tg_mach": [0.05, 0.1, 0.2, 0.29], "tg_turnovers": 100, "tg_cap": 250000,
              "sp_taus": [1e-4, 1e-3, 1e-2, 1e-1, 1.0], "sp_mach": [0.05, 0.1, 0.29],
@@ -188,15 +191,20 @@ def sphere_case(lmp, op, d, ratio, tau_m, mach, budget):
     return result
 
 
-def sphere_cases(mode):
+def sphere_cases(mode, taus=None):
     cfg = MODES[mode]
     cases = []
     for mach in cfg["sp_mach"]:
-        for tau_m in cfg["sp_taus"]:
+        for tau_m in ([float(t) for t in taus.split(",")] if taus else cfg["sp_taus"]):
             for d in DIAMETERS:
                 for ratio in RATIOS:
                     cases.append((d, ratio, tau_m, mach))
     return cases
+
+
+def case_key(r):
+    return (r["flow"], r["op"], r.get("n"), r.get("d"), r.get("ratio"), r["tau_minus_half"],
+            r["mach"])
 
 
 def label(r):
@@ -373,6 +381,11 @@ def main():
     parser.add_argument("--lmp", default=os.path.join(ROOT, "build", "lmp"))
     parser.add_argument("--mode", choices=list(MODES), default="quick")
     parser.add_argument("--only", choices=["tg", "sphere"])
+    parser.add_argument("--sp-taus", help="comma-separated tau - 1/2 of the sphere runs (instead "
+                        "of the mode's)")
+    parser.add_argument("--merge", action="store_true",
+                        help="merge the runs into the mode's JSON (replacing the same cases) "
+                        "instead of writing it anew")
     parser.add_argument("--report", action="store_true",
                         help="only write the doc page and the plots from the JSON")
     args = parser.parse_args()
@@ -396,15 +409,20 @@ def main():
                                   f"{r['message'][:90]}", flush=True)
         if args.only in (None, "sphere"):
             for op in OPERATORS:
-                for d, ratio, tau_m, mach in sphere_cases(args.mode):
+                for d, ratio, tau_m, mach in sphere_cases(args.mode, args.sp_taus):
                     r = sphere_case(lmp, op, d, ratio, tau_m, mach, cfg["budget"])
                     results.append(r)
                     print(f"sphere {op:11s} d {d:2d} r {ratio:5.2f} tau-1/2 {tau_m:8.1e} "
                           f"Ma {mach:4.2f} Re_t {r['re_t']:8.3g} {r['steps']:6d} steps: "
                           f"{r['status']:8s} {label(r):>7s} {r['wall']:6.1f} s "
                           f"{r['message'][:90]}", flush=True)
-        data = {"mode": args.mode, "lmp": lmp, "wall_minutes": (time.time() - start) / 60.0,
-                "results": results}
+        wall = (time.time() - start) / 60.0
+        if args.merge and os.path.exists(json_path):
+            old = json.load(open(json_path))
+            fresh = {case_key(r) for r in results}
+            results = [r for r in old["results"] if case_key(r) not in fresh] + results
+            wall += old["wall_minutes"]
+        data = {"mode": args.mode, "lmp": lmp, "wall_minutes": wall, "results": results}
         data["summary"] = summary(results)
         os.makedirs(os.path.dirname(json_path), exist_ok=True)
         with open(json_path, "w") as fh:

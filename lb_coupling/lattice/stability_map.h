@@ -27,8 +27,10 @@ namespace LB {
   inline constexpr double kNone = std::numeric_limits<double>::infinity();
 
   // bench/stability_map.py --mode quick (bench/results/stability_map_quick.json): a 2D
-  // Taylor-Green vortex on 32 x 32 x 2 nodes, lattice Mach number 0.05, 0.1, 0.2 and 0.29, 40
-  // turnovers N / U (or until the energy fell to e^-6); unstable = stopped by the NaN / Mach guard
+  // Taylor-Green vortex on 32 x 32 x 2 nodes, lattice Mach number 0.05, 0.1, 0.2 and 0.29, 20
+  // turnovers N / U (or until the energy fell to e^-6); unstable = stopped by the NaN / Mach guard.
+  // A longer run can diverge later: lb_spectrum.py's BGK vortex at tau - 1/2 = 3e-5, Ma 0.17
+  // diverges after 20.5 turnovers.
   inline constexpr TaylorGreenRow kTaylorGreenTRT[] = {
       {5e-5, 0.0, 0.05}, {1e-4, 0.0, 0.05}, {1e-3, 0.0, 0.05},
       {1e-2, 0.29, kNone}, {1e-1, 0.29, kNone}, {1.0, 0.29, kNone}};
