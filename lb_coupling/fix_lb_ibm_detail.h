@@ -47,10 +47,13 @@ namespace LbIbmDetail {
   inline constexpr double kCouplingUnstableTau = 0.01;
   inline constexpr double kVirtualMass = 2.0;
   inline constexpr double kVirtualMassLight = 2.0;    // per unit of 1 - r below r = 1
+  // a neutrally buoyant sphere's ratio, from LAMMPS's mass and this fix's volume, can miss 1 by an ulp
+  inline constexpr double kRatioRoundoff = 1e-12;
   inline double default_virtual_mass(double density_ratio)
   {
-    return density_ratio >= 1.0 ? kVirtualMass
-                                : kVirtualMass + kVirtualMassLight * (1.0 - density_ratio);
+    return density_ratio >= 1.0 - kRatioRoundoff
+        ? kVirtualMass
+        : kVirtualMass + kVirtualMassLight * (1.0 - density_ratio);
   }
 
 }    // namespace LbIbmDetail
