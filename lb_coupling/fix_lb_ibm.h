@@ -90,6 +90,8 @@ class FixLbIbm : public Fix {
   void exchange_halos();
   bool lattice_step();
   void check_state();
+  void coupling_map_note();    // the stability map's verdict on the group's spheres
+  std::string taylor_green_map_note(std::string &msg) const;    // and on the fluid
   void compute_diagnostics();
   void write_vtk();
   void read_fluid_state();
@@ -110,7 +112,8 @@ class FixLbIbm : public Fix {
   std::map<tagint, std::array<double, 6>> pending_jumps_;
   std::vector<double> sphere_mass_;    // mass and group mask of spheres_[s]
   std::vector<int> sphere_mask_;
-  double virtual_mass_;    // C_v of Schwarz, Kempe & Froehlich (2015)
+  double virtual_mass_;    // C_v of Schwarz, Kempe & Froehlich (2015); < 0: by density ratio
+  double ratio_min_ = 0.0, ratio_max_ = 0.0;    // density ratios of the group at the set-up
   double impulse_min_ = -1.0;    // keyword impulse_min (velocity units), < 0: from umax
   std::vector<double> window_send_, window_recv_;
   std::vector<std::int64_t> limbs_, limbs_sum_;

@@ -5,6 +5,7 @@
 
 #include "fix_lb_ibm.h"
 #include "fix_lb_ibm_detail.h"
+#include "stability_map.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -21,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <mpi.h>
+#include <string>
 #include <vector>
 
 using namespace LAMMPS_NS;
@@ -54,15 +56,23 @@ void FixLbIbm::make_coupler()
                "{}: the spheres of group {} need atom_style sphere (radius, rmass, omega, "
                "torque); use an empty group for the fluid alone",
                kStyle, group->names[igroup]);
-  double rmin = INFINITY, rmax = 0.0;
+  // smallest and largest radius and density ratio rho_p / rho_f of the group
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {0.0, 0.0};
   for (int i = 0; i < atom->nlocal; i++)
     if (atom->mask[i] & groupbit) {
-      rmin = std::min(rmin, atom->radius[i]);
-      rmax = std::max(rmax, atom->radius[i]);
+      const double r = atom->radius[i];
+      const double ratio = r > 0.0 ? atom->rmass[i] / (rho_f_ * 4.0 / 3.0 * kPi * r * r * r) : 0.0;
+      lo[0] = std::min(lo[0], r);
+      hi[0] = std::max(hi[0], r);
+      lo[1] = std::min(lo[1], ratio);
+      hi[1] = std::max(hi[1], ratio);
     }
-  double all_min, all_max;
-  MPI_Allreduce(&rmin, &all_min, 1, MPI_DOUBLE, MPI_MIN, world);
-  MPI_Allreduce(&rmax, &all_max, 1, MPI_DOUBLE, MPI_MAX, world);
+  double all_lo[2], all_hi[2];
+  MPI_Allreduce(lo, all_lo, 2, MPI_DOUBLE, MPI_MIN, world);
+  MPI_Allreduce(hi, all_hi, 2, MPI_DOUBLE, MPI_MAX, world);
+  const double all_min = all_lo[0], all_max = all_hi[0];
+  ratio_min_ = all_lo[1];
+  ratio_max_ = all_hi[1];
   if (std::isfinite(all_min) && 2.0 * all_min < kMinDiameter * dx_)
     error->all(FLERR,
                "{}: a sphere of diameter {} is {:.3g} dx across; the immersed boundary needs at "
@@ -74,6 +84,7 @@ void FixLbIbm::make_coupler()
                    "of the immersed boundary grows beyond a few percent",
                    kStyle, 2.0 * all_min / dx_, kWarnDiameter);
   if (coupler_) return;
+  coupling_map_note();
   const int halo = ib_options_.kernel == WETLB::IB::DeltaKernel::Roma3 ? 2 : 3;
   int thin = 0, any_thin = 0;
   for (int d = 0; d < 3; d++)
@@ -94,20 +105,77 @@ void FixLbIbm::make_coupler()
                                                   ib_options_);
   if (!pending_inner_.empty()) coupler_->previous_inner() = pending_inner_;
   pending_inner_.clear();
+  std::string cv;
+  if (virtual_mass_ >= 0.0)
+    cv = fmt::format("{}", virtual_mass_);
+  else if (default_virtual_mass(ratio_min_) == default_virtual_mass(ratio_max_))
+    cv = fmt::format("{:.4g} (from the density ratio)", default_virtual_mass(ratio_min_));
+  else
+    cv = fmt::format("{:.4g} to {:.4g} (from the density ratios)",
+                     default_virtual_mass(ratio_max_), default_virtual_mass(ratio_min_));
   if (comm->me == 0)
     utils::logmesg(lmp,
                    "{}: immersed boundary on the spheres of group {}: kernel {}, {} direct-forcing "
                    "pass(es), markers retracted by {} dx, virtual mass C_v = {}, impulse flow {}, "
-                   "buoyancy {}; sphere diameters {:.4g} to {:.4g} dx\n",
+                   "buoyancy {}; sphere diameters {:.4g} to {:.4g} dx, density ratios {:.4g} to "
+                   "{:.4g}\n",
                    kStyle, group->names[igroup],
                    ib_options_.kernel == WETLB::IB::DeltaKernel::Roma3 ? "roma3" : "peskin4",
-                   ib_options_.iterations, ib_options_.retraction, virtual_mass_,
+                   ib_options_.iterations, ib_options_.retraction, cv,
                    ib_options_.impulse_flow == WETLB::IB::ImpulseFlow::Potential
                        ? fmt::format("potential (out to {} R)", ib_options_.impulse_reach)
                        : (ib_options_.impulse_flow == WETLB::IB::ImpulseFlow::Rigid ? "rigid"
                                                                                   : "forced"),
                    buoyancy_ ? (gravity_.empty() ? "on (no fix gravity)" : "on") : "off",
-                   2.0 * all_min / dx_, 2.0 * all_max / dx_);
+                   2.0 * all_min / dx_, 2.0 * all_max / dx_, ratio_min_, ratio_max_);
+}
+
+// The set-up report's verdict of the stability map (doc/stability.md) on the group's spheres: with
+// TRT at tau - 1/2 <= kCouplingUnstableTau one sphere diverged when r + C_v (density ratio plus its
+// virtual-mass coefficient) was below WETLB::LB::coupling_threshold(d / dx); BGK and the
+// regularized operator kept every measured sphere stable at Ma 0.1, as did TRT at tau - 1/2 = 1.
+void FixLbIbm::coupling_map_note()
+{
+  if (op_ != CollisionOperator::TRT) return;
+  struct {
+    double margin;
+    int rank;
+  } mine = {INFINITY, comm->me}, worst;
+  double which[3] = {0.0, 0.0, 0.0};    // density ratio, diameter in dx, C_v of the worst sphere
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const double r = atom->radius[i];
+    const double ratio = atom->rmass[i] / (rho_f_ * 4.0 / 3.0 * kPi * r * r * r);
+    const double cv = virtual_mass_ >= 0.0 ? virtual_mass_ : default_virtual_mass(ratio);
+    const double margin = ratio + cv - WETLB::LB::coupling_threshold(2.0 * r / dx_);
+    if (margin < mine.margin) {
+      mine.margin = margin;
+      which[0] = ratio;
+      which[1] = 2.0 * r / dx_;
+      which[2] = cv;
+    }
+  }
+  MPI_Allreduce(&mine, &worst, 1, MPI_DOUBLE_INT, MPI_MINLOC, world);
+  if (!(worst.margin < 0.0)) return;
+  MPI_Bcast(which, 3, MPI_DOUBLE, worst.rank, world);
+  const double threshold = WETLB::LB::coupling_threshold(which[1]);
+  if (comm->me != 0) return;
+  if (tau_ - 0.5 <= kCouplingUnstableTau)
+    error->warning(FLERR,
+                   "{}: stability map (doc/stability.md): with operator trt at tau - 1/2 = {:.3g} "
+                   "a sphere of density ratio {:.3g}, d = {:.3g} dx and C_v = {:.3g} has r + C_v = "
+                   "{:.3g}, below the {:.3g} measured stable at that diameter: use operator "
+                   "regularized or bgk (stable in every measured sphere case), virtual_mass {:.3g} "
+                   "or a finer lattice",
+                   kStyle, tau_ - 0.5, which[0], which[1], which[2], which[0] + which[2],
+                   threshold, threshold - which[0]);
+  else if (tau_ - 0.5 < WETLB::LB::kCouplingStableTau)
+    utils::logmesg(lmp,
+                   "{}: stability map (doc/stability.md): a sphere of density ratio {:.3g}, d = "
+                   "{:.3g} dx has r + C_v = {:.3g}, below the {:.3g} TRT needed at tau - 1/2 <= "
+                   "{:g}; this tau was not measured\n",
+                   kStyle, which[0], which[1], which[0] + which[2], threshold,
+                   kCouplingUnstableTau);
 }
 
 // One lattice step of the immersed boundary (see WETLB::IB::Coupler): the force field of this step
@@ -169,7 +237,8 @@ void FixLbIbm::couple()
     const WETLB::IB::Sphere &sp = spheres_[s];
     const double r = sp.radius * dx_, m = sphere_mass_[s];
     const double displaced = rho_f_ * volume_factor * r * r * r;
-    const double mv = virtual_mass_ * displaced, inertia = 0.4 * m * r * r,
+    const double cv = virtual_mass_ >= 0.0 ? virtual_mass_ : default_virtual_mass(m / displaced);
+    const double mv = cv * displaced, inertia = 0.4 * m * r * r,
                  inertia_v = 0.4 * mv * r * r;
     double weight[3], buoyancy[3];
     gravity_on(sphere_mask_[s], m, displaced, weight, buoyancy);
