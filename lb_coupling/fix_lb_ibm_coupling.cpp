@@ -84,6 +84,15 @@ void FixLbIbm::make_coupler()
                "{}: the immersed boundary needs at least {} lattice nodes per processor along "
                "each dimension; use fewer processors or a finer lattice",
                kStyle, halo);
+  double window = 1.0;
+  for (int d = 0; d < 3; d++) window *= local_n_[d] + 2 * halo;
+  int large = window > static_cast<double>(WETLB::IB::Coupler::max_window_nodes()), any_large = 0;
+  MPI_Allreduce(&large, &any_large, 1, MPI_INT, MPI_MAX, world);
+  if (any_large)
+    error->all(FLERR,
+               "{}: the immersed boundary takes at most {} lattice nodes per processor (halo "
+               "included); use more processors",
+               kStyle, WETLB::IB::Coupler::max_window_nodes());
   const bool periodic[3] = {domain->periodicity[0] != 0, domain->periodicity[1] != 0,
                             domain->periodicity[2] != 0};
   // jumps smaller than 2 % of umax (or 1e-3 in lattice units without umax) are the plastic

@@ -78,30 +78,34 @@ void FixLbIbm::gather_spheres()
   }
 }
 
-// the velocity window of the coupling, halo() layers, in the order x, y, z like the populations
+// the velocity window of the coupling, halo() layers, in the order x, y, z like the populations; a
+// face no stencil reads this step (Coupler::face_needed, decided alike by both neighbours) is not
+// sent
 void FixLbIbm::exchange_window()
 {
   for (int d = 0; d < 3; d++) {
     const bool periodic = domain->periodicity[d];
+    const bool lower_needed = coupler_->face_needed(d, -1), upper_needed = coupler_->face_needed(d, +1);
     if (comm->procgrid[d] == 1) {
-      if (periodic) coupler_->copy_periodic(d);
+      if (periodic && lower_needed) coupler_->copy_periodic(d);
       continue;
     }
     const bool lower_edge = !periodic && comm->myloc[d] == 0;
     const bool upper_edge = !periodic && comm->myloc[d] == comm->procgrid[d] - 1;
-    const int lower = lower_edge ? MPI_PROC_NULL : comm->procneigh[d][0];
-    const int upper = upper_edge ? MPI_PROC_NULL : comm->procneigh[d][1];
+    const int lower = lower_edge || !lower_needed ? MPI_PROC_NULL : comm->procneigh[d][0];
+    const int upper = upper_edge || !upper_needed ? MPI_PROC_NULL : comm->procneigh[d][1];
+    if (lower == MPI_PROC_NULL && upper == MPI_PROC_NULL) continue;
     const int n = static_cast<int>(coupler_->face_values(d));
     window_send_.resize(n);
     window_recv_.resize(n);
-    coupler_->pack_face(d, +1, window_send_.data());
+    if (upper != MPI_PROC_NULL) coupler_->pack_face(d, +1, window_send_.data());
     MPI_Sendrecv(window_send_.data(), n, MPI_DOUBLE, upper, 2, window_recv_.data(), n, MPI_DOUBLE,
                  lower, 2, world, MPI_STATUS_IGNORE);
-    if (!lower_edge) coupler_->unpack_halo(d, -1, window_recv_.data());
-    coupler_->pack_face(d, -1, window_send_.data());
+    if (lower != MPI_PROC_NULL) coupler_->unpack_halo(d, -1, window_recv_.data());
+    if (lower != MPI_PROC_NULL) coupler_->pack_face(d, -1, window_send_.data());
     MPI_Sendrecv(window_send_.data(), n, MPI_DOUBLE, lower, 3, window_recv_.data(), n, MPI_DOUBLE,
                  upper, 3, world, MPI_STATUS_IGNORE);
-    if (!upper_edge) coupler_->unpack_halo(d, +1, window_recv_.data());
+    if (upper != MPI_PROC_NULL) coupler_->unpack_halo(d, +1, window_recv_.data());
   }
 }
 

@@ -39,6 +39,13 @@ namespace IB {
       else
         invalid_++;
     }
+    // the sum of both sums' terms (integer addition: the same bits in any grouping)
+    ExactSum &operator+=(const ExactSum &other)
+    {
+      acc_ += other.acc_;
+      invalid_ += other.invalid_;
+      return *this;
+    }
     double value() const
     {
       if (invalid_ != 0) return std::numeric_limits<double>::quiet_NaN();

@@ -6,6 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
 
 namespace WETLB {
 namespace IB {
@@ -55,9 +59,17 @@ namespace IB {
       wn_[d] = n[d] + 2 * halo_;
     }
     const std::size_t size = static_cast<std::size_t>(wn_[0]) * wn_[1] * wn_[2];
-    u_.assign(3 * size, 0.0);
-    rho_.assign(size, 1.0);
-    half_inv_rho_.assign(size, 0.5);
+    if (size > max_window_nodes())
+      throw std::length_error("IB::Coupler: the velocity window of the block exceeds " +
+                              std::to_string(max_window_nodes()) + " nodes");
+    window_.resize(kRecord * size);
+    claim_.assign(size, 0);
+    for (std::size_t w = 0; w < size; w++) {
+      double *r = &window_[kRecord * w];
+      std::fill(r, r + kRecord, 0.0);
+      r[kHalfInvRho] = 0.5;
+      r[kRho] = 1.0;
+    }
   }
 
   // the local nodes within R + kernel support + 1 of the centre, split at periodic images
@@ -96,34 +108,37 @@ namespace IB {
                             0.0});
   }
 
+  bool Coupler::ball_range(const Box &b, double ball, int j, int k, int &i0, int &i1)
+  {
+    i0 = b.lo[0], i1 = b.hi[0];
+    const bool whole = !(std::isfinite(b.centre[0]) && std::isfinite(b.centre[1]) &&
+                         std::isfinite(b.centre[2]));
+    if (!whole) {
+      const double dy = j + 0.5 - b.centre[1], dz = k + 0.5 - b.centre[2];
+      const double left = ball * ball - dy * dy - dz * dz;
+      if (left < 0.0) return false;
+      const double half = std::sqrt(left);
+      i0 = std::max(i0, static_cast<int>(std::floor(b.centre[0] - half - 0.5)));
+      i1 = std::min(i1, static_cast<int>(std::ceil(b.centre[0] + half - 0.5)) + 1);
+    }
+    return i0 < i1;
+  }
+
   void Coupler::begin(const std::vector<Sphere> &spheres, LB::FluidBlock &grid,
                       const double force_ext[3])
   {
-    const bool first = !grid.has_force_field();
     grid.enable_force_field();
     grid_ = &grid;
     double *field[3] = {grid.force_field(0), grid.force_field(1), grid.force_field(2)};
     unsigned char *rows = grid.forced_rows();
-    if (first || previous_boxes_.empty()) {
-      // a field read from a restart file, or the first step: clear it all
+    if (!field_cleared_) {
+      // a field read from a restart file, or the first step: clear it all (afterwards only the
+      // nodes the last step spread to are cleared)
       for (int c = 0; c < 3; c++) std::fill(field[c], field[c] + grid.nodes(), 0.0);
       std::fill(rows, rows + static_cast<std::size_t>(n_[1]) * n_[2], 0);
+      field_cleared_ = true;
+      previous_boxes_.clear();
     }
-    // the nodes of a box row within its ball (all of the row if the box has no centre)
-    auto ball_range = [](const Box &b, int j, int k, int &i0, int &i1) {
-      i0 = b.lo[0], i1 = b.hi[0];
-      const bool whole = !(std::isfinite(b.centre[0]) && std::isfinite(b.centre[1]) &&
-                           std::isfinite(b.centre[2]));
-      if (!whole) {
-        const double dy = j + 0.5 - b.centre[1], dz = k + 0.5 - b.centre[2];
-        const double left = b.ball * b.ball - dy * dy - dz * dz;
-        if (left < 0.0) return false;
-        const double half = std::sqrt(left);
-        i0 = std::max(i0, static_cast<int>(std::floor(b.centre[0] - half - 0.5)));
-        i1 = std::min(i1, static_cast<int>(std::ceil(b.centre[0] + half - 0.5)) + 1);
-      }
-      return i0 < i1;
-    };
     // the last step spread only to nodes of its window balls (a stencil node with a weight lies
     // within R - r_d + w sqrt(3) of the centre): clear those
     for (const Box &b : previous_boxes_)
@@ -131,7 +146,7 @@ namespace IB {
         for (int j = b.lo[1]; j < b.hi[1]; j++) {
           rows[j + static_cast<std::size_t>(n_[1]) * k] = 0;
           int i0, i1;
-          if (!ball_range(b, j, k, i0, i1)) continue;
+          if (!ball_range(b, b.ball, j, k, i0, i1)) continue;
           const std::size_t f = findex(0, j, k);
           for (int c = 0; c < 3; c++) std::fill(field[c] + f + i0, field[c] + f + i1, 0.0);
         }
@@ -147,11 +162,33 @@ namespace IB {
       add_boxes(static_cast<int>(s), spheres[s]);
       relevant[s] = boxes_.size() > before;
     }
+    // the faces whose halo a stencil may read: a sphere within R + support + halo of the plane
+    // (the plane's global index reduced to the period, so that both neighbours test the same one)
+    for (int d = 0; d < 3; d++)
+      for (int side = 0; side < 2; side++) {
+        long plane = lo_[d] + (side == 0 ? 0 : n_[d]);
+        if (periodic_[d]) plane %= global_[d];
+        bool needed = false;
+        for (const Sphere &sp : spheres) {
+          double dist = sp.x[d] - static_cast<double>(plane);
+          if (periodic_[d]) dist -= global_[d] * std::round(dist / global_[d]);
+          if (std::fabs(dist) < sp.radius + kernel_support(options_.kernel) + halo_ + 1.0) {
+            needed = true;
+            break;
+          }
+        }
+        face_needed_[d][side] = needed;
+      }
 
     // u* from the streamed populations, at the local nodes of each box within the ball that any
-    // kernel of its markers reaches (R - r_d + w sqrt(3)) or any cell inside the sphere touches
+    // kernel of its markers reaches (R - r_d + w sqrt(3)) or any cell inside the sphere touches;
+    // the force lanes of the records cleared for the spreading
+    isolated_.assign(spheres.size(), 1);
+    if (++stamp_ == 0) std::fill(claim_.begin(), claim_.end(), 0), stamp_ = 1;
+    const std::uint64_t stamp = static_cast<std::uint64_t>(stamp_) << 32;
     for (Box &b : boxes_) {
       const Sphere &sp = spheres[b.sphere];
+      const std::uint64_t mine = stamp | static_cast<std::uint32_t>(b.sphere);
       b.ball = std::max(sp.radius - options_.retraction +
                             kernel_support(options_.kernel) * std::sqrt(3.0),
                         sp.radius + kHalfDiagonal) +
@@ -160,27 +197,57 @@ namespace IB {
         for (int j = b.lo[1]; j < b.hi[1]; j++) {
           // only a row that meets the ball can get a force (and the kernel reads the field there)
           int i0, i1;
-          if (!ball_range(b, j, k, i0, i1)) continue;
+          if (!ball_range(b, b.ball, j, k, i0, i1)) continue;
           rows[j + static_cast<std::size_t>(n_[1]) * k] = 1;
           span_rho_.resize(i1 - i0);
           span_mom_.resize(3 * (i1 - i0));
           grid.incoming_moments_span(i0, i1, j, k, span_rho_.data(), span_mom_.data());
-          for (int i = i0; i < i1; i++) {
+          const std::size_t w0 = windex(i0, j, k);
+          double *record = &window_[kRecord * w0];
+          std::uint64_t *claim = &claim_[w0];
+          for (int i = i0; i < i1; i++, record += kRecord, claim++) {
+            if ((*claim & ~0xffffffffull) == stamp && *claim != mine)
+              isolated_[b.sphere] = isolated_[*claim & 0xffffffffull] = 0;
+            *claim = mine;
             const double rho = span_rho_[i - i0];
-            const std::size_t w = windex(i, j, k);
-            rho_[w] = rho;
-            half_inv_rho_[w] = 0.5 / rho;
-            for (int d = 0; d < 3; d++)
-              u_[3 * w + d] = (span_mom_[3 * (i - i0) + d] + 0.5 * force_ext[d]) / rho;
+            for (int d = 0; d < 3; d++) {
+              record[kU + d] = (span_mom_[3 * (i - i0) + d] + 0.5 * force_ext[d]) / rho;
+              record[kF + d] = 0.0;
+            }
+            record[kHalfInvRho] = 0.5 / rho;
+            record[kRho] = rho;
           }
         }
     }
 
-    // the markers whose stencil touches a local node
-    for (std::size_t s = 0; s < spheres.size(); s++) {
-      const Sphere &sp = spheres[s];
-      const double rm = sp.radius - options_.retraction;
+    if (points_ == 3)
+      make_markers<3>(relevant);
+    else
+      make_markers<4>(relevant);
+    previous_boxes_ = boxes_;
+  }
+
+  namespace {
+    // std::lround(x) (halves away from zero) without the library call, for |x| < 2^62
+    inline long round_half_away(double x)
+    {
+      const long t = static_cast<long>(x);    // toward zero, exact
+      const double frac = x - static_cast<double>(t);    // exact
+      return t + (frac >= 0.5 ? 1 : 0) - (frac <= -0.5 ? 1 : 0);
+    }
+  }    // namespace
+
+  // the markers whose stencil touches a local node, in the order of the spheres and of their
+  // unit markers
+  template <int P> void Coupler::make_markers(const std::vector<char> &relevant)
+  {
+    const int stride[3] = {kRecord, kRecord * wn_[0], kRecord * wn_[0] * wn_[1]};
+    first_marker_.assign(spheres_.size() + 1, 0);
+    for (std::size_t s = 0; s < spheres_.size(); s++) {
+      first_marker_[s] = markers_.size();
       if (!relevant[s]) continue;
+      const Sphere &sp = spheres_[s];
+      const double rm = sp.radius - options_.retraction;
       const int count = marker_count(sp.radius, 1.0, options_.retraction);
       const double dv = 4.0 * kPi * rm * rm / count;
       auto found = directions_.find(count);
@@ -188,10 +255,10 @@ namespace IB {
         found = directions_.emplace(count, unit_sphere_markers(count)).first;
       const std::vector<Point> &dirs = found->second;
       for (int m = 0; m < count; m++) {
-        Marker mk;
-        mk.sphere = static_cast<int>(s);
-        mk.dv = dv;
-        bool touches = true, home = true;
+        if (markers_.size() == markers_.capacity()) markers_.reserve(2 * markers_.size() + 64);
+        markers_.emplace_back();
+        Marker &mk = markers_.back();
+        bool touches = true, home = true, full = true;
         double x[3];
         for (int d = 0; d < 3; d++) {
           mk.r[d] = rm * dirs[m][d];
@@ -199,35 +266,49 @@ namespace IB {
         }
         for (int d = 0; d < 3 && touches; d++) {
           const long g0 = options_.kernel == DeltaKernel::Roma3
-              ? std::lround(x[d] - 0.5) - 1
+              ? round_half_away(x[d] - 0.5) - 1
               : static_cast<long>(std::floor(x[d] - 0.5)) - 1;
           bool any = false;
-          for (int p = 0; p < points_; p++) {
+          unsigned wmask = 0, omask = 0;
+          for (int p = 0; p < P; p++) {
             const long g = g0 + p;
-            mk.weight[d][p] = phi(options_.kernel, x[d] - (g + 0.5));
-            mk.window[d][p] = window_index(d, g);
-            mk.own[d][p] = own_index(d, g);
-            any |= mk.own[d][p] >= 0 && mk.weight[d][p] != 0.0;
+            const double w = phi(options_.kernel, x[d] - (g + 0.5));
+            const int wi = window_index(d, g), oi = own_index(d, g);
+            mk.weight[d][p] = w;
+            mk.window[d][p] = wi >= 0 ? wi * stride[d] : 0;
+            mk.own[d][p] = oi >= 0 ? (oi + halo_) * stride[d] : 0;
+            if (wi >= 0) wmask |= 1u << p;
+            if (oi >= 0) omask |= 1u << p;
+            full &= wi >= 0 && oi >= 0;
+            any |= oi >= 0 && w != 0.0;
           }
-          for (int p = points_; p < 4; p++) {
+          for (int p = P; p < 4; p++) {
             mk.weight[d][p] = 0.0;
-            mk.window[d][p] = mk.own[d][p] = -1;
+            mk.window[d][p] = mk.own[d][p] = 0;
           }
+          mk.wmask[d] = static_cast<unsigned char>(wmask);
+          mk.omask[d] = static_cast<unsigned char>(omask);
           touches = any;
           home &= own_index(d, static_cast<long>(std::floor(x[d]))) >= 0;
         }
-        if (!touches) continue;
+        if (!touches) {
+          markers_.pop_back();
+          continue;
+        }
+        mk.sphere = static_cast<int>(s);
+        mk.dv = dv;
         mk.home = home;
+        mk.full = full;
         double wr[3];
         cross(sp.omega, mk.r, wr);
         for (int d = 0; d < 3; d++) {
           mk.ub[d] = sp.v[d] + wr[d];
           mk.force[d] = mk.dforce[d] = 0.0;
         }
-        markers_.push_back(mk);
+        mk.dforce[3] = 0.0;
       }
     }
-    previous_boxes_ = boxes_;
+    first_marker_[spheres_.size()] = markers_.size();
   }
 
   namespace {
@@ -360,10 +441,11 @@ namespace IB {
             grid.shift_incoming(x.second, y.second, z.second, du);
             // the window (read by the markers and the inner sums) moves with the populations
             // (outside the balls begin loaded it is not read)
-            const std::size_t w = windex(x.second, y.second, z.second);
-            for (int e = 0; e < 3; e++) u_[3 * w + e] += du[e];
+            double *record = &window_[kRecord * windex(x.second, y.second, z.second)];
+            for (int e = 0; e < 3; e++) record[kU + e] += du[e];
             // what this changes in the inner integrals of the spheres the node is in
-            const double mom[3] = {rho_[w] * du[0], rho_[w] * du[1], rho_[w] * du[2]};
+            const double rho = record[kRho];
+            const double mom[3] = {rho * du[0], rho * du[1], rho * du[2]};
             for (std::size_t c = 0; c < near.size(); c++) {
               if (inner[c] == 0.0) continue;
               double dt[3], l[3];
@@ -381,46 +463,43 @@ namespace IB {
 
   void Coupler::iterate(LB::FluidBlock &grid)
   {
+    grid_ = &grid;
     if (points_ == 3)
-      iterate_points<3>(grid);
+      iterate_points<3>();
     else
-      iterate_points<4>(grid);
+      iterate_points<4>();
   }
 
-  // the passes with the kernel's width P known to the compiler (the stencil loops unrolled)
-  template <int P> void Coupler::iterate_points(LB::FluidBlock &grid)
+  // the passes with the kernel's width P known to the compiler (the stencil loops unrolled). A node's
+  // record is read and written as 4-lane vectors (Lane): lane by lane the arithmetic, and its
+  // order, is the one of the scalar loops over the three components.
+  template <int P> void Coupler::iterate_points()
   {
+    typedef double Lanes __attribute__((vector_size(4 * sizeof(double))));
+    constexpr std::size_t kLanes = sizeof(Lanes);
     slip_ = 0.0;
-    // The fields through pointers that alias nothing else, the strides in registers: the compiler
-    // may keep everything but the stencil's values out of memory (the arithmetic, and its order,
-    // is the one of the plain loops: the same bits).
-    const std::size_t wx = wn_[0], wy = static_cast<std::size_t>(wn_[0]) * wn_[1];
     double slip_max = 0.0;
-    // interpolate the velocity of the last pass to every marker
-    {
-    const double *__restrict u_in = u_.data();
-    for (Marker &mk : markers_) {
-      double U0 = 0.0, U1 = 0.0, U2 = 0.0;
+    // a point of the stencil with a node (the marker's mask), known true for a full stencil
+    auto has = [](auto full, unsigned char mask, int p) { return full || (mask >> p & 1u); };
+    // interpolate the velocity of the last pass to a marker
+    const double *window = window_.data();
+    auto interpolate = [&](Marker &mk, auto full) {
+      Lanes U = {0.0, 0.0, 0.0, 0.0};
       for (int c = 0; c < P; c++) {
-        const int wk = mk.window[2][c];
-        if (wk < 0) continue;
+        if (!has(full, mk.wmask[2], c)) continue;
+        const double *plane = window + mk.window[2][c];
         for (int b = 0; b < P; b++) {
-          const int wj = mk.window[1][b];
-          if (wj < 0) continue;
+          if (!has(full, mk.wmask[1], b)) continue;
           const double wbc = mk.weight[2][c] * mk.weight[1][b];
-          const double *__restrict row = u_in + 3 * (wk * wy + wj * wx);
+          const double *row = plane + mk.window[1][b];
           for (int a = 0; a < P; a++) {
-            const int wi = mk.window[0][a];
-            if (wi < 0) continue;
-            const double w = wbc * mk.weight[0][a];
-            const double *__restrict node = row + 3 * wi;
-            U0 += w * node[0];
-            U1 += w * node[1];
-            U2 += w * node[2];
+            if (!has(full, mk.wmask[0], a)) continue;
+            Lanes u;
+            std::memcpy(&u, row + mk.window[0][a], kLanes);
+            U += (wbc * mk.weight[0][a]) * u;
           }
         }
       }
-      const double U[3] = {U0, U1, U2};
       double slip = 0.0;
       for (int d = 0; d < 3; d++) {
         mk.dforce[d] = 2.0 * (mk.ub[d] - U[d]);
@@ -428,50 +507,77 @@ namespace IB {
         slip += (mk.ub[d] - U[d]) * (mk.ub[d] - U[d]);
       }
       slip_max = std::max(slip_max, std::sqrt(slip));
-    }
-    }
-    slip_ = slip_max;
-    // spread this pass's forces to the local nodes, and correct their velocity
-    double *__restrict f0 = grid.force_field(0);
-    double *__restrict f1 = grid.force_field(1);
-    double *__restrict f2 = grid.force_field(2);
-    double *__restrict u_out = u_.data();
-    const double *__restrict hir = half_inv_rho_.data();
-    const std::size_t fx = n_[0] + 2, fy = fx * (n_[1] + 2);
-    const int h = halo_;
-    for (const Marker &mk : markers_) {
-      const double df0 = mk.dforce[0], df1 = mk.dforce[1], df2 = mk.dforce[2], dv = mk.dv;
+    };
+    // spread a marker's force of this pass to the local nodes (lanes kF), and correct their
+    // velocity
+    double *records = window_.data();
+    auto spread = [&](const Marker &mk, auto full) {
+      Lanes df;    // the fourth lane zero
+      std::memcpy(&df, mk.dforce, kLanes);
+      const double dv = mk.dv;
       for (int c = 0; c < P; c++) {
-        const int k = mk.own[2][c];
-        if (k < 0) continue;
+        if (!has(full, mk.omask[2], c)) continue;
+        double *plane = records + mk.own[2][c];
         for (int b = 0; b < P; b++) {
-          const int j = mk.own[1][b];
-          if (j < 0) continue;
+          if (!has(full, mk.omask[1], b)) continue;
           const double wbc = mk.weight[2][c] * mk.weight[1][b] * dv;
-          // findex(0, j, k) and windex(0, j, k)
-          const std::size_t frow = (k + 1) * fy + (j + 1) * fx + 1;
-          const std::size_t wrow = (k + h) * wy + (j + h) * wx + h;
+          double *row = plane + mk.own[1][b];
           for (int a = 0; a < P; a++) {
-            const int i = mk.own[0][a];
-            if (i < 0) continue;
-            const double w = wbc * mk.weight[0][a];
-            const std::size_t fi = frow + i, wi = wrow + i;
-            const double hr = hir[wi];
-            const double g0 = w * df0, g1 = w * df1, g2 = w * df2;
-            f0[fi] += g0;
-            u_out[3 * wi] += g0 * hr;
-            f1[fi] += g1;
-            u_out[3 * wi + 1] += g1 * hr;
-            f2[fi] += g2;
-            u_out[3 * wi + 2] += g2 * hr;
+            if (!has(full, mk.omask[0], a)) continue;
+            double *record = row + mk.own[0][a];
+            const Lanes g = (wbc * mk.weight[0][a]) * df;
+            const double hr = record[kHalfInvRho];
+            Lanes u, f;
+            std::memcpy(&u, record + kU, kLanes);
+            std::memcpy(&f, record + kF, kLanes);
+            u += g * hr;
+            f += g;
+            std::memcpy(record + kU, &u, kLanes);
+            std::memcpy(record + kF, &f, kLanes);
           }
         }
       }
+    };
+    auto interpolate_sphere = [&](std::size_t s) {
+      for (std::size_t m = first_marker_[s]; m < first_marker_[s + 1]; m++)
+        markers_[m].full ? interpolate(markers_[m], std::true_type{})
+                         : interpolate(markers_[m], std::false_type{});
+    };
+    // Every marker interpolates the velocity of the last pass before any marker spreads into the
+    // nodes it reads: first the spheres that share nodes with others, then sphere by sphere the
+    // isolated ones (which read and write only their own ball) followed by each sphere's
+    // spreading, in the order of the markers, so that every node gets its terms in the same order.
+    const std::size_t ns = spheres_.size();
+    for (std::size_t s = 0; s < ns; s++)
+      if (!isolated_[s]) interpolate_sphere(s);
+    for (std::size_t s = 0; s < ns; s++) {
+      if (isolated_[s]) interpolate_sphere(s);
+      for (std::size_t m = first_marker_[s]; m < first_marker_[s + 1]; m++)
+        markers_[m].full ? spread(markers_[m], std::true_type{})
+                         : spread(markers_[m], std::false_type{});
     }
+    slip_ = slip_max;
+  }
+
+  // the force density spread so far into the block's force field, at the nodes of the balls
+  void Coupler::store_force(LB::FluidBlock &grid) const
+  {
+    double *field[3] = {grid.force_field(0), grid.force_field(1), grid.force_field(2)};
+    for (const Box &b : boxes_)
+      for (int k = b.lo[2]; k < b.hi[2]; k++)
+        for (int j = b.lo[1]; j < b.hi[1]; j++) {
+          int i0, i1;
+          if (!ball_range(b, b.ball, j, k, i0, i1)) continue;
+          const std::size_t f = findex(0, j, k);
+          const double *record = &window_[kRecord * windex(i0, j, k)];
+          for (int i = i0; i < i1; i++, record += kRecord)
+            for (int c = 0; c < 3; c++) field[c][f + i] = record[kF + c];
+        }
   }
 
   void Coupler::accumulate()
   {
+    if (grid_ && !boxes_.empty()) store_force(*grid_);
     for (const Marker &mk : markers_) {
       if (!mk.home) continue;
       double f[3], t[3];
@@ -485,46 +591,47 @@ namespace IB {
     }
     for (const Box &b : boxes_) {
       const Sphere &sp = spheres_[b.sphere];
-      ExactSum *s = &sums_[kSums * b.sphere];
+      // the box's terms into local sums (kept in registers), added to the sphere's at the end:
+      // integer sums, the same bits in any grouping
+      ExactSum mom_sum[3], ang_sum[3], volume_sum;
       // only the nodes within R + half a cell diagonal of the centre can have alpha > 0: the
       // others are skipped per row (with a margin, so that every node with alpha > 0 is summed
       // exactly as before, whatever the rounding of the local centre)
       const double ball = sp.radius + kHalfDiagonal + 1e-6;
-      const bool whole = !(std::isfinite(b.centre[0]) && std::isfinite(b.centre[1]) &&
-                           std::isfinite(b.centre[2]));
       for (int k = b.lo[2]; k < b.hi[2]; k++)
         for (int j = b.lo[1]; j < b.hi[1]; j++) {
-          int i0 = b.lo[0], i1 = b.hi[0];
-          if (!whole) {
-            const double dy = j + 0.5 - b.centre[1], dz = k + 0.5 - b.centre[2];
-            const double left = ball * ball - dy * dy - dz * dz;
-            if (left < 0.0) continue;
-            const double half = std::sqrt(left);
-            i0 = std::max(i0, static_cast<int>(std::floor(b.centre[0] - half - 0.5)));
-            i1 = std::min(i1, static_cast<int>(std::ceil(b.centre[0] + half - 0.5)) + 1);
+          int i0, i1;
+          if (!ball_range(b, ball, j, k, i0, i1)) continue;
+          // centre - node, nearest image, in y and z for the row
+          double dyz[2];
+          for (int e = 1; e < 3; e++) {
+            dyz[e - 1] = sp.x[e] - ((e == 1 ? lo_[1] + j : lo_[2] + k) + 0.5);
+            if (periodic_[e]) dyz[e - 1] -= global_[e] * std::round(dyz[e - 1] / global_[e]);
           }
-          for (int i = i0; i < i1; i++) {
-            const int g[3] = {lo_[0] + i, lo_[1] + j, lo_[2] + k};
-            double d[3];    // centre - node, nearest image
-            for (int e = 0; e < 3; e++) {
-              d[e] = sp.x[e] - (g[e] + 0.5);
-              if (periodic_[e]) d[e] -= global_[e] * std::round(d[e] / global_[e]);
-            }
+          const double *record = &window_[kRecord * windex(i0, j, k)];
+          for (int i = i0; i < i1; i++, record += kRecord) {
+            double d[3] = {sp.x[0] - ((lo_[0] + i) + 0.5), dyz[0], dyz[1]};
+            if (periodic_[0]) d[0] -= global_[0] * std::round(d[0] / global_[0]);
             const double alpha = solid_fraction(d, sp.radius);
             if (alpha == 0.0) continue;
-            const std::size_t w = windex(i, j, k);
-            const double mom[3] = {rho_[w] * u_[3 * w], rho_[w] * u_[3 * w + 1],
-                                   rho_[w] * u_[3 * w + 2]};
+            const double rho = record[kRho];
+            const double mom[3] = {rho * record[kU], rho * record[kU + 1], rho * record[kU + 2]};
             const double r[3] = {-d[0], -d[1], -d[2]};
             double l[3];
             cross(r, mom, l);
             for (int e = 0; e < 3; e++) {
-              s[kInnerMomentum + e].add(alpha * mom[e]);
-              s[kInnerAngular + e].add(alpha * l[e]);
+              mom_sum[e].add(alpha * mom[e]);
+              ang_sum[e].add(alpha * l[e]);
             }
-            s[kInnerVolume].add(alpha);
+            volume_sum.add(alpha);
           }
         }
+      ExactSum *s = &sums_[kSums * b.sphere];
+      for (int e = 0; e < 3; e++) {
+        s[kInnerMomentum + e] += mom_sum[e];
+        s[kInnerAngular + e] += ang_sum[e];
+      }
+      s[kInnerVolume] += volume_sum;
     }
   }
 
@@ -567,8 +674,7 @@ namespace IB {
 
   std::size_t Coupler::memory_bytes() const
   {
-    return (u_.capacity() + rho_.capacity() + half_inv_rho_.capacity() + span_rho_.capacity() +
-            span_mom_.capacity()) *
+    return (window_.capacity() + span_rho_.capacity() + span_mom_.capacity()) *
         sizeof(double) +
         markers_.capacity() * sizeof(Marker) +
         (boxes_.capacity() + previous_boxes_.capacity()) * sizeof(Box) +
@@ -603,7 +709,7 @@ namespace IB {
     for (int c = 0; c < 3; c++)
       for (int k = lo[2]; k < hi[2]; k++)
         for (int j = lo[1]; j < hi[1]; j++)
-          for (int i = lo[0]; i < hi[0]; i++) buffer[m++] = u_[3 * windex(i, j, k) + c];
+          for (int i = lo[0]; i < hi[0]; i++) buffer[m++] = window_[kRecord * windex(i, j, k) + c];
   }
 
   void Coupler::unpack_halo(int dim, int side, const double *buffer)
@@ -616,7 +722,7 @@ namespace IB {
     for (int c = 0; c < 3; c++)
       for (int k = lo[2]; k < hi[2]; k++)
         for (int j = lo[1]; j < hi[1]; j++)
-          for (int i = lo[0]; i < hi[0]; i++) u_[3 * windex(i, j, k) + c] = buffer[m++];
+          for (int i = lo[0]; i < hi[0]; i++) window_[kRecord * windex(i, j, k) + c] = buffer[m++];
   }
 
   void Coupler::copy_periodic(int dim)

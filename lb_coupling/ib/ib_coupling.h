@@ -13,6 +13,7 @@
 #include "fluid_grid.h"
 #include "markers.h"
 
+#include <cstdint>
 #include <map>
 #include <vector>
 
@@ -66,12 +67,14 @@ namespace IB {
   //  iterate:    (repeated) U_m = sum_x u(x) delta(x - X_m) at each marker; dF_m = 2 (U_b - U_m)
   //              with U_b = V + Omega x r_m the rigid-body velocity of the surface, since the Guo
   //              scheme's velocity is u = u* + F / (2 rho); F_m += dF_m; the node force density
-  //              f(x) += sum_m dF_m delta(x - X_m) dV_m goes into the block's force field, and
+  //              f(x) += sum_m dF_m delta(x - X_m) dV_m is summed in the velocity window, and
   //              u(x) += f / (2 rho) prepares the next pass. Between passes the caller exchanges the
-  //              velocity halo (pack_face / unpack_halo / copy_periodic, width halo()).
-  //  accumulate: the sums above over the markers homed here (the nearest node is local) and the
-  //              local nodes, with the solid volume fraction alpha of each node's cell from the signed
-  //              distance at its 8 corners (the level-set estimate of Kempe & Froehlich 2012).
+  //              velocity halo (pack_face / unpack_halo / copy_periodic, width halo(), only the
+  //              faces with face_needed).
+  //  accumulate: f(x) into the block's force field; the sums above over the markers homed here
+  //              (the nearest node is local) and the local nodes, with the solid volume fraction
+  //              alpha of each node's cell from the signed distance at its 8 corners (the
+  //              level-set estimate of Kempe & Froehlich 2012).
   //  loads:      after the reduction, force = -sum F_m dV_m + d/dt sum alpha rho u and torque alike
   //              (the inner-fluid correction: the fluid inside the sphere keeps its own momentum, which
   //              makes density ratios down to 1 stable).
@@ -80,9 +83,19 @@ namespace IB {
   // on any decomposition.
   class Coupler {
    public:
+    // One record of the velocity window per node, 8 doubles (a cache line): what a pass reads and
+    // writes at a node together, u* and 1 / (2 rho) for the interpolation and the velocity update,
+    // the force density spread this step, and rho. Spreading adds w dF to lanes 4 .. 6 and
+    // w dF / (2 rho) to lanes 0 .. 2 as 4-lane vectors, dF's fourth lane zero: lanes 3 and 7 are
+    // unchanged (x + 0 = x).
+    enum Lane { kU = 0, kHalfInvRho = 3, kF = 4, kRho = 7, kRecord = 8 };
     // global_n: lattice size; lo, n: the nodes this block owns (global index lo .. lo + n - 1)
     Coupler(const int global_n[3], const bool periodic[3], const int lo[3], const int n[3],
             const CouplingOptions &options);
+
+    // largest block (halo of the window included) a coupler takes: the passes address the window
+    // with int offsets
+    static constexpr std::size_t max_window_nodes() { return 0x7fffffff / kRecord; }
 
     // halo width of the velocity window: a marker whose stencil touches a local node reads nodes up
     // to this far outside (2 for Roma3, 3 for Peskin4)
@@ -127,6 +140,10 @@ namespace IB {
     void pack_face(int dim, int side, double *buffer) const;
     void unpack_halo(int dim, int side, const double *buffer);
     void copy_periodic(int dim);
+    // whether the halo across face (dim, side) may be read this step: some sphere (of begin's
+    // list) comes within reach of the face's plane. Both neighbours decide the same from the same
+    // spheres and plane, so the exchange of a face no stencil reads can be left out on both sides.
+    bool face_needed(int dim, int side) const { return face_needed_[dim][side < 0 ? 0 : 1]; }
 
     // inner integrals of the last step by tag, for restart files (7 values: momentum, angular, volume)
     std::map<long, std::vector<double>> &previous_inner() { return previous_; }
@@ -144,25 +161,30 @@ namespace IB {
       double centre[3];    // the sphere's centre in local node coordinates (this image)
       double ball;         // radius of the nodes begin loads into the window (and spreading reaches)
     };
+    // A marker as the passes read it: the kernel weights per dimension, and per dimension the
+    // node offsets (in window records, stride of the dimension included) of the points it
+    // interpolates from (window, from the first halo layer) and spreads to (its own nodes),
+    // with a bit per point in wmask / omask where there is such a node (none beyond a wall, no
+    // own node outside the block).
     struct Marker {
-      int sphere;
-      bool home;
-      double dv;                       // volume of the marker, 4 pi (R - r_d)^2 / N_m
-      double r[3];                     // offset from the centre
+      double dforce[4];                // this pass (the fourth lane zero: see Record)
       double ub[3];                    // rigid-body velocity of the surface
       double force[3];                 // accumulated force density
-      double dforce[3];                // this pass
       double weight[3][4];             // kernel weights per dimension
-      int window[3][4];                // window position per dimension (from the first halo layer),
-                                       // -1: no node (beyond a wall)
-      int own[3][4];                   // local own index per dimension, -1: not local
+      int window[3][4];                // window record offset per dimension
+      int own[3][4];                   // record offset of the own node per dimension
+      unsigned char wmask[3], omask[3];
+      bool full;                       // every point of the stencil read and written
+      bool home;
+      int sphere;
+      double dv;                       // volume of the marker, 4 pi (R - r_d)^2 / N_m
+      double r[3];                     // offset from the centre
     };
-
     CouplingOptions options_;
     int global_[3], lo_[3], n_[3], halo_, points_;
     bool periodic_[3];
     int wn_[3];                        // window size per dimension
-    std::vector<double> u_, rho_, half_inv_rho_;    // window fields (u: 3 per node)
+    std::vector<double> window_;       // window records (Lane), kRecord per node
     std::vector<Box> boxes_, previous_boxes_;
     std::vector<Marker> markers_;
     std::vector<Sphere> spheres_;
@@ -171,12 +193,23 @@ namespace IB {
     std::map<int, std::vector<Point>> directions_;    // unit markers by count
     std::map<long, std::vector<double>> previous_;
     double slip_ = 0.0;
+    bool field_cleared_ = false;
+    // per sphere: its markers first_marker_[s] .. first_marker_[s + 1] - 1, and whether no other
+    // sphere's ball shares a local node with its ball (then a pass interpolates and spreads its
+    // markers in one go, while they are in cache)
+    std::vector<std::size_t> first_marker_;
+    std::vector<char> isolated_;
+    // per window node: (step stamp << 32) | sphere of the last ball that loaded it this step
+    std::vector<std::uint64_t> claim_;
+    std::uint32_t stamp_ = 0;
+    bool face_needed_[3][2] = {{true, true}, {true, true}, {true, true}};    // the block's force field was cleared once (then per ball)
     LB::FluidBlock *grid_ = nullptr;
     std::vector<char> flowed_;    // per sphere: impulse_flow set its jump into the fluid this step
     bool flows(const Sphere &s, const double *jump) const;
 
     // index in the block's force field (FluidBlock::field_index, with the block's size cached)
     std::size_t findex(int i, int j, int k) const { return LB::node_index(n_, i, j, k); }
+    // node index in the window (records at kRecord times it)
     std::size_t windex(int i, int j, int k) const
     {
       return (static_cast<std::size_t>(k + halo_) * wn_[1] + (j + halo_)) * wn_[0] + (i + halo_);
@@ -204,7 +237,11 @@ namespace IB {
       }
       return (l >= -halo_ && l < n_[d] + halo_) ? static_cast<int>(l + halo_) : -1;
     }
-    template <int P> void iterate_points(LB::FluidBlock &grid);
+    template <int P> void iterate_points();
+    template <int P> void make_markers(const std::vector<char> &relevant);
+    // the nodes of box b's row (j, k) within its ball (all of the row if it has no centre)
+    static bool ball_range(const Box &b, double ball, int j, int k, int &i0, int &i1);
+    void store_force(LB::FluidBlock &grid) const;
     void add_boxes(int sphere, const Sphere &s);
     void offset(const Sphere &s, const long g[3], double d[3]) const;
     void impulse_velocity(const Sphere &s, const double d[3], const double dv[3],

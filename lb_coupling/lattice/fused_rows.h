@@ -331,6 +331,15 @@ namespace LB {
       }
     }
 
+    // x += c g for a lattice velocity component c of -1, 0 or 1
+    inline void add_velocity_term(int c, double g, double &x)
+    {
+      if (c > 0)
+        x += g;
+      else if (c < 0)
+        x -= g;
+    }
+
     // Density and momentum of the 19 populations src[q][i] (+ shift[q]) of each node of a row of n:
     // the streamed populations the next collision sees, for the immersed boundary.
     template <typename Real>
@@ -342,11 +351,13 @@ namespace LB {
         double r = 0.0, x = 0.0, y = 0.0, z = 0.0;
 #pragma GCC unroll 19
         for (int q = 0; q < Q; q++) {
+          // x += c g term by term with c = 0, +1, -1 known: the same bits as the products for
+          // finite g (x + 0 g = x, x is never -0), without the products by zero
           const double g = static_cast<double>(src[q][i]) + shift[q];
           r += g;
-          x += D3Q19::c[q][0] * g;
-          y += D3Q19::c[q][1] * g;
-          z += D3Q19::c[q][2] * g;
+          add_velocity_term(D3Q19::c[q][0], g, x);
+          add_velocity_term(D3Q19::c[q][1], g, y);
+          add_velocity_term(D3Q19::c[q][2], g, z);
         }
         rho[i] = r;
         mom[3 * i] = x;
