@@ -9,7 +9,6 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 
 namespace WETLB {
 namespace IB {
@@ -258,7 +257,7 @@ namespace IB {
         if (markers_.size() == markers_.capacity()) markers_.reserve(2 * markers_.size() + 64);
         markers_.emplace_back();
         Marker &mk = markers_.back();
-        bool touches = true, home = true, full = true;
+        bool touches = true, home = true;
         double x[3];
         for (int d = 0; d < 3; d++) {
           mk.r[d] = rm * dirs[m][d];
@@ -279,7 +278,6 @@ namespace IB {
             mk.own[d][p] = oi >= 0 ? (oi + halo_) * stride[d] : 0;
             if (wi >= 0) wmask |= 1u << p;
             if (oi >= 0) omask |= 1u << p;
-            full &= wi >= 0 && oi >= 0;
             any |= oi >= 0 && w != 0.0;
           }
           for (int p = P; p < 4; p++) {
@@ -298,7 +296,6 @@ namespace IB {
         mk.sphere = static_cast<int>(s);
         mk.dv = dv;
         mk.home = home;
-        mk.full = full;
         double wr[3];
         cross(sp.omega, mk.r, wr);
         for (int d = 0; d < 3; d++) {
@@ -479,21 +476,21 @@ namespace IB {
     constexpr std::size_t kLanes = sizeof(Lanes);
     slip_ = 0.0;
     double slip_max = 0.0;
-    // a point of the stencil with a node (the marker's mask), known true for a full stencil
-    auto has = [](auto full, unsigned char mask, int p) { return full || (mask >> p & 1u); };
+    // a point of the stencil with a node (the marker's mask)
+    auto has = [](unsigned char mask, int p) { return (mask >> p & 1u) != 0; };
     // interpolate the velocity of the last pass to a marker
     const double *window = window_.data();
-    auto interpolate = [&](Marker &mk, auto full) {
+    auto interpolate = [&](Marker &mk) {
       Lanes U = {0.0, 0.0, 0.0, 0.0};
       for (int c = 0; c < P; c++) {
-        if (!has(full, mk.wmask[2], c)) continue;
+        if (!has(mk.wmask[2], c)) continue;
         const double *plane = window + mk.window[2][c];
         for (int b = 0; b < P; b++) {
-          if (!has(full, mk.wmask[1], b)) continue;
+          if (!has(mk.wmask[1], b)) continue;
           const double wbc = mk.weight[2][c] * mk.weight[1][b];
           const double *row = plane + mk.window[1][b];
           for (int a = 0; a < P; a++) {
-            if (!has(full, mk.wmask[0], a)) continue;
+            if (!has(mk.wmask[0], a)) continue;
             Lanes u;
             std::memcpy(&u, row + mk.window[0][a], kLanes);
             U += (wbc * mk.weight[0][a]) * u;
@@ -511,19 +508,19 @@ namespace IB {
     // spread a marker's force of this pass to the local nodes (lanes kF), and correct their
     // velocity
     double *records = window_.data();
-    auto spread = [&](const Marker &mk, auto full) {
+    auto spread = [&](const Marker &mk) {
       Lanes df;    // the fourth lane zero
       std::memcpy(&df, mk.dforce, kLanes);
       const double dv = mk.dv;
       for (int c = 0; c < P; c++) {
-        if (!has(full, mk.omask[2], c)) continue;
+        if (!has(mk.omask[2], c)) continue;
         double *plane = records + mk.own[2][c];
         for (int b = 0; b < P; b++) {
-          if (!has(full, mk.omask[1], b)) continue;
+          if (!has(mk.omask[1], b)) continue;
           const double wbc = mk.weight[2][c] * mk.weight[1][b] * dv;
           double *row = plane + mk.own[1][b];
           for (int a = 0; a < P; a++) {
-            if (!has(full, mk.omask[0], a)) continue;
+            if (!has(mk.omask[0], a)) continue;
             double *record = row + mk.own[0][a];
             const Lanes g = (wbc * mk.weight[0][a]) * df;
             const double hr = record[kHalfInvRho];
@@ -540,8 +537,7 @@ namespace IB {
     };
     auto interpolate_sphere = [&](std::size_t s) {
       for (std::size_t m = first_marker_[s]; m < first_marker_[s + 1]; m++)
-        markers_[m].full ? interpolate(markers_[m], std::true_type{})
-                         : interpolate(markers_[m], std::false_type{});
+        interpolate(markers_[m]);
     };
     // Every marker interpolates the velocity of the last pass before any marker spreads into the
     // nodes it reads: first the spheres that share nodes with others, then sphere by sphere the
@@ -553,8 +549,7 @@ namespace IB {
     for (std::size_t s = 0; s < ns; s++) {
       if (isolated_[s]) interpolate_sphere(s);
       for (std::size_t m = first_marker_[s]; m < first_marker_[s + 1]; m++)
-        markers_[m].full ? spread(markers_[m], std::true_type{})
-                         : spread(markers_[m], std::false_type{});
+        spread(markers_[m]);
     }
     slip_ = slip_max;
   }

@@ -174,7 +174,6 @@ namespace IB {
       int window[3][4];                // window record offset per dimension
       int own[3][4];                   // record offset of the own node per dimension
       unsigned char wmask[3], omask[3];
-      bool full;                       // every point of the stencil read and written
       bool home;
       int sphere;
       double dv;                       // volume of the marker, 4 pi (R - r_d)^2 / N_m
