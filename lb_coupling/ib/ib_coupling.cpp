@@ -17,6 +17,7 @@ namespace IB {
     constexpr double kPi = 3.14159265358979323846;
     // half the diagonal of a cell: a node farther than this from the surface is fully in or out
     constexpr double kHalfDiagonal = 0.8660254037844387;
+    constexpr std::uint32_t kClaimMask = (1u << 24) - 1;    // the sphere of a claim
 
     void cross(const double a[3], const double b[3], double out[3])
     {
@@ -136,19 +137,15 @@ namespace IB {
       for (int c = 0; c < 3; c++) std::fill(field[c], field[c] + grid.nodes(), 0.0);
       std::fill(rows, rows + static_cast<std::size_t>(n_[1]) * n_[2], 0);
       field_cleared_ = true;
-      previous_boxes_.clear();
+      previous_rows_.clear();
     }
     // the last step spread only to nodes of its window balls (a stencil node with a weight lies
     // within R - r_d + w sqrt(3) of the centre): clear those
-    for (const Box &b : previous_boxes_)
-      for (int k = b.lo[2]; k < b.hi[2]; k++)
-        for (int j = b.lo[1]; j < b.hi[1]; j++) {
-          rows[j + static_cast<std::size_t>(n_[1]) * k] = 0;
-          int i0, i1;
-          if (!ball_range(b, b.ball, j, k, i0, i1)) continue;
-          const std::size_t f = findex(0, j, k);
-          for (int c = 0; c < 3; c++) std::fill(field[c] + f + i0, field[c] + f + i1, 0.0);
-        }
+    for (const Row &r : previous_rows_) {
+      rows[r.j + static_cast<std::size_t>(n_[1]) * r.k] = 0;
+      const std::size_t f = findex(0, r.j, r.k);
+      for (int c = 0; c < 3; c++) std::fill(field[c] + f + r.i0, field[c] + f + r.i1, 0.0);
+    }
 
     spheres_ = spheres;
     flowed_.assign(spheres.size(), 0);
@@ -179,51 +176,70 @@ namespace IB {
         face_needed_[d][side] = needed;
       }
 
-    // u* from the streamed populations, at the local nodes of each box within the ball that any
-    // kernel of its markers reaches (R - r_d + w sqrt(3)) or any cell inside the sphere touches;
-    // the force lanes of the records cleared for the spreading
-    isolated_.assign(spheres.size(), 1);
-    if (++stamp_ == 0) std::fill(claim_.begin(), claim_.end(), 0), stamp_ = 1;
-    const std::uint64_t stamp = static_cast<std::uint64_t>(stamp_) << 32;
-    for (Box &b : boxes_) {
+    // the rows of the balls: the nodes that any kernel of a box's markers reaches
+    // (R - r_d + w sqrt(3)) or any cell inside the sphere touches
+    rows_.clear();
+    for (std::size_t bi = 0; bi < boxes_.size(); bi++) {
+      Box &b = boxes_[bi];
       const Sphere &sp = spheres[b.sphere];
-      const std::uint64_t mine = stamp | static_cast<std::uint32_t>(b.sphere);
       b.ball = std::max(sp.radius - options_.retraction +
                             kernel_support(options_.kernel) * std::sqrt(3.0),
                         sp.radius + kHalfDiagonal) +
           1e-9;
       for (int k = b.lo[2]; k < b.hi[2]; k++)
         for (int j = b.lo[1]; j < b.hi[1]; j++) {
-          // only a row that meets the ball can get a force (and the kernel reads the field there)
           int i0, i1;
-          if (!ball_range(b, b.ball, j, k, i0, i1)) continue;
-          rows[j + static_cast<std::size_t>(n_[1]) * k] = 1;
-          span_rho_.resize(i1 - i0);
-          span_mom_.resize(3 * (i1 - i0));
-          grid.incoming_moments_span(i0, i1, j, k, span_rho_.data(), span_mom_.data());
-          const std::size_t w0 = windex(i0, j, k);
-          double *record = &window_[kRecord * w0];
-          std::uint64_t *claim = &claim_[w0];
-          for (int i = i0; i < i1; i++, record += kRecord, claim++) {
-            if ((*claim & ~0xffffffffull) == stamp && *claim != mine)
-              isolated_[b.sphere] = isolated_[*claim & 0xffffffffull] = 0;
-            *claim = mine;
-            const double rho = span_rho_[i - i0];
-            for (int d = 0; d < 3; d++) {
-              record[kU + d] = (span_mom_[3 * (i - i0) + d] + 0.5 * force_ext[d]) / rho;
-              record[kF + d] = 0.0;
-            }
-            record[kHalfInvRho] = 0.5 / rho;
-            record[kRho] = rho;
-          }
+          if (ball_range(b, b.ball, j, k, i0, i1))
+            rows_.push_back({static_cast<int>(bi), j, k, i0, i1});
         }
+    }
+    // u* from the streamed populations at the nodes of the rows (a row that meets a ball can get
+    // a force, and the kernel reads the field there), the force lanes of the records cleared for
+    // the spreading; the populations of the rows ahead prefetched (short rows of 19 streams).
+    // Each node claimed by the sphere whose ball loads it: a node claimed twice in a step makes
+    // both spheres not isolated.
+    isolated_.assign(spheres.size(), 1);
+    stamp_ = (stamp_ + 1) & 0xffu;
+    const std::uint32_t stamp = stamp_ << kClaimBits;
+    // more spheres than a claim can name: none counts as isolated
+    if (spheres.size() > kClaimMask) std::fill(isolated_.begin(), isolated_.end(), 0);
+    constexpr std::size_t kAhead = 2;    // rows prefetched ahead
+    for (std::size_t r = 0; r < std::min(kAhead, rows_.size()); r++)
+      grid.prefetch_incoming_span(rows_[r].i0, rows_[r].i1, rows_[r].j, rows_[r].k);
+    for (std::size_t r = 0; r < rows_.size(); r++) {
+      if (r + kAhead < rows_.size()) {
+        const Row &next = rows_[r + kAhead];
+        grid.prefetch_incoming_span(next.i0, next.i1, next.j, next.k);
+      }
+      const Row &row = rows_[r];
+      const int i0 = row.i0, i1 = row.i1, j = row.j, k = row.k, sphere = boxes_[row.box].sphere;
+      const std::uint32_t mine = stamp | (static_cast<std::uint32_t>(sphere) & kClaimMask);
+      rows[j + static_cast<std::size_t>(n_[1]) * k] = 1;
+      span_rho_.resize(i1 - i0);
+      span_mom_.resize(3 * (i1 - i0));
+      grid.incoming_moments_span(i0, i1, j, k, span_rho_.data(), span_mom_.data());
+      const std::size_t w0 = windex(i0, j, k);
+      double *record = &window_[kRecord * w0];
+      std::uint32_t *claim = &claim_[w0];
+      for (int i = i0; i < i1; i++, record += kRecord, claim++) {
+        if ((*claim & ~kClaimMask) == stamp && *claim != mine)
+          isolated_[sphere] = isolated_[*claim & kClaimMask] = 0;
+        *claim = mine;
+        const double rho = span_rho_[i - i0];
+        for (int d = 0; d < 3; d++) {
+          record[kU + d] = (span_mom_[3 * (i - i0) + d] + 0.5 * force_ext[d]) / rho;
+          record[kF + d] = 0.0;
+        }
+        record[kHalfInvRho] = 0.5 / rho;
+        record[kRho] = rho;
+      }
     }
 
     if (points_ == 3)
       make_markers<3>(relevant);
     else
       make_markers<4>(relevant);
-    previous_boxes_ = boxes_;
+    previous_rows_ = rows_;
   }
 
   namespace {
@@ -558,16 +574,12 @@ namespace IB {
   void Coupler::store_force(LB::FluidBlock &grid) const
   {
     double *field[3] = {grid.force_field(0), grid.force_field(1), grid.force_field(2)};
-    for (const Box &b : boxes_)
-      for (int k = b.lo[2]; k < b.hi[2]; k++)
-        for (int j = b.lo[1]; j < b.hi[1]; j++) {
-          int i0, i1;
-          if (!ball_range(b, b.ball, j, k, i0, i1)) continue;
-          const std::size_t f = findex(0, j, k);
-          const double *record = &window_[kRecord * windex(i0, j, k)];
-          for (int i = i0; i < i1; i++, record += kRecord)
-            for (int c = 0; c < 3; c++) field[c][f + i] = record[kF + c];
-        }
+    for (const Row &r : rows_) {
+      const std::size_t f = findex(0, r.j, r.k);
+      const double *record = &window_[kRecord * windex(r.i0, r.j, r.k)];
+      for (int i = r.i0; i < r.i1; i++, record += kRecord)
+        for (int c = 0; c < 3; c++) field[c][f + i] = record[kF + c];
+    }
   }
 
   void Coupler::accumulate()
@@ -672,7 +684,9 @@ namespace IB {
     return (window_.capacity() + span_rho_.capacity() + span_mom_.capacity()) *
         sizeof(double) +
         markers_.capacity() * sizeof(Marker) +
-        (boxes_.capacity() + previous_boxes_.capacity()) * sizeof(Box) +
+        boxes_.capacity() * sizeof(Box) +
+        (rows_.capacity() + previous_rows_.capacity()) * sizeof(Row) +
+        claim_.capacity() * sizeof(std::uint32_t) + first_marker_.capacity() * sizeof(std::size_t) +
         spheres_.capacity() * sizeof(Sphere) + sums_.capacity() * sizeof(ExactSum);
   }
 

@@ -179,12 +179,18 @@ namespace IB {
       double dv;                       // volume of the marker, 4 pi (R - r_d)^2 / N_m
       double r[3];                     // offset from the centre
     };
+    // a row of a box's ball: nodes i0 .. i1 - 1 of row (j, k)
+    struct Row {
+      int box, j, k, i0, i1;
+    };
+
     CouplingOptions options_;
     int global_[3], lo_[3], n_[3], halo_, points_;
     bool periodic_[3];
     int wn_[3];                        // window size per dimension
     std::vector<double> window_;       // window records (Lane), kRecord per node
-    std::vector<Box> boxes_, previous_boxes_;
+    std::vector<Box> boxes_;
+    std::vector<Row> rows_, previous_rows_;    // the balls' rows of this step and the last
     std::vector<Marker> markers_;
     std::vector<Sphere> spheres_;
     std::vector<ExactSum> sums_;
@@ -198,8 +204,11 @@ namespace IB {
     // markers in one go, while they are in cache)
     std::vector<std::size_t> first_marker_;
     std::vector<char> isolated_;
-    // per window node: (step stamp << 32) | sphere of the last ball that loaded it this step
-    std::vector<std::uint64_t> claim_;
+    // per window node: (step stamp << kClaimBits) | sphere of the last ball that loaded it in
+    // the step of the stamp (8 bits, counted modulo 256: a stale claim can only make two spheres
+    // share, which is always safe)
+    static constexpr int kClaimBits = 24;
+    std::vector<std::uint32_t> claim_;
     std::uint32_t stamp_ = 0;
     bool face_needed_[3][2] = {{true, true}, {true, true}, {true, true}};    // the block's force field was cleared once (then per ball)
     LB::FluidBlock *grid_ = nullptr;

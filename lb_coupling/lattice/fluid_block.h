@@ -108,6 +108,11 @@ namespace LB {
       for (int i = i0; i < i1; i++) incoming_moments(i, j, k, rho[i - i0], mom + 3 * (i - i0));
     }
 
+    // a hint that incoming_moments_span(i0, i1, j, k, ...) follows soon: the grids prefetch the
+    // cache lines of the row's incoming populations (the spans of the immersed boundary are short
+    // rows of 19 streams each, whose loads otherwise wait on memory one row after the other)
+    virtual void prefetch_incoming_span(int /*i0*/, int /*i1*/, int /*j*/, int /*k*/) const {}
+
     // Streaming scheme: "ab" (FluidGridT, two grids) or "aa" (FluidGridAA, one grid in place).
     // The halo traffic around stream_collide is carried out by pack_face / unpack_halo /
     // copy_periodic / fill_wall, which do what the block's current state calls for:

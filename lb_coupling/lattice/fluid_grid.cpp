@@ -96,6 +96,14 @@ namespace LB {
   }
 
   template <typename Real>
+  void FluidGridT<Real>::prefetch_incoming_span(int i0, int i1, int j, int k) const
+  {
+    const long first = static_cast<long>(index(i0, j, k));
+    for (int q = 0; q < D3Q19::Q; q++)
+      detail::prefetch_span(f_.data() + q * nodes_ + first + offset_[q], i1 - i0);
+  }
+
+  template <typename Real>
   void FluidGridT<Real>::incoming_moments_span(int i0, int i1, int j, int k, double *rho,
                                                double *mom) const
   {

@@ -41,6 +41,7 @@ namespace LB {
     void incoming_moments(int i, int j, int k, double &rho, double mom[3]) const override;
     void incoming_moments_span(int i0, int i1, int j, int k, double *rho,
                                double *mom) const override;
+    void prefetch_incoming_span(int i0, int i1, int j, int k) const override;
     void shift_incoming(int i, int j, int k, const double du[3]) override;
 
     // interior node (i, j, k) at equilibrium with density rho and velocity u

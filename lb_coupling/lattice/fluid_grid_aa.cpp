@@ -130,6 +130,16 @@ namespace LB {
     detail::moments_row<Real>(i1 - i0, src, shift, rho, mom);
   }
 
+  template <typename Real>
+  void FluidGridAA<Real>::prefetch_incoming_span(int i0, int i1, int j, int k) const
+  {
+    const std::size_t first = index(i0, j, k);
+    for (int q = 0; q < D3Q19::Q; q++) {
+      const Real *src = f_.data() + incoming_slot(q) * nodes_ + incoming_node(q, first);
+      detail::prefetch_span(src, i1 - i0);
+    }
+  }
+
   // forward: interior layer, post-collision populations leaving (slot opposite(q)); reverse: halo
   // layer, populations pushed out through the face (slot q)
   template <typename Real> void FluidGridAA<Real>::pack_face(int dim, int side, void *buffer) const

@@ -86,6 +86,7 @@ namespace LB {
     void shift_incoming(int i, int j, int k, const double du[3]) override;
     void incoming_moments_span(int i0, int i1, int j, int k, double *rho,
                                double *mom) const override;
+    void prefetch_incoming_span(int i0, int i1, int j, int k) const override;
 
     // Parity 0, forward: pack_face packs the interior layer at (dim, side) with the directions
     // leaving through it, unpack_halo fills the halo at (dim, side) with those entering, fill_wall

@@ -331,6 +331,16 @@ namespace LB {
       }
     }
 
+    // the cache lines of n values from p on, for reading soon
+    template <typename Real> inline void prefetch_span(const Real *p, int n)
+    {
+      constexpr std::size_t kLine = 64;
+      const char *first = reinterpret_cast<const char *>(p);
+      const char *last = reinterpret_cast<const char *>(p + n);
+      for (const char *line = first; line < last; line += kLine) __builtin_prefetch(line);
+      if (n > 0) __builtin_prefetch(last - 1);
+    }
+
     // x += c g for a lattice velocity component c of -1, 0 or 1
     inline void add_velocity_term(int c, double g, double &x)
     {
