@@ -85,7 +85,8 @@ void FixLbIbm::exchange_window()
 {
   for (int d = 0; d < 3; d++) {
     const bool periodic = domain->periodicity[d];
-    const bool lower_needed = coupler_->face_needed(d, -1), upper_needed = coupler_->face_needed(d, +1);
+    const bool lower_needed = coupler_->face_needed(d, -1);
+    const bool upper_needed = coupler_->face_needed(d, +1);
     if (comm->procgrid[d] == 1) {
       if (periodic && lower_needed) coupler_->copy_periodic(d);
       continue;

@@ -29,12 +29,20 @@ namespace IB {
     // x 2^64 is exact (a power of two, as ldexp); below 2^63 the truncation to int64 is the same
     // integer as the one to __int128 (a libgcc call) and costs a single instruction. The range is
     // checked before any cast: both comparisons are false for NaN.
+    // From 2^63 to 2^125 y is an integer split exactly into h 2^62 + l, both below 2^63 (h: y 2^-62
+    // truncated, at most 53 significant bits; l = y - h 2^62 exact), which avoids the libgcc
+    // conversion (terms of 1/2 and more, such as the solid fractions of the inner-fluid sums).
     void add(double x)
     {
       const double y = x * 0x1p64;
       if (std::fabs(y) < 0x1p63)
         acc_ += static_cast<unsigned __int128>(static_cast<std::int64_t>(y));
-      else if (std::fabs(y) < kMaxTerm * 0x1p64)
+      else if (std::fabs(y) < 0x1p125) {
+        const std::int64_t h = static_cast<std::int64_t>(y * 0x1p-62);
+        const std::int64_t l = static_cast<std::int64_t>(y - static_cast<double>(h) * 0x1p62);
+        acc_ += (static_cast<unsigned __int128>(static_cast<__int128>(h)) << 62) +
+            static_cast<unsigned __int128>(static_cast<__int128>(l));
+      } else if (std::fabs(y) < kMaxTerm * 0x1p64)
         acc_ += static_cast<unsigned __int128>(static_cast<__int128>(y));
       else
         invalid_++;

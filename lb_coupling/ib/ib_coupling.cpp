@@ -483,9 +483,9 @@ namespace IB {
       iterate_points<4>();
   }
 
-  // the passes with the kernel's width P known to the compiler (the stencil loops unrolled). A node's
-  // record is read and written as 4-lane vectors (Lane): lane by lane the arithmetic, and its
-  // order, is the one of the scalar loops over the three components.
+  // the passes with the kernel's width P known to the compiler (the stencil loops unrolled). A
+  // node's record is read and written as 4-lane vectors (Lane): lane by lane the arithmetic, and
+  // its order, is the one of the scalar loops over the three components.
   template <int P> void Coupler::iterate_points()
   {
     typedef double Lanes __attribute__((vector_size(4 * sizeof(double))));

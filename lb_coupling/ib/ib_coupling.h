@@ -198,7 +198,7 @@ namespace IB {
     std::map<int, std::vector<Point>> directions_;    // unit markers by count
     std::map<long, std::vector<double>> previous_;
     double slip_ = 0.0;
-    bool field_cleared_ = false;
+    bool field_cleared_ = false;    // the block's force field was cleared once (then per ball)
     // per sphere: its markers first_marker_[s] .. first_marker_[s + 1] - 1, and whether no other
     // sphere's ball shares a local node with its ball (then a pass interpolates and spreads its
     // markers in one go, while they are in cache)
@@ -210,7 +210,7 @@ namespace IB {
     static constexpr int kClaimBits = 24;
     std::vector<std::uint32_t> claim_;
     std::uint32_t stamp_ = 0;
-    bool face_needed_[3][2] = {{true, true}, {true, true}, {true, true}};    // the block's force field was cleared once (then per ball)
+    bool face_needed_[3][2] = {{true, true}, {true, true}, {true, true}};    // face_needed
     LB::FluidBlock *grid_ = nullptr;
     std::vector<char> flowed_;    // per sphere: impulse_flow set its jump into the fluid this step
     bool flows(const Sphere &s, const double *jump) const;

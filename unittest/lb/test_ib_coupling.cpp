@@ -187,9 +187,35 @@ TEST(ExactSum, IndependentOfOrderAndGrouping)
   EXPECT_EQ(negative.value(), -1.25 - 2.5e-7);
 }
 
+// Terms from 1/2 (2^63 once scaled) up are split into two 64-bit parts instead of converted to
+// __int128 in libgcc: the accumulator must hold the same integer, so the limbs are those of the
+// sum of the plain conversions.
+TEST(ExactSum, TermsFromOneHalfUpAreConvertedExactly)
+{
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int n = 0; n < 10000; n++) {
+    const int exponent = static_cast<int>(62 * std::fabs(u(gen))) - 1;    // -1 .. 60
+    const double x = std::copysign(std::ldexp(1.0 + std::fabs(u(gen)), exponent), u(gen));
+    ExactSum sum;
+    sum.add(x);
+    sum.add(0.25);
+    const unsigned __int128 expected =
+        static_cast<unsigned __int128>(static_cast<__int128>(x * 0x1p64)) +
+        (static_cast<unsigned __int128>(1) << 62);
+    std::int64_t limbs[ExactSum::kLimbs];
+    sum.to_limbs(limbs);
+    for (int k = 0; k < 3; k++)
+      ASSERT_EQ(limbs[k], static_cast<std::int64_t>((expected >> (32 * k)) & 0xffffffffu))
+          << "term " << x << " limb " << k;
+    ASSERT_EQ(limbs[3], static_cast<std::int64_t>(static_cast<__int128>(expected) >> 96))
+        << "term " << x;
+  }
+}
+
 TEST(ExactSum, NonFiniteOrOutOfRangeTermMakesTheSumNaN)
 {
-  // the largest terms in range are summed exactly (the slow __int128 path, above 2^-1)
+  // the largest terms in range are summed exactly (split above 2^-1, __int128 above 2^61)
   ExactSum large;
   large.add(0x1p61);
   large.add(-0x1.8p60);
