@@ -7,11 +7,12 @@ fluid's own part of a coupled lattice step against a plain one (the kernel reads
 the rows the spheres touch), from the timing lines fix lb/ibm prints after each run; and the time
 per marker per direct-forcing pass (interpolation and spreading, rank 0) against a bound from the
 bytes a pass must move at the machine's copy bandwidth (measured here, indicative):
-  compulsory: each node of a sphere's window ball once (u read to interpolate, u and the force
-              field read and written to spread, 1 / 2 rho read: 128 B) plus the marker data (the
-              Marker record streamed twice, force and slip written: about 700 B),
-  no reuse:   every stencil node read or written from memory for each marker (27 nodes: 24 B to
-              interpolate, 104 B to spread) plus the marker data.
+  compulsory: each node of a sphere's window ball once (its 64-byte window record, u*, 1 / 2 rho,
+              the spread force and rho, read and written: 128 B) plus the marker data (the Marker
+              record, 320 B, read once: an isolated sphere's markers interpolate and spread while
+              they are in cache; force and slip written: about 370 B),
+  no reuse:   every stencil node's record read or written from memory for each marker (27 nodes:
+              32 B to interpolate, 128 B to spread) plus the marker data.
   bench/ib_benchmark.py [--build build] [--steps N] [--diameter D]
 """
 import argparse
@@ -86,9 +87,9 @@ def bytes_per_marker_pass(diameter, retraction=0.3, support=1.5):
     rm = r - retraction
     markers = max(1, round(4 * math.pi * rm * rm))
     ball = max(rm + support * math.sqrt(3), r + math.sqrt(3) / 2)
-    marker_data = 2 * 328 + 48
+    marker_data = 320 + 48
     compulsory = 4 / 3 * math.pi * ball ** 3 * 128 / markers + marker_data
-    no_reuse = 27 * (24 + 104) + marker_data
+    no_reuse = 27 * (32 + 128) + marker_data
     return compulsory, no_reuse
 
 
