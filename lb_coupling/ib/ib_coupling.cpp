@@ -195,7 +195,8 @@ namespace IB {
     }
     // u* from the streamed populations at the nodes of the rows (a row that meets a ball can get
     // a force, and the kernel reads the field there), the force lanes of the records cleared for
-    // the spreading; the populations of the rows ahead prefetched (short rows of 19 streams).
+    // the spreading; the populations and records of the rows ahead prefetched (short rows of 19
+    // streams).
     // Each node claimed by the sphere whose ball loads it: a node claimed twice in a step makes
     // both spheres not isolated.
     isolated_.assign(spheres.size(), 1);
@@ -210,6 +211,10 @@ namespace IB {
       if (r + kAhead < rows_.size()) {
         const Row &next = rows_[r + kAhead];
         grid.prefetch_incoming_span(next.i0, next.i1, next.j, next.k);
+        const std::size_t wn = windex(next.i0, next.j, next.k);
+        for (int i = 0; i < next.i1 - next.i0; i++)
+          __builtin_prefetch(&window_[kRecord * (wn + i)], 1);    // for writing
+        __builtin_prefetch(&claim_[wn], 1);
       }
       const Row &row = rows_[r];
       const int i0 = row.i0, i1 = row.i1, j = row.j, k = row.k, sphere = boxes_[row.box].sphere;
@@ -574,7 +579,17 @@ namespace IB {
   void Coupler::store_force(LB::FluidBlock &grid) const
   {
     double *field[3] = {grid.force_field(0), grid.force_field(1), grid.force_field(2)};
-    for (const Row &r : rows_) {
+    constexpr std::size_t kAhead = 2;    // rows prefetched ahead
+    for (std::size_t n = 0; n < rows_.size(); n++) {
+      const Row &r = rows_[n];
+      if (n + kAhead < rows_.size()) {
+        const Row &next = rows_[n + kAhead];
+        const std::size_t f = findex(next.i0, next.j, next.k);
+        for (int c = 0; c < 3; c++) {
+          __builtin_prefetch(field[c] + f, 1);
+          __builtin_prefetch(field[c] + f + (next.i1 - next.i0) - 1, 1);
+        }
+      }
       const std::size_t f = findex(0, r.j, r.k);
       const double *record = &window_[kRecord * windex(r.i0, r.j, r.k)];
       for (int i = r.i0; i < r.i1; i++, record += kRecord)
