@@ -13,9 +13,11 @@ wet collision law), on one rank. Prints and (with --json) writes what the run me
   bed64_fluid.py [--lmp build/lmp] [--steps 100000] [--check] [--json FILE]
 
 --check applies the bounds of issue 12 (overlap < 1e-3 R*, no creep over the last quarter beyond
-1e-6 d, the fluid's kinetic energy at the end below 1e-6 of its peak, the mass drift below 1e-9),
-the short ctest version (lammps.bed64_fluid, 8000 steps) those that hold after 1.8 s; the bounds are
-printed with the measured values.
+1e-6 d, the fluid's kinetic energy at the end below 1e-6 of its peak, the mass drift below 1e-9);
+with --short (the ctest case lammps.bed64_fluid, 20000 steps = 0.92 s) the fluid's energy must only
+fall over the second half. The bounds are printed with the measured values. Measured, 20000 steps
+(bench/results/bed64_fluid_20000.txt): overlap 1.2e-14 R*, fluid KE 3.7e-6 of its peak and falling
+with an e-folding time of 0.32 s, creep 1.1e-11 d over the last quarter, mass drift 1.4e-13.
 """
 import argparse
 import json

@@ -130,9 +130,10 @@ add_test(NAME ib.rising
          COMMAND ${WETLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/ib_validation.py
                  --lmp $<TARGET_FILE:lmp> rising)
 set_tests_properties(ib.rising PROPERTIES TIMEOUT 600)
-# 64 steel spheres settling into a bed inside the fluid, the first 8000 steps of bench/bed64_fluid.py
-# (1e5 there): overlap, no creep, the fluid's energy decaying, its mass (one rank)
+# 64 steel spheres settling into a bed inside the fluid, the first 20000 steps (0.92 s) of
+# bench/bed64_fluid.py (1e5 there): overlap, no creep over the last quarter, the fluid's energy
+# decaying, its mass (one rank; about 80 s of CPU, most of it while the spheres collide)
 add_test(NAME lammps.bed64_fluid
          COMMAND ${WETLB_PYTHON} ${CMAKE_SOURCE_DIR}/bench/bed64_fluid.py --lmp $<TARGET_FILE:lmp>
-                 --steps 8000 --check --short)
+                 --steps 20000 --check --short)
 set_tests_properties(lammps.bed64_fluid PROPERTIES TIMEOUT 900)
