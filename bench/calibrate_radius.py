@@ -17,10 +17,13 @@ import json
 import math
 import os
 import subprocess
+import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
+sys.path.insert(0, os.path.join(ROOT, "unittest", "lammps"))
+from regress import mpirun_command as mpirun  # noqa: E402
 INPUT = os.path.join(ROOT, "unittest", "lammps", "inputs", "in.ib_zick_homsy")
 RESULTS = os.path.join(HERE, "results", "calibrate_radius.json")
 ZH_0064 = 2.810
@@ -34,10 +37,7 @@ def drag(lmp, np_, d, rd, op, nu):
     a = side * (3.0 * PHI / (4.0 * math.pi)) ** (1.0 / 3.0)
     # about 1.7 viscous times L^2 / nu: steady within 1e-4 (checked against twice as many)
     steps = int(10 * side * side * (1.0 / 6.0) / nu)
-    cmd = ["mpirun", "-np", str(np_)]
-    if os.geteuid() == 0:
-        cmd.append("--allow-run-as-root")
-    cmd += [lmp, "-in", INPUT, "-log", "none", "-var", "L", str(side), "-var", "a", repr(a),
+    cmd = mpirun(np_) + [lmp, "-in", INPUT, "-log", "none", "-var", "L", str(side), "-var", "a", repr(a),
             "-var", "steps", str(steps), "-var", "rd", str(rd), "-var", "op", op,
             "-var", "nu", repr(nu)]
     with tempfile.TemporaryDirectory() as work:

@@ -43,15 +43,13 @@ run             {steps}
 """
 
 
-def mpirun(np_):
-    cmd = ["mpirun", "-np", str(np_)]
-    if os.geteuid() == 0:
-        cmd.append("--allow-run-as-root")
-    return cmd
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                                "unittest", "lammps"))
+from regress import mpirun_command as mpirun  # noqa: E402  (the one mpirun command line)
 
 
-def loop_time(lmp, np_, script):
-    """loop time of the last run, and the fix's split of it: (loop, lattice steps, coupling)"""
+def run_script(lmp, np_, script):
+    """lmp's screen output for an input script run on np_ ranks (exits with it on failure)"""
     with tempfile.TemporaryDirectory() as work:
         path = os.path.join(work, "in.bench")
         with open(path, "w") as fh:
@@ -60,11 +58,17 @@ def loop_time(lmp, np_, script):
                              capture_output=True, text=True)
     if out.returncode != 0:
         sys.exit(out.stdout[-3000:] + out.stderr[-2000:])
-    times = re.findall(r"Loop time of ([0-9.eE+-]+) on", out.stdout)
+    return out.stdout
+
+
+def loop_time(lmp, np_, script):
+    """loop time of the last run, and the fix's split of it: (loop, lattice steps, coupling)"""
+    text = run_script(lmp, np_, script)
+    times = re.findall(r"Loop time of ([0-9.eE+-]+) on", text)
     split = re.findall(r"([0-9.eE+-]+) s in lattice steps, of which ([0-9.eE+-]+) s in the",
-                       out.stdout)
+                       text)
     lattice, coupling = map(float, split[-1])
-    passes = re.findall(r"([0-9.eE+-]+) s in ([0-9]+) marker passes", out.stdout)
+    passes = re.findall(r"([0-9.eE+-]+) s in ([0-9]+) marker passes", text)
     pass_time, marker_passes = (float(passes[-1][0]), int(passes[-1][1])) if passes else (0.0, 0)
     return float(times[-1]), lattice, coupling, pass_time, marker_passes
 

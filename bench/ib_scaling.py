@@ -20,9 +20,10 @@ import argparse
 import math
 import os
 import re
-import subprocess
 import sys
-import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ib_benchmark import run_script  # noqa: E402
 
 SCRIPT = """
 units           lj
@@ -54,28 +55,13 @@ CASES = {
 }
 
 
-def mpirun(np_):
-    cmd = ["mpirun", "-np", str(np_)]
-    if os.geteuid() == 0:
-        cmd.append("--allow-run-as-root")
-    return cmd
-
-
 def run(lmp, np_, script):
     """(lattice s, coupling s, marker passes, memory MB per rank max) of the last run"""
-    with tempfile.TemporaryDirectory() as work:
-        path = os.path.join(work, "in.scaling")
-        with open(path, "w") as fh:
-            fh.write(script)
-        out = subprocess.run(mpirun(np_) + [lmp, "-in", path, "-log", "none"], cwd=work,
-                             capture_output=True, text=True)
-    if out.returncode != 0:
-        sys.exit(out.stdout[-3000:] + out.stderr[-2000:])
+    text = run_script(lmp, np_, script)
     lattice, coupling = map(float, re.findall(
-        r"([0-9.eE+-]+) s in lattice steps, of which ([0-9.eE+-]+) s in the", out.stdout)[-1])
-    passes = re.findall(r"s in ([0-9]+) marker passes", out.stdout)
-    memory = re.findall(r"memory allocation \(min/avg/max\) = \S+ \| \S+ \| (\S+) Mbytes",
-                        out.stdout)
+        r"([0-9.eE+-]+) s in lattice steps, of which ([0-9.eE+-]+) s in the", text)[-1])
+    passes = re.findall(r"s in ([0-9]+) marker passes", text)
+    memory = re.findall(r"memory allocation \(min/avg/max\) = \S+ \| \S+ \| (\S+) Mbytes", text)
     return lattice, coupling, int(passes[-1]) if passes else 0, float(memory[-1])
 
 

@@ -30,11 +30,9 @@ GRIDS = [(64, 64, 64), (128, 64, 64), (256, 128, 128)]
 OPERATORS = ["trt", "bgk", "regularized"]
 
 
-def mpirun(np_):
-    cmd = ["mpirun", "-np", str(np_)]
-    if os.geteuid() == 0:
-        cmd.append("--allow-run-as-root")
-    return cmd
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                                "unittest", "lammps"))
+from regress import mpirun_command as mpirun  # noqa: E402  (the one mpirun command line)
 
 
 def stream(build, copies):

@@ -38,11 +38,8 @@ INPUTS = os.path.join(HERE, "inputs")
 ZICK_HOMSY = {0.064: 2.810, 0.216: 7.442}
 
 
-def mpirun(np_):
-    cmd = ["mpirun", "-np", str(np_)]
-    if os.geteuid() == 0:
-        cmd.append("--allow-run-as-root")
-    return cmd
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from regress import mpirun_command as mpirun  # noqa: E402  (the one mpirun command line)
 
 
 def run(lmp, name, variables, np_=1):
