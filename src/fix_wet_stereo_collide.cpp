@@ -626,7 +626,7 @@ void FixWetStereoCollide::resolve(bool check_overlap)
     step_[IMPACTS_STEP] += result.impacts.size();
     step_[SHOCK_STEP] += result.shock_propagation;
     step_[ENERGY_STEP] += result.energy_dissipated * force->mvv2e;
-    step_[SWEEPS_STEP] += result.sweeps;
+    step_[SWEEPS_STEP] += result.sweeps + result.resting_sweeps;
     open_rebound_windows(all_contacts, order, all_bodies, index, result.impacts);
 
     if (owned.empty())

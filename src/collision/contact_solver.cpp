@@ -204,6 +204,7 @@ namespace Collision {
             if (!movable(c.body2)) b2.inv_mass = 0.0;
             Contact plastic = c.contact;
             plastic.e_dry = 0.0;
+            plastic.friction = 0.0;    // what resting_contacts left approaching: normal impulses
             const double energy_before = b1.kinetic_energy() + b2.kinetic_energy();
             ResolvedImpact ri;
             ri.contact = k;
@@ -250,7 +251,13 @@ namespace Collision {
           bounds.push_back(bound + a.dot(other) - 0.5 * tolerance);
         }
         Vec3 projected = Vec3::Zero();
-        if (!project_onto_polyhedron(mean, normals, bounds, projected)) continue;
+        if (!project_onto_polyhedron(mean, normals, bounds, projected)) {
+          // a level held on opposite sides (e.g. a row that fits between two walls) has no room
+          // for the margins: without them its velocity along those normals is the bodies' it
+          // touches
+          for (double &b : bounds) b += 0.5 * tolerance;
+          if (!project_onto_polyhedron(mean, normals, bounds, projected)) continue;
+        }
         double energy_after = 0.0;
         for (int b : level_bodies[level]) {
           bodies[b].v = projected;
@@ -259,6 +266,116 @@ namespace Collision {
         result.energy_dissipated += energy_before - energy_after;
         result.projections++;
       }
+    }
+
+    // Resting contacts: the simultaneous perfectly plastic impact with Coulomb friction of all
+    // contacts at once, by projected Gauss-Seidel on accumulated impulses (Moreau 1988; Jean 1999,
+    // Comput. Methods Appl. Mech. Eng. 177; Erleben 2007). Contact k has the normal impulse
+    // P_n >= 0 that leaves its normal approach C0 at the Sec. 2.3 bound (0 below the detection gap,
+    // gap / dt above it: no overlap at the next step) and a tangential impulse |P_t| <= f P_n that
+    // stops its slip. Unlike impacts applied in turn, an accumulated impulse can be taken back
+    // when the other contacts of a body have done its work: a sphere falling into a hollow by g dt
+    // ends at rest (the projection of its velocity onto the set where no contact approaches, in the
+    // metric of the masses), where applying each contact's impact in turn leaves it separating from
+    // some of them and, through the friction of the first contacts that saw the whole fall, spinning
+    // at g dt / R every step (a spin no contact takes back; in a fluid the spinning surfaces drive
+    // a steady flow). For one contact this is the stereomechanical impact with e = 0, P_n = m* C0,
+    // P_t = min((2/7) m* S0, f P_n) (Eqs. 27-31, 44-46), since for spheres a tangential impulse
+    // changes no normal velocity at the contact. Returns whether the sweeps converged.
+    // The passes end when no velocity changes by more than kRestingConvergence times the largest
+    // change of the first pass (or the velocity tolerance), or after kRestingSweeps; what is left
+    // approaching then goes to shock propagation. The change falls by about 0.9 per pass in a
+    // settled 64-sphere bed (unittest/lammps/inputs/in.bed64): 1e-5 after some 95 passes.
+    // (Over-relaxing the normal impulses converged faster at first but stalled with friction.)
+    constexpr double kRestingConvergence = 1e-5;
+    constexpr int kRestingSweeps = 200;
+
+    bool resting_contacts(std::vector<Body> &bodies, const std::vector<SolverContact> &contacts,
+                          double dt, double tolerance, SolveResult &result)
+    {
+      const int ncontacts = static_cast<int>(contacts.size());
+      std::vector<double> normal(ncontacts, 0.0), approach(ncontacts, 0.0);
+      std::vector<Vec3> tangential(ncontacts, Vec3::Zero());
+      std::vector<Impact> template_impact(ncontacts);
+      Body wall;
+      double energy_before = 0.0;
+      for (const Body &b : bodies) energy_before += b.kinetic_energy();
+      for (int k = 0; k < ncontacts; k++) {
+        const SolverContact &c = contacts[k];
+        const Body &b2 = c.body2 >= 0 ? bodies[c.body2] : c.wall;
+        approach[k] = contact_velocity(bodies[c.body1], b2, c.contact.normal).dot(c.contact.normal);
+        if (needs_correction(c.gap, approach[k], dt, c.model.gap_threshold, tolerance)) {
+          Contact plastic = c.contact;
+          plastic.e_dry = 0.0;
+          plastic.friction = 0.0;
+          template_impact[k] =
+              stereomechanical_impact(bodies[c.body1], b2, plastic, RestitutionLaw::dry(), c.model.mu);
+        }
+      }
+      bool converged = false;
+      double first_change = 0.0;
+      for (int sweep = 0; sweep < kRestingSweeps && !converged; sweep++) {
+        double change = 0.0;
+        for (int k = 0; k < ncontacts; k++) {
+          const SolverContact &c = contacts[k];
+          Body &b1 = bodies[c.body1];
+          Body &b2 = c.body2 >= 0 ? bodies[c.body2] : (wall = c.wall);
+          const double inv_sum = b1.inv_mass + b2.inv_mass;
+          if (!(inv_sum > 0.0)) continue;
+          const Vec3 &n = c.contact.normal;
+          const double bound =
+              c.gap >= c.model.gap_threshold ? std::max(0.0, c.gap) / dt : 0.0;
+          Vec3 g = contact_velocity(b1, b2, n);
+          // normal: C0 changes by -(1/m1 + 1/m2) dP_n
+          const double next =
+              std::max(0.0, normal[k] + (g.dot(n) - bound) / inv_sum);
+          const double dn = next - normal[k];
+          if (dn != 0.0) {
+            apply_impulse(b1, b2, n, dn * n);
+            normal[k] = next;
+            change = std::max(change, inv_sum * std::fabs(dn));
+          }
+          // tangential: the slip changes by -(7/2) (1/m1 + 1/m2) dP_t
+          const double limit = c.contact.friction * normal[k];
+          if (!(limit > 0.0) && tangential[k].isZero(0.0)) continue;
+          g = contact_velocity(b1, b2, n);
+          Vec3 t = tangential[k] + (2.0 / 7.0) / inv_sum * (g - g.dot(n) * n);
+          const double size = t.norm();
+          if (size > limit) t *= size > 0.0 ? limit / size : 0.0;
+          const Vec3 dt_impulse = t - tangential[k];
+          if (!dt_impulse.isZero(0.0)) {
+            apply_impulse(b1, b2, n, dt_impulse);
+            tangential[k] = t;
+            change = std::max(change, 3.5 * inv_sum * dt_impulse.norm());
+          }
+        }
+        result.resting_sweeps = sweep + 1;
+        if (sweep == 0) first_change = change;
+        converged = !(change > std::max(tolerance, kRestingConvergence * first_change));
+      }
+      for (int k = 0; k < ncontacts; k++) {
+        if (normal[k] == 0.0 && tangential[k].isZero(0.0)) continue;
+        const Vec3 &n = contacts[k].contact.normal;
+        ResolvedImpact r;
+        r.contact = k;
+        r.impact = template_impact[k];
+        r.impact.normal_approach_velocity = approach[k];
+        r.impact.impulse = normal[k] * n + tangential[k];
+        r.impact.normal_impulse = normal[k];
+        r.impact.tangential_impulse = tangential[k].norm();
+        r.impact.restitution = 0.0;
+        r.impact.applied_restitution = 0.0;
+        r.impact.regime = r.impact.tangential_impulse <
+                contacts[k].contact.friction * normal[k] * (1.0 - 1e-12)
+            ? Regime::Sticking
+            : Regime::Sliding;
+        r.shock = true;
+        result.impacts.push_back(r);
+      }
+      double energy_after = 0.0;
+      for (const Body &b : bodies) energy_after += b.kinetic_energy();
+      result.energy_dissipated += energy_before - energy_after;
+      return converged;
     }
 
     double velocity_scale(const std::vector<Body> &bodies,
@@ -306,6 +423,8 @@ namespace Collision {
         Body &b1 = bodies[c.body1];
         Body &b2 = c.body2 >= 0 ? bodies[c.body2] : (wall = c.wall);
         if (!active(c, b1, b2)) continue;
+        // with shock propagation, the slow approaches are resting contacts (resting_contacts)
+        if (shock && approach(c, b1, b2) <= options.resting_velocity) continue;
         const double energy_before = b1.kinetic_energy() + b2.kinetic_energy();
         ResolvedImpact r;
         r.contact = k;
@@ -316,7 +435,7 @@ namespace Collision {
         r.energy_loss = energy_before - (b1.kinetic_energy() + b2.kinetic_energy());
         result.energy_dissipated += r.energy_loss;
         result.impacts.push_back(r);
-        if (!shock || r.impact.normal_approach_velocity > options.resting_velocity) fast = true;
+        fast = true;
       }
     }
 
@@ -333,7 +452,8 @@ namespace Collision {
       return result;
     }
     if (shock && count_active() > 0) {
-      shock_propagation(bodies, contacts, options, tolerance, result);
+      resting_contacts(bodies, contacts, dt, tolerance, result);
+      if (count_active() > 0) shock_propagation(bodies, contacts, options, tolerance, result);
       result.unresolved = count_active();
     }
     return result;

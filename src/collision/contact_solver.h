@@ -72,6 +72,7 @@ namespace Collision {
     std::vector<ResolvedImpact> impacts;    // in the order applied
     int sweeps = 0;                         // Gauss-Seidel passes over the contact list
     bool shock_propagation = false;         // whether the shock-propagation pass was needed
+    int resting_sweeps = 0;                 // passes of the resting-contact solve (0: not needed)
     int projections = 0;                    // bodies whose velocity the pass projected (see below)
     int unresolved = 0;                     // contacts still needing correction at the end
     double energy_dissipated = 0.0;

@@ -236,6 +236,79 @@ TEST(ContactSolver, ShockPropagationHoldsAPyramidUnderGravity)
   }
 }
 
+TEST(ContactSolver, RestingPyramidInABoxDoesNotSpin)
+{
+  // a square pyramid of 5 spheres in a box that fits the base (4 spheres touching each other, the
+  // floor and two walls each, 1 in their hollow), with friction, stepped under gravity (drift,
+  // contacts from the new positions, resolution): the normal impulses alone hold it (the box keeps
+  // the base from spreading), so at rest no sphere moves or spins. The resting impulses are the
+  // bed's every step; if their friction acts before the normal impulses of the other contacts of a
+  // sphere have stopped it (sequential impacts), it leaves the top sphere and the base a spin of
+  // order g dt / R each step that no contact takes back (a spin about a resting sphere's contact
+  // normals costs no slip), and in a fluid the spinning surfaces drive a steady flow (issue 12,
+  // item 4). Bounds: surface speed omega R and speed below 1e-4 of g dt over the last half (ten
+  // times the resting solve's convergence, 1e-5 of its first pass's change; impacts applied in
+  // turn gave 0.07 g dt for both), no sphere displaced by more than 1e-9 R.
+  const double r = 0.5, g = 9.81, dt = 1e-3;
+  const std::vector<Vec3> x0 = {Vec3(r, r, r), Vec3(3 * r, r, r), Vec3(r, 3 * r, r),
+                                Vec3(3 * r, 3 * r, r), Vec3(2 * r, 2 * r, r + std::sqrt(2.0) * r)};
+  ImpactModel wet;
+  wet.law = RestitutionLaw::linear(10.0);
+  wet.mu = 1.0;
+  for (double f : {0.1, 0.3, 1.0}) {
+    std::vector<Vec3> x = x0;
+    std::vector<Body> bodies(5, Body::sphere(Vec3::Zero(), Vec3::Zero(), 1.0, r));
+    auto wall_contact = [&](int i, const Vec3 &normal, double gap) {
+      SolverContact c;
+      c.body1 = i;
+      c.body2 = -1;
+      c.wall = Body::wall();
+      c.contact = Contact{normal, r, 0.9, f};
+      c.gap = gap;
+      c.model = wet;
+      return c;
+    };
+    double spin = 0.0, speed = 0.0, moved = 0.0;
+    const int steps = 400;
+    for (int step = 0; step < steps; step++) {
+      for (Body &b : bodies) b.v.z() -= g * dt;
+      std::vector<double> heights;
+      std::vector<SolverContact> contacts;
+      for (int i = 0; i < 5; i++) {
+        heights.push_back(x[i].z());
+        if (i < 4) {
+          contacts.push_back(wall_contact(i, Vec3(0, 0, -1), x[i].z() - r));
+          contacts.push_back(x[i].x() < 2 * r ? wall_contact(i, Vec3(-1, 0, 0), x[i].x() - r)
+                                              : wall_contact(i, Vec3(1, 0, 0), 4 * r - r - x[i].x()));
+          contacts.push_back(x[i].y() < 2 * r ? wall_contact(i, Vec3(0, -1, 0), x[i].y() - r)
+                                              : wall_contact(i, Vec3(0, 1, 0), 4 * r - r - x[i].y()));
+        }
+        for (int j = i + 1; j < 5; j++)
+          if ((x[j] - x[i]).norm() < 2 * r * 1.01)
+            contacts.push_back(pair_contact(i, j, x[i], x[j], r, r, 0.9, f, wet));
+      }
+      SolverOptions options;
+      options.dt = dt;
+      options.max_sweeps = 50;
+      options.heights = &heights;
+      options.resting_velocity = 4 * g * dt;
+      const SolveResult res = resolve_contacts(bodies, contacts, options);
+      ASSERT_TRUE(res.converged()) << "f " << f << " step " << step;
+      for (int i = 0; i < 5; i++) {
+        x[i] += dt * bodies[i].v;
+        moved = std::max(moved, (x[i] - x0[i]).norm());
+        if (step >= steps / 2) {
+          spin = std::max(spin, r * bodies[i].omega.norm());
+          speed = std::max(speed, bodies[i].v.norm());
+        }
+      }
+    }
+    EXPECT_LT(spin, 1e-4 * g * dt) << "f " << f;
+    EXPECT_LT(speed, 1e-4 * g * dt) << "f " << f;
+    EXPECT_LT(moved, 1e-9 * r) << "f " << f;
+  }
+}
+
 TEST(ContactSolver, FastImpactsAreNotLeftToShockPropagation)
 {
   // a cradle at speed 1 with resting speed 1e-3: every impact is resolved by Gauss-Seidel passes with
