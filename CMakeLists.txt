@@ -55,6 +55,7 @@ add_library(wetlb_lb STATIC
   lb_coupling/lattice/collision.cpp
   lb_coupling/lattice/fluid_grid.cpp
   lb_coupling/lattice/fluid_grid_aa.cpp
+  lb_coupling/lattice/halo_exchange.cpp
   lb_coupling/lattice/walls.cpp
   lb_coupling/ib/markers.cpp
   lb_coupling/ib/ib_coupling.cpp)

@@ -13,6 +13,7 @@ FixStyle(lb/ibm,FixLbIbm);
 
 #include "fix.h"
 #include "fluid_grid.h"
+#include "halo_exchange.h"
 #include "ib_coupling.h"
 
 #include <map>
@@ -80,7 +81,7 @@ class FixLbIbm : public Fix {
   std::unique_ptr<WETLB::LB::FluidBlock> grid_;
   bool single_precision_;
   bool streaming_aa_;    // one grid streamed in place (FluidGridAA, default) instead of two (A/B)
-  std::vector<char> send_, recv_;    // halo exchange buffers
+  WETLB::LB::HaloBuffers halo_buffers_;    // of the population halo exchange
   bigint lattice_steps_;
   double mass0_;
   bigint diagnostics_step_;
@@ -88,6 +89,7 @@ class FixLbIbm : public Fix {
 
   void build_lattice();
   void exchange_halos();
+  WETLB::LB::BlockNeighbours block_neighbours() const;
   bool lattice_step();
   void check_state();
   void coupling_map_note();    // the stability map's verdict on the group's spheres
@@ -115,7 +117,7 @@ class FixLbIbm : public Fix {
   double virtual_mass_;    // C_v of Schwarz, Kempe & Froehlich (2015); < 0: by density ratio
   double ratio_min_ = 0.0, ratio_max_ = 0.0;    // density ratios of the group at the set-up
   double impulse_min_ = -1.0;    // keyword impulse_min (velocity units), < 0: from umax
-  std::vector<double> window_send_, window_recv_;
+  WETLB::LB::HaloBuffers window_buffers_;    // of the velocity window exchange
   std::vector<std::int64_t> limbs_, limbs_sum_;
   std::vector<class Fix *> gravity_;
   // coupling state read with read_fluid, installed when the coupler is made

@@ -78,73 +78,59 @@ void FixLbIbm::gather_spheres()
   }
 }
 
-// the velocity window of the coupling, halo() layers, in the order x, y, z like the populations; a
-// face no stencil reads this step (Coupler::face_needed, decided alike by both neighbours) is not
-// sent
-void FixLbIbm::exchange_window()
-{
-  for (int d = 0; d < 3; d++) {
-    const bool periodic = domain->periodicity[d];
-    const bool lower_needed = coupler_->face_needed(d, -1);
-    const bool upper_needed = coupler_->face_needed(d, +1);
-    if (comm->procgrid[d] == 1) {
-      if (periodic && lower_needed) coupler_->copy_periodic(d);
-      continue;
+namespace {
+// The messages of fix lb/ibm's halo exchanges: MPI_Sendrecv of the one block of this rank with the
+// neighbours of the processor grid, MPI_PROC_NULL where the block sends or receives nothing.
+class MpiHaloTransport : public WETLB::LB::HaloTransport {
+ public:
+  MpiHaloTransport(const Comm &comm, MPI_Comm world) : comm_(comm), world_(world) {}
+  void deliver(int dim, int side, int tag,
+               const std::vector<WETLB::LB::HaloMessage> &messages) override
+  {
+    const int to = side > 0 ? 1 : 0;
+    for (const WETLB::LB::HaloMessage &m : messages) {
+      const MPI_Datatype type = m.type == WETLB::LB::HaloValue::Byte ? MPI_BYTE : MPI_DOUBLE;
+      const int n = static_cast<int>(m.values);
+      MPI_Sendrecv(m.send, n, type, m.sends ? comm_.procneigh[dim][to] : MPI_PROC_NULL, tag, m.recv,
+                   n, type, m.receives ? comm_.procneigh[dim][1 - to] : MPI_PROC_NULL, tag, world_,
+                   MPI_STATUS_IGNORE);
     }
-    const bool lower_edge = !periodic && comm->myloc[d] == 0;
-    const bool upper_edge = !periodic && comm->myloc[d] == comm->procgrid[d] - 1;
-    const int lower = lower_edge || !lower_needed ? MPI_PROC_NULL : comm->procneigh[d][0];
-    const int upper = upper_edge || !upper_needed ? MPI_PROC_NULL : comm->procneigh[d][1];
-    if (lower == MPI_PROC_NULL && upper == MPI_PROC_NULL) continue;
-    const int n = static_cast<int>(coupler_->face_values(d));
-    window_send_.resize(n);
-    window_recv_.resize(n);
-    if (upper != MPI_PROC_NULL) coupler_->pack_face(d, +1, window_send_.data());
-    MPI_Sendrecv(window_send_.data(), n, MPI_DOUBLE, upper, 2, window_recv_.data(), n, MPI_DOUBLE,
-                 lower, 2, world, MPI_STATUS_IGNORE);
-    if (lower != MPI_PROC_NULL) coupler_->unpack_halo(d, -1, window_recv_.data());
-    if (lower != MPI_PROC_NULL) coupler_->pack_face(d, -1, window_send_.data());
-    MPI_Sendrecv(window_send_.data(), n, MPI_DOUBLE, lower, 3, window_recv_.data(), n, MPI_DOUBLE,
-                 upper, 3, world, MPI_STATUS_IGNORE);
-    if (upper != MPI_PROC_NULL) coupler_->unpack_halo(d, +1, window_recv_.data());
   }
+
+ private:
+  const Comm &comm_;
+  MPI_Comm world_;
+};
+
+// message tags of the populations (this and the next) and of the velocity window
+constexpr int kPopulationTag = 0;
+constexpr int kWindowTag = 2;
+}    // namespace
+
+// this rank's block in the processor grid
+WETLB::LB::BlockNeighbours FixLbIbm::block_neighbours() const
+{
+  bool periodic[3];
+  for (int d = 0; d < 3; d++) periodic[d] = domain->periodicity[d];
+  return WETLB::LB::BlockNeighbours::of(periodic, comm->procgrid, comm->myloc);
 }
 
-// Exchange faces in the order x, y, z (a face spans the halos of the dimensions before it, so
-// edges arrive with the later exchanges), then fill the halos of the walls. In reverse (AA after
-// its push step: the halos go back into the neighbours' interiors) the order is z, y, x.
+// the velocity window of the coupling, halo() layers (WETLB::LB::exchange_halos): only the faces
+// some stencil reads this step (Coupler::face_needed, decided alike by both neighbours)
+void FixLbIbm::exchange_window()
+{
+  WETLB::IB::WindowHalo faces(*coupler_);
+  WETLB::LB::HaloBlock block{&faces, block_neighbours(), &window_buffers_, comm->me};
+  MpiHaloTransport transport(*comm, world);
+  WETLB::LB::exchange_halos(&block, 1, kWindowTag, transport);
+}
+
+// the population halos and the walls (WETLB::LB::exchange_halos), forward or in reverse as the
+// grid's state calls for
 void FixLbIbm::exchange_halos()
 {
-  const bool reverse = grid_->reverse_exchange();
-  for (int step = 0; step < 3; step++) {
-    const int d = reverse ? 2 - step : step;
-    const bool periodic = domain->periodicity[d];
-    if (comm->procgrid[d] == 1) {
-      if (periodic) grid_->copy_periodic(d);
-      continue;
-    }
-    const bool lower_edge = !periodic && comm->myloc[d] == 0;
-    const bool upper_edge = !periodic && comm->myloc[d] == comm->procgrid[d] - 1;
-    const int lower = lower_edge ? MPI_PROC_NULL : comm->procneigh[d][0];
-    const int upper = upper_edge ? MPI_PROC_NULL : comm->procneigh[d][1];
-    const std::size_t n = grid_->face_values(d) * grid_->bytes_per_value();
-    send_.resize(n);
-    recv_.resize(n);
-    std::vector<char> &send = send_, &recv = recv_;
-    // upward: my upper layer to the upper neighbour's lower halo
-    grid_->pack_face(d, +1, send.data());
-    MPI_Sendrecv(send.data(), static_cast<int>(n), MPI_BYTE, upper, 0, recv.data(),
-                 static_cast<int>(n), MPI_BYTE, lower, 0, world, MPI_STATUS_IGNORE);
-    if (!lower_edge) grid_->unpack_halo(d, -1, recv.data());
-    // downward
-    grid_->pack_face(d, -1, send.data());
-    MPI_Sendrecv(send.data(), static_cast<int>(n), MPI_BYTE, lower, 1, recv.data(),
-                 static_cast<int>(n), MPI_BYTE, upper, 1, world, MPI_STATUS_IGNORE);
-    if (!upper_edge) grid_->unpack_halo(d, +1, recv.data());
-  }
-  for (int d = 0; d < 3; d++) {
-    if (domain->periodicity[d]) continue;
-    if (comm->myloc[d] == 0) grid_->fill_wall(d, -1, wall_lb_[d][0]);
-    if (comm->myloc[d] == comm->procgrid[d] - 1) grid_->fill_wall(d, +1, wall_lb_[d][1]);
-  }
+  WETLB::LB::PopulationHalo faces(*grid_, wall_lb_);
+  WETLB::LB::HaloBlock block{&faces, block_neighbours(), &halo_buffers_, comm->me};
+  MpiHaloTransport transport(*comm, world);
+  WETLB::LB::exchange_halos(&block, 1, kPopulationTag, transport);
 }

@@ -11,6 +11,7 @@
 #include "delta_kernel.h"
 #include "exact_sum.h"
 #include "fluid_grid.h"
+#include "halo_exchange.h"
 #include "markers.h"
 
 #include <cstdint>
@@ -254,6 +255,28 @@ namespace IB {
     void impulse_velocity(const Sphere &s, const double d[3], const double dv[3],
                           double du[3]) const;
     void face_range(int dim, int lo[3], int hi[3]) const;
+  };
+
+  // The velocity window of a Coupler as halo faces for LB::exchange_halos (doubles, x, y, z): only
+  // the faces some stencil reads (face_needed), no walls (the window only reads across them).
+  class WindowHalo : public LB::HaloFaces {
+   public:
+    explicit WindowHalo(Coupler &coupler) : coupler_(coupler) {}
+    LB::HaloValue value_type() const override { return LB::HaloValue::Double; }
+    std::size_t face_values(int dim) const override { return coupler_.face_values(dim); }
+    void pack_face(int dim, int side, void *buffer) const override
+    {
+      coupler_.pack_face(dim, side, static_cast<double *>(buffer));
+    }
+    void unpack_halo(int dim, int side, const void *buffer) override
+    {
+      coupler_.unpack_halo(dim, side, static_cast<const double *>(buffer));
+    }
+    void copy_periodic(int dim) override { coupler_.copy_periodic(dim); }
+    bool face_needed(int dim, int side) const override { return coupler_.face_needed(dim, side); }
+
+   private:
+    Coupler &coupler_;
   };
 
   // Solid volume fraction of the cell [p - 1/2, p + 1/2]^3 around a node, for a sphere of radius R

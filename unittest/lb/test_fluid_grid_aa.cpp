@@ -1,10 +1,11 @@
 // Unit tests of the in-place AA grid against the A/B grid: the same populations bitwise after every
 // step (both parities), for the three operators, double and single precision, periodic boxes,
-// channels with moving walls, a per-node force field, blocks split along x or y with the halo
-// exchange emulated, restart from state(); no LAMMPS.
+// channels with moving walls, a per-node force field, boxes cut into blocks exchanging their halos by
+// the protocol of fix lb/ibm (halo_exchange.h) in memory, restart from state(); no LAMMPS.
 
 #include "fluid_grid.h"
 #include "fluid_grid_aa.h"
+#include "halo_exchange.h"
 
 #include <gtest/gtest.h>
 
@@ -23,27 +24,21 @@ const double kZero[3] = {0, 0, 0};
 const CollisionOperator kOps[3] = {CollisionOperator::BGK, CollisionOperator::TRT,
                                    CollisionOperator::Regularized};
 
-// Boundaries of a box made of one block: periodic dimensions, or walls at both ends (the upper one
-// moving with u_top[dim]).
+// Boundaries of a box: periodic dimensions, or walls at both ends moving with
+// u_wall[dim][side < 0 ? 0 : 1].
 struct Box {
   bool periodic[3] = {true, true, true};
-  double u_low[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-  double u_top[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  double u_wall[3][2][3] = {};
 };
 
-// what fix lb/ibm does: the dimensions in the block's order, then the walls
+// the exchange of fix lb/ibm (exchange_halos) on a box of one block
 void fill_halos(FluidBlock &g, const Box &box)
 {
-  const bool reverse = g.reverse_exchange();
-  for (int n = 0; n < 3; n++) {
-    const int d = reverse ? 2 - n : n;
-    if (box.periodic[d]) g.copy_periodic(d);
-  }
-  for (int d = 0; d < 3; d++) {
-    if (box.periodic[d]) continue;
-    g.fill_wall(d, -1, box.u_low[d]);
-    g.fill_wall(d, +1, box.u_top[d]);
-  }
+  const int one[3] = {1, 1, 1};
+  LocalTransport transport(one, box.periodic);
+  PopulationHalo faces(g, box.u_wall);
+  std::vector<HaloBuffers> buffers(1);
+  transport.exchange({&faces}, buffers, 0);
 }
 
 bool step(FluidBlock &g, const Box &box, const CollisionParameters &p, const double force[3],
@@ -176,19 +171,19 @@ TEST(FluidGridAA, EqualsABBitwiseInAChannelWithMovingWalls)
 {
   Box box;
   box.periodic[2] = false;    // walls on z, the upper one moving in x and y
-  box.u_top[2][0] = 0.03;
-  box.u_top[2][1] = -0.01;
+  box.u_wall[2][1][0] = 0.03;
+  box.u_wall[2][1][1] = -0.01;
   expect_same_runs<double>(box, 6, 5, 7, 40, false, "z walls double");
   expect_same_runs<float>(box, 6, 5, 7, 40, false, "z walls single");
   // walls on y and z, meeting at edges, the lower y wall moving too (as the lb_ranks case)
   box.periodic[1] = false;
-  box.u_low[1][0] = 0.02;
-  box.u_low[1][2] = -0.01;
+  box.u_wall[1][0][0] = 0.02;
+  box.u_wall[1][0][2] = -0.01;
   expect_same_runs<double>(box, 5, 6, 4, 40, false, "y and z walls double");
   expect_same_runs<float>(box, 5, 6, 4, 40, false, "y and z walls single");
   // a closed box
   box.periodic[0] = false;
-  box.u_top[0][1] = 0.01;
+  box.u_wall[0][1][1] = 0.01;
   expect_same_runs<double>(box, 4, 3, 5, 30, false, "closed box double");
 }
 
@@ -198,7 +193,7 @@ TEST(FluidGridAA, EqualsABBitwiseWithAForceFieldOnSomeRows)
   expect_same_runs<double>(box, 8, 4, 3, 30, true, "field double");
   expect_same_runs<float>(box, 8, 4, 3, 30, true, "field single");
   box.periodic[2] = false;
-  box.u_top[2][0] = 0.02;
+  box.u_wall[2][1][0] = 0.02;
   expect_same_runs<double>(box, 8, 4, 5, 30, true, "field channel double");
 }
 
@@ -250,53 +245,35 @@ TEST(FluidGridAA, SetEquilibriumIsReadBackAtBothParities)
 }
 
 namespace {
-// A box split into two blocks along dim (uneven when n is odd), the exchange of fix lb/ibm emulated:
-// per dimension in the blocks' order, each block sends pack_face(d, +1) up and pack_face(d, -1)
-// down, its neighbours unpack: the other block through both faces if dim is periodic, else through
-// the face between them only, the walls of dim on the outer faces.
-template <typename Grid> struct Split {
-  std::unique_ptr<Grid> block[2];
-  int dim, first;
-  Box box;    // of the whole box; split dimension periodic
-  Split(int n[3], int dim_, const Box &b) : dim(dim_), box(b)
+// A box of n[] nodes cut into parts[0] x parts[1] x parts[2] blocks (uneven where n does not
+// divide), their halos exchanged as fix lb/ibm exchanges them (exchange_halos), in memory.
+template <typename Grid> struct Blocks {
+  std::vector<std::unique_ptr<Grid>> block;
+  std::vector<int> cut[3];    // block p along d owns the nodes cut[d][p] .. cut[d][p + 1] - 1
+  Box box;
+  LocalTransport transport;
+  std::vector<HaloBuffers> buffers;
+  Blocks(const int n[3], const int parts[3], const Box &b) :
+      box(b), transport(parts, b.periodic), buffers(transport.blocks())
   {
-    first = n[dim] / 2;
-    int m0[3] = {n[0], n[1], n[2]}, m1[3] = {n[0], n[1], n[2]};
-    m0[dim] = first;
-    m1[dim] = n[dim] - first;
-    block[0] = std::make_unique<Grid>(m0[0], m0[1], m0[2]);
-    block[1] = std::make_unique<Grid>(m1[0], m1[1], m1[2]);
+    for (int d = 0; d < 3; d++)
+      for (int p = 0; p <= parts[d]; p++) cut[d].push_back(n[d] * p / parts[d]);
+    for (int id = 0; id < transport.blocks(); id++) {
+      int p[3], m[3];
+      transport.position(id, p);
+      for (int d = 0; d < 3; d++) m[d] = cut[d][p[d] + 1] - cut[d][p[d]];
+      block.push_back(std::make_unique<Grid>(m[0], m[1], m[2]));
+    }
   }
   void halos()
   {
-    const bool reverse = block[0]->reverse_exchange();
-    for (int n = 0; n < 3; n++) {
-      const int d = reverse ? 2 - n : n;
-      if (d == dim) {
-        std::vector<char> up[2], down[2];
-        for (int b = 0; b < 2; b++) {
-          const std::size_t bytes = block[b]->face_values(d) * block[b]->bytes_per_value();
-          up[b].resize(bytes);
-          down[b].resize(bytes);
-          block[b]->pack_face(d, +1, up[b].data());
-          block[b]->pack_face(d, -1, down[b].data());
-        }
-        for (int b = 0; b < 2; b++) {
-          // from the lower neighbour, then the upper one
-          if (box.periodic[d] || b == 1) block[b]->unpack_halo(d, -1, up[1 - b].data());
-          if (box.periodic[d] || b == 0) block[b]->unpack_halo(d, +1, down[1 - b].data());
-        }
-      } else if (box.periodic[d]) {
-        for (auto &g : block) g->copy_periodic(d);
-      }
+    std::vector<std::unique_ptr<PopulationHalo>> faces;
+    std::vector<HaloFaces *> views;
+    for (auto &g : block) {
+      faces.push_back(std::make_unique<PopulationHalo>(*g, box.u_wall));
+      views.push_back(faces.back().get());
     }
-    for (int d = 0; d < 3; d++) {
-      if (box.periodic[d]) continue;
-      for (int b = 0; b < 2; b++) {
-        if (d != dim || b == 0) block[b]->fill_wall(d, -1, box.u_low[d]);
-        if (d != dim || b == 1) block[b]->fill_wall(d, +1, box.u_top[d]);
-      }
-    }
+    transport.exchange(views, buffers, 0);
   }
   void step(const CollisionParameters &p, const double force[3])
   {
@@ -304,32 +281,38 @@ template <typename Grid> struct Split {
     for (auto &g : block) g->stream_collide(p, force);
     if (block[0]->exchange_after_step()) halos();
   }
-  // block and local index of global coordinate x along dim
-  int owner(int x, int &local) const
+  // the block of global node x[], and x[] made local to it
+  Grid &owner(int x[3])
   {
-    local = x < first ? x : x - first;
-    return x < first ? 0 : 1;
+    int p[3];
+    for (int d = 0; d < 3; d++) {
+      p[d] = 0;
+      while (x[d] >= cut[d][p[d] + 1]) p[d]++;
+      x[d] -= cut[d][p[d]];
+    }
+    return *block[transport.block(p)];
   }
 };
 
-template <typename Real> void expect_split_equals_one_block(int dim, const Box &box)
+template <typename Real> void expect_blocks_equal_one_block(const int parts[3], const Box &box)
 {
   int n[3] = {7, 6, 5};
   const double force[3] = {1e-5, 2e-5, -1e-5};
+  const std::string cut = std::to_string(parts[0]) + " x " + std::to_string(parts[1]) + " x " +
+      std::to_string(parts[2]);
   for (CollisionOperator op : kOps) {
     const auto p = CollisionParameters::make(op, 0.7);
     FluidGridT<Real> ab(n[0], n[1], n[2]);
     FluidGridAA<Real> whole(n[0], n[1], n[2]);
     random_state(ab, whole, 23);
-    Split<FluidGridAA<Real>> split(n, dim, box);
+    Blocks<FluidGridAA<Real>> split(n, parts, box);
     for (int k = 0; k < n[2]; k++)
       for (int j = 0; j < n[1]; j++)
         for (int i = 0; i < n[0]; i++) {
-          int x[3] = {i, j, k}, local;
-          const int b = split.owner(x[dim], local);
-          x[dim] = local;
+          int x[3] = {i, j, k};
+          auto &g = split.owner(x);
           for (int q = 0; q < D3Q19::Q; q++)
-            split.block[b]->set_post_collision(q, x[0], x[1], x[2], ab.f(q, ab.index(i, j, k)));
+            g.set_post_collision(q, x[0], x[1], x[2], ab.f(q, ab.index(i, j, k)));
         }
     for (int s = 0; s < 25; s++) {
       step(ab, box, p, force);
@@ -339,19 +322,26 @@ template <typename Real> void expect_split_equals_one_block(int dim, const Box &
       for (int k = 0; k < n[2]; k++)
         for (int j = 0; j < n[1]; j++)
           for (int i = 0; i < n[0]; i++) {
-            int x[3] = {i, j, k}, local;
-            const int b = split.owner(x[dim], local);
-            x[dim] = local;
+            int x[3] = {i, j, k};
+            auto &g = split.owner(x);
             for (int q = 0; q < D3Q19::Q; q++) {
-              const double v = split.block[b]->post_collision(q, x[0], x[1], x[2]);
+              const double v = g.post_collision(q, x[0], x[1], x[2]);
               worst = std::max(worst, std::fabs(v - whole.post_collision(q, i, j, k)));
               worst = std::max(worst, std::fabs(v - ab.f(q, ab.index(i, j, k))));
               if (std::isnan(v)) worst = INFINITY;
             }
           }
-      ASSERT_EQ(worst, 0.0) << operator_name(op) << " split along " << dim << " step " << s;
+      ASSERT_EQ(worst, 0.0) << operator_name(op) << " cut " << cut << " step " << s;
     }
   }
+}
+
+// two blocks along dim
+template <typename Real> void expect_split_equals_one_block(int dim, const Box &box)
+{
+  int parts[3] = {1, 1, 1};
+  parts[dim] = 2;
+  expect_blocks_equal_one_block<Real>(parts, box);
 }
 }    // namespace
 
@@ -365,16 +355,37 @@ TEST(FluidGridAA, TwoBlocksEqualOneBlockBitwise)
   // walls on z (both moving): split along x, y, and z (each block has one wall)
   Box channel;
   channel.periodic[2] = false;
-  channel.u_top[2][0] = 0.02;
-  channel.u_low[2][1] = 0.01;
+  channel.u_wall[2][1][0] = 0.02;
+  channel.u_wall[2][0][1] = 0.01;
   for (int dim : {0, 1, 2}) {
     expect_split_equals_one_block<double>(dim, channel);
     expect_split_equals_one_block<float>(dim, channel);
   }
   // walls on y and z meeting at edges
   channel.periodic[1] = false;
-  channel.u_top[1][2] = -0.01;
+  channel.u_wall[1][1][2] = -0.01;
   for (int dim : {0, 1, 2}) expect_split_equals_one_block<double>(dim, channel);
+}
+
+// Three blocks along a periodic dimension (the neighbours below and above are different blocks),
+// and boxes cut along two dimensions, where a face spans the halos of the other cut and edges reach
+// the diagonal neighbour through two exchanges: periodic, and between walls on y and z.
+TEST(FluidGridAA, ThreeBlocksAndBlocksCutAlongTwoDimensionsEqualOneBlockBitwise)
+{
+  const int three[3] = {3, 1, 1}, xy[3] = {2, 2, 1}, yz[3] = {1, 2, 2}, mixed[3] = {3, 2, 1};
+  Box periodic;
+  for (const int *parts : {three, xy, yz, mixed}) {
+    expect_blocks_equal_one_block<double>(parts, periodic);
+    expect_blocks_equal_one_block<float>(parts, periodic);
+  }
+  Box channel;
+  channel.periodic[1] = channel.periodic[2] = false;
+  channel.u_wall[2][1][0] = 0.02;
+  channel.u_wall[2][0][1] = 0.01;
+  channel.u_wall[1][1][2] = -0.01;
+  const int walls_three[3] = {1, 1, 3};
+  for (const int *parts : {three, xy, yz, mixed, walls_three})
+    expect_blocks_equal_one_block<double>(parts, channel);
 }
 
 // A/B also through the same split driver: the interface drives both schemes
@@ -387,15 +398,15 @@ TEST(FluidGridAA, TheSameDriverRunsABInTwoBlocks)
   FluidGrid whole(n[0], n[1], n[2]);
   FluidGridAA<double> dummy(n[0], n[1], n[2]);
   random_state(whole, dummy, 3);
-  Split<FluidGrid> split(n, 1, box);
+  const int parts[3] = {1, 2, 1};
+  Blocks<FluidGrid> split(n, parts, box);
   for (int k = 0; k < n[2]; k++)
     for (int j = 0; j < n[1]; j++)
       for (int i = 0; i < n[0]; i++) {
-        int local;
-        const int b = split.owner(j, local);
+        int x[3] = {i, j, k};
+        FluidGrid &g = split.owner(x);
         for (int q = 0; q < D3Q19::Q; q++)
-          split.block[b]->set_f(q, split.block[b]->index(i, local, k),
-                                whole.f(q, whole.index(i, j, k)));
+          g.set_f(q, g.index(x[0], x[1], x[2]), whole.f(q, whole.index(i, j, k)));
       }
   for (int s = 0; s < 10; s++) {
     step(whole, box, p, force);
@@ -404,11 +415,10 @@ TEST(FluidGridAA, TheSameDriverRunsABInTwoBlocks)
   for (int k = 0; k < n[2]; k++)
     for (int j = 0; j < n[1]; j++)
       for (int i = 0; i < n[0]; i++) {
-        int local;
-        const int b = split.owner(j, local);
+        int x[3] = {i, j, k};
+        FluidGrid &g = split.owner(x);
         for (int q = 0; q < D3Q19::Q; q++)
-          ASSERT_EQ(split.block[b]->f(q, split.block[b]->index(i, local, k)),
-                    whole.f(q, whole.index(i, j, k)));
+          ASSERT_EQ(g.f(q, g.index(x[0], x[1], x[2])), whole.f(q, whole.index(i, j, k)));
       }
 }
 
@@ -417,7 +427,7 @@ TEST(FluidGridAA, RestartFromStateIsBitwise)
 {
   Box box;
   box.periodic[2] = false;
-  box.u_top[2][0] = 0.02;
+  box.u_wall[2][1][0] = 0.02;
   const double force[3] = {1e-5, 0, 0};
   const auto p = CollisionParameters::make(CollisionOperator::TRT, 0.7);
   for (int half : {6, 7}) {
@@ -458,7 +468,7 @@ TEST(FluidGridAA, ShiftIncomingAddsMomentumAtFixedDensityAndEqualsAB)
 {
   Box box;
   box.periodic[2] = false;
-  box.u_top[2][0] = 0.02;
+  box.u_wall[2][1][0] = 0.02;
   const auto p = CollisionParameters::make(CollisionOperator::TRT, 0.7);
   FluidGridT<double> ab(6, 5, 4);
   FluidGridAA<double> aa(6, 5, 4);
