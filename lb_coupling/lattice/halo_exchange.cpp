@@ -148,13 +148,14 @@ namespace LB {
     return this->block(p);
   }
 
-  void LocalTransport::exchange(const std::vector<HaloFaces *> &faces,
+  void LocalTransport::exchange(const std::vector<std::unique_ptr<HaloFaces>> &faces,
                                 std::vector<HaloBuffers> &buffers, int tag)
   {
     if (faces.size() != static_cast<std::size_t>(blocks()) || buffers.size() != faces.size())
       throw std::invalid_argument("LocalTransport: one face set and one buffer pair per block");
     std::vector<HaloBlock> halo;
-    for (int b = 0; b < blocks(); b++) halo.push_back({faces[b], neighbours(b), &buffers[b], b});
+    for (int b = 0; b < blocks(); b++)
+      halo.push_back({faces[b].get(), neighbours(b), &buffers[b], b});
     exchange_halos(halo.data(), halo.size(), tag, *this);
   }
 

@@ -9,6 +9,7 @@
 #define WETLB_LB_HALO_EXCHANGE_H
 
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 namespace WETLB {
@@ -132,8 +133,8 @@ namespace LB {
     // the block across (dim, side) of block, -1 at a wall
     int neighbour(int block, int dim, int side) const;
     // exchange_halos of all the blocks, faces[b] and buffers[b] of block b
-    void exchange(const std::vector<HaloFaces *> &faces, std::vector<HaloBuffers> &buffers,
-                  int tag);
+    void exchange(const std::vector<std::unique_ptr<HaloFaces>> &faces,
+                  std::vector<HaloBuffers> &buffers, int tag);
     void deliver(int dim, int side, int tag, const std::vector<HaloMessage> &messages) override;
 
    private:

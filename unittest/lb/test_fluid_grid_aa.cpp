@@ -36,9 +36,10 @@ void fill_halos(FluidBlock &g, const Box &box)
 {
   const int one[3] = {1, 1, 1};
   LocalTransport transport(one, box.periodic);
-  PopulationHalo faces(g, box.u_wall);
+  std::vector<std::unique_ptr<HaloFaces>> faces;
+  faces.push_back(std::make_unique<PopulationHalo>(g, box.u_wall));
   std::vector<HaloBuffers> buffers(1);
-  transport.exchange({&faces}, buffers, 0);
+  transport.exchange(faces, buffers, 0);
 }
 
 bool step(FluidBlock &g, const Box &box, const CollisionParameters &p, const double force[3],
@@ -267,13 +268,9 @@ template <typename Grid> struct Blocks {
   }
   void halos()
   {
-    std::vector<std::unique_ptr<PopulationHalo>> faces;
-    std::vector<HaloFaces *> views;
-    for (auto &g : block) {
-      faces.push_back(std::make_unique<PopulationHalo>(*g, box.u_wall));
-      views.push_back(faces.back().get());
-    }
-    transport.exchange(views, buffers, 0);
+    std::vector<std::unique_ptr<HaloFaces>> faces;
+    for (auto &g : block) faces.push_back(std::make_unique<PopulationHalo>(*g, box.u_wall));
+    transport.exchange(faces, buffers, 0);
   }
   void step(const CollisionParameters &p, const double force[3])
   {

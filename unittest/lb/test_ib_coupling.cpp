@@ -1,6 +1,7 @@
 // Unit tests of the immersed-boundary coupling (lb_coupling/ib/ib_coupling.h), no LAMMPS, no MPI:
 // exact sums, momentum exchange, the direct-forcing iterations, and the same bits on one block as on
-// a box cut into two blocks (the decomposition emulated here the way fix lb/ibm exchanges halos).
+// a box cut into blocks, whose halos and velocity windows go between them in memory by the protocol
+// of fix lb/ibm (halo_exchange.h).
 
 #include "exact_sum.h"
 #include "fluid_grid.h"
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 using namespace WETLB;
@@ -20,6 +22,8 @@ using namespace WETLB::IB;
 using WETLB::LB::CollisionOperator;
 using WETLB::LB::CollisionParameters;
 using WETLB::LB::FluidGrid;
+using WETLB::LB::HaloBuffers;
+using WETLB::LB::LocalTransport;
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -31,20 +35,28 @@ struct Block {
   std::unique_ptr<Coupler> coupler;
 };
 
-// the box global[] cut along x at the given node (cut = 0: one block)
-std::vector<Block> make_blocks(const int global[3], int cut, const CouplingOptions &options)
+// the blocks of a box and the in-memory transport between them (block b is the transport's b)
+struct Blocks : std::vector<Block> {
+  LocalTransport transport;
+  std::vector<HaloBuffers> buffers;
+  Blocks(const int parts[3], const bool periodic[3]) :
+      transport(parts, periodic), buffers(transport.blocks())
+  {
+  }
+};
+
+// the box global[] cut into parts[0] x parts[1] x parts[2] blocks
+Blocks make_blocks(const int global[3], const int parts[3], const CouplingOptions &options)
 {
-  std::vector<Block> blocks;
   const bool periodic[3] = {true, true, true};
-  const int starts[2] = {0, cut};
-  const int parts = cut > 0 ? 2 : 1;
-  for (int p = 0; p < parts; p++) {
+  Blocks blocks(parts, periodic);
+  for (int id = 0; id < blocks.transport.blocks(); id++) {
     Block b;
-    b.lo[0] = starts[p];
-    b.n[0] = (p == parts - 1 ? global[0] : cut) - starts[p];
-    for (int d = 1; d < 3; d++) {
-      b.lo[d] = 0;
-      b.n[d] = global[d];
+    int p[3];
+    blocks.transport.position(id, p);
+    for (int d = 0; d < 3; d++) {
+      b.lo[d] = global[d] * p[d] / parts[d];
+      b.n[d] = global[d] * (p[d] + 1) / parts[d] - b.lo[d];
     }
     b.grid = std::make_unique<FluidGrid>(b.n[0], b.n[1], b.n[2]);
     b.coupler = std::make_unique<Coupler>(global, periodic, b.lo, b.n, options);
@@ -53,8 +65,8 @@ std::vector<Block> make_blocks(const int global[3], int cut, const CouplingOptio
       for (int j = 0; j < b.n[1]; j++)
         for (int i = 0; i < b.n[0]; i++) {
           const double x = 2 * kPi * (b.lo[0] + i + 0.5) / global[0];
-          const double y = 2 * kPi * (j + 0.5) / global[1];
-          const double z = 2 * kPi * (k + 0.5) / global[2];
+          const double y = 2 * kPi * (b.lo[1] + j + 0.5) / global[1];
+          const double z = 2 * kPi * (b.lo[2] + k + 0.5) / global[2];
           const double u[3] = {0.01 * std::sin(y), 0.01 * std::cos(z) * std::sin(x),
                                0.005 * std::cos(x + y)};
           b.grid->set_equilibrium(i, j, k, 1.0 + 0.001 * std::sin(x + z), u);
@@ -64,56 +76,31 @@ std::vector<Block> make_blocks(const int global[3], int cut, const CouplingOptio
   return blocks;
 }
 
-// x faces between the blocks (periodic), then y and z within each block; Pack/Unpack on a block
-template <class Values, class Pack, class Unpack, class Copy>
-void exchange(std::vector<Block> &blocks, Values values, Pack pack, Unpack unpack, Copy copy)
+// one block: the whole box
+Blocks make_block(const int global[3], const CouplingOptions &options)
 {
-  if (blocks.size() == 1) {
-    copy(blocks[0], 0);
-  } else {
-    for (int side : {+1, -1}) {
-      // block p's face on side goes to the neighbour's opposite halo
-      for (int p = 0; p < 2; p++) {
-        Block &from = blocks[p], &to = blocks[1 - p];
-        std::vector<typename Values::value_type> buffer(values(from, 0));
-        pack(from, 0, side, buffer.data());
-        unpack(to, 0, -side, buffer.data());
-      }
-    }
-  }
-  for (int d = 1; d < 3; d++)
-    for (Block &b : blocks) copy(b, d);
+  const int one[3] = {1, 1, 1};
+  return make_blocks(global, one, options);
 }
 
-struct GridValues {
-  using value_type = double;
-  std::size_t operator()(Block &b, int d) const { return b.grid->face_values(d); }
-};
-struct WindowValues {
-  using value_type = double;
-  std::size_t operator()(Block &b, int d) const { return b.coupler->face_values(d); }
-};
-
-void exchange_grid(std::vector<Block> &blocks)
+// the exchanges of fix lb/ibm (exchange_halos, exchange_window) between the blocks, in memory
+void exchange_grid(Blocks &blocks)
 {
-  exchange(
-      blocks, GridValues(),
-      [](Block &b, int d, int side, double *buf) { b.grid->pack_face(d, side, buf); },
-      [](Block &b, int d, int side, const double *buf) { b.grid->unpack_halo(d, side, buf); },
-      [](Block &b, int d) { b.grid->copy_periodic(d); });
+  static const double no_walls[3][2][3] = {};
+  std::vector<std::unique_ptr<LB::HaloFaces>> faces;
+  for (Block &b : blocks) faces.push_back(std::make_unique<LB::PopulationHalo>(*b.grid, no_walls));
+  blocks.transport.exchange(faces, blocks.buffers, 0);
 }
 
-void exchange_window(std::vector<Block> &blocks)
+void exchange_window(Blocks &blocks)
 {
-  exchange(
-      blocks, WindowValues(),
-      [](Block &b, int d, int side, double *buf) { b.coupler->pack_face(d, side, buf); },
-      [](Block &b, int d, int side, const double *buf) { b.coupler->unpack_halo(d, side, buf); },
-      [](Block &b, int d) { b.coupler->copy_periodic(d); });
+  std::vector<std::unique_ptr<LB::HaloFaces>> faces;
+  for (Block &b : blocks) faces.push_back(std::make_unique<WindowHalo>(*b.coupler));
+  blocks.transport.exchange(faces, blocks.buffers, 2);
 }
 
 // one coupled lattice step on all blocks; the loads (reduced exactly over the blocks)
-void coupled_step(std::vector<Block> &blocks, const std::vector<Sphere> &spheres,
+void coupled_step(Blocks &blocks, const std::vector<Sphere> &spheres,
                   const CouplingOptions &options, std::vector<double> &force,
                   std::vector<double> &torque, const std::vector<double> *jumps = nullptr,
                   double *first_slip = nullptr)
@@ -150,11 +137,14 @@ void coupled_step(std::vector<Block> &blocks, const std::vector<Sphere> &spheres
   for (Block &b : blocks) b.grid->stream_collide(p, zero);
 }
 
-double global_population(std::vector<Block> &blocks, int q, int gi, int j, int k)
+double global_population(std::vector<Block> &blocks, int q, int gi, int gj, int gk)
 {
-  for (Block &b : blocks)
-    if (gi >= b.lo[0] && gi < b.lo[0] + b.n[0])
-      return b.grid->f(q, b.grid->index(gi - b.lo[0], j, k));
+  const int g[3] = {gi, gj, gk};
+  for (Block &b : blocks) {
+    bool inside = true;
+    for (int d = 0; d < 3; d++) inside = inside && g[d] >= b.lo[d] && g[d] < b.lo[d] + b.n[d];
+    if (inside) return b.grid->f(q, b.grid->index(gi - b.lo[0], gj - b.lo[1], gk - b.lo[2]));
+  }
   return NAN;
 }
 }    // namespace
@@ -269,7 +259,7 @@ TEST(Coupler, MomentumExchangeIsExactAndIterationsReduceTheSlip)
   const int global[3] = {20, 20, 20};
   CouplingOptions options;
   options.iterations = 1;
-  auto blocks = make_blocks(global, 0, options);
+  auto blocks = make_block(global, options);
   Block &b = blocks[0];
   const std::vector<Sphere> spheres = {
       {1, {10.2, 9.7, 10.4}, {0.01, -0.005, 0.002}, {0.0, 0.0, 0.003}, 5.0}};
@@ -300,11 +290,14 @@ TEST(Coupler, MomentumExchangeIsExactAndIterationsReduceTheSlip)
               slip[3], slip[4], slip[5]);
 }
 
-// One block and the same box in two blocks (cut through one sphere, another sphere across the
-// periodic boundary): the populations after three coupled steps and the loads are the same bits.
-TEST(Coupler, TwoBlocksGiveTheSameBitsAsOne)
+// One block and the same box cut into blocks (through one sphere, another sphere across the periodic
+// boundary): the populations after three coupled steps and the loads are the same bits.
+namespace {
+void expect_blocks_give_the_same_bits_as_one(const int parts[3])
 {
   const int global[3] = {24, 16, 14};
+  const std::string cut = std::to_string(parts[0]) + " x " + std::to_string(parts[1]) + " x " +
+      std::to_string(parts[2]);
   for (auto kernel : {DeltaKernel::Roma3, DeltaKernel::Peskin4}) {
     CouplingOptions options;
     options.kernel = kernel;
@@ -312,8 +305,8 @@ TEST(Coupler, TwoBlocksGiveTheSameBitsAsOne)
     const std::vector<Sphere> spheres = {
         {3, {11.8, 7.3, 6.9}, {0.004, 0.001, -0.002}, {0.001, -0.002, 0.003}, 4.5},
         {7, {0.6, 15.2, 3.1}, {-0.003, 0.002, 0.001}, {0.0, 0.002, -0.001}, 4.0}};
-    auto one = make_blocks(global, 0, options);
-    auto two = make_blocks(global, 12, options);
+    auto one = make_block(global, options);
+    auto split = make_blocks(global, parts, options);
     // at step 1 both spheres jump (an impulse of the collision law): the impulsive flow reaches
     // across the cut and the periodic boundary
     const std::vector<double> jumps = {0.01, -0.004, 0.006, 0.002, 0.0, -0.001,
@@ -321,19 +314,34 @@ TEST(Coupler, TwoBlocksGiveTheSameBitsAsOne)
     for (int step = 0; step < 3; step++) {
       std::vector<double> f1, t1, f2, t2;
       coupled_step(one, spheres, options, f1, t1, step == 1 ? &jumps : nullptr);
-      coupled_step(two, spheres, options, f2, t2, step == 1 ? &jumps : nullptr);
+      coupled_step(split, spheres, options, f2, t2, step == 1 ? &jumps : nullptr);
       for (std::size_t k = 0; k < f1.size(); k++) {
-        ASSERT_EQ(f1[k], f2[k]) << "step " << step << " force " << k;
-        ASSERT_EQ(t1[k], t2[k]) << "step " << step << " torque " << k;
+        ASSERT_EQ(f1[k], f2[k]) << cut << " step " << step << " force " << k;
+        ASSERT_EQ(t1[k], t2[k]) << cut << " step " << step << " torque " << k;
       }
     }
     for (int q = 0; q < LB::D3Q19::Q; q++)
       for (int k = 0; k < global[2]; k++)
         for (int j = 0; j < global[1]; j++)
           for (int i = 0; i < global[0]; i++)
-            ASSERT_EQ(global_population(one, q, i, j, k), global_population(two, q, i, j, k))
-                << "q " << q << " node " << i << " " << j << " " << k;
+            ASSERT_EQ(global_population(one, q, i, j, k), global_population(split, q, i, j, k))
+                << cut << " q " << q << " node " << i << " " << j << " " << k;
   }
+}
+}    // namespace
+
+TEST(Coupler, TwoBlocksGiveTheSameBitsAsOne)
+{
+  const int two[3] = {2, 1, 1};
+  expect_blocks_give_the_same_bits_as_one(two);
+}
+
+// three blocks along x (each cut through the first sphere), and cuts along x and y, and y and z,
+// where the window's edges reach the diagonal neighbour through two exchanges
+TEST(Coupler, ThreeBlocksAndBlocksCutAlongTwoDimensionsGiveTheSameBitsAsOne)
+{
+  const int three[3] = {3, 1, 1}, xy[3] = {2, 2, 1}, yz[3] = {1, 2, 2};
+  for (const int *parts : {three, xy, yz}) expect_blocks_give_the_same_bits_as_one(parts);
 }
 
 // The impulsive flow of a velocity jump (Coupler::impulse_flow): in fluid at rest, the populations
@@ -354,7 +362,7 @@ TEST(Coupler, ImpulseFlowLeavesTheMarkersLittleSlipAndTheSphereLittleLoad)
   for (int f = 0; f < 3; f++) {
     CouplingOptions options;
     options.impulse_flow = flows[f];
-    auto blocks = make_blocks(global, 0, options);
+    auto blocks = make_block(global, options);
     const double zero[3] = {0, 0, 0};
     for (int k = 0; k < global[2]; k++)
       for (int j = 0; j < global[1]; j++)
@@ -377,7 +385,7 @@ TEST(Coupler, ImpulseFlowLeavesTheMarkersLittleSlipAndTheSphereLittleLoad)
     blocks[0].coupler->impulse_flow(jumps, *blocks[0].grid);
     momentum[f] = total_z() - m0;
     // the rest of the step as coupled_step does it
-    std::vector<Block> &b = blocks;
+    Blocks &b = blocks;
     for (int it = 0; it < options.iterations; it++) {
       exchange_window(b);
       b[0].coupler->iterate(*b[0].grid);
