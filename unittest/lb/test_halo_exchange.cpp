@@ -114,8 +114,7 @@ TEST(HaloExchange, TwoBlocksBetweenWallsSendUpThenDownThenCopyThenFillTheOuterWa
             (Calls{"pack 0 +", "unpack 0 + from 1", "copy 1", "copy 2", "wall 0 -"}));
   EXPECT_EQ(run.block(1).calls,
             (Calls{"unpack 0 - from 0", "pack 0 -", "copy 1", "copy 2", "wall 0 +"}));
-  EXPECT_EQ(transport.phases,
-            (Calls{"phase 0 + tag 4 messages 2", "phase 0 - tag 5 messages 2"}));
+  EXPECT_EQ(transport.phases, (Calls{"phase 0 + tag 4 messages 2", "phase 0 - tag 5 messages 2"}));
 }
 
 // In reverse (AA after its push step) the dimensions go z, y, x, and the walls still come last
@@ -126,10 +125,10 @@ TEST(HaloExchange, ReverseGoesZYXWithTheWallsLast)
   LoggingTransport transport(parts, periodic);
   Blocks run = make_blocks(2, true);
   transport.exchange(run.faces, run.buffers, 0);
-  EXPECT_EQ(run.block(0).calls, (Calls{"pack 1 +", "unpack 1 - from 1", "pack 1 -",
-                                       "unpack 1 + from 1", "copy 0", "wall 2 -", "wall 2 +"}));
-  EXPECT_EQ(transport.phases,
-            (Calls{"phase 1 + tag 0 messages 2", "phase 1 - tag 1 messages 2"}));
+  EXPECT_EQ(run.block(0).calls,
+            (Calls{"pack 1 +", "unpack 1 - from 1", "pack 1 -", "unpack 1 + from 1", "copy 0",
+                   "wall 2 -", "wall 2 +"}));
+  EXPECT_EQ(transport.phases, (Calls{"phase 1 + tag 0 messages 2", "phase 1 - tag 1 messages 2"}));
   Blocks mixed = make_blocks(2);
   mixed.faces[1] = std::make_unique<Recorder>(1, true);
   EXPECT_THROW(transport.exchange(mixed.faces, mixed.buffers, 0), std::logic_error);
@@ -144,8 +143,9 @@ TEST(HaloExchange, AFaceNotNeededIsNeitherSentNorReceived)
   LoggingTransport transport(parts, periodic);
   Blocks all = make_blocks(3);
   transport.exchange(all.faces, all.buffers, 2);
-  EXPECT_EQ(all.block(1).calls, (Calls{"pack 0 +", "unpack 0 - from 0", "pack 0 -",
-                                       "unpack 0 + from 2", "copy 1", "copy 2"}));
+  EXPECT_EQ(all.block(1).calls,
+            (Calls{"pack 0 +", "unpack 0 - from 0", "pack 0 -", "unpack 0 + from 2", "copy 1",
+                   "copy 2"}));
 
   Blocks some = make_blocks(3);
   some.block(0).unneeded[0][1] = true;
@@ -154,8 +154,9 @@ TEST(HaloExchange, AFaceNotNeededIsNeitherSentNorReceived)
   transport.exchange(some.faces, some.buffers, 2);
   EXPECT_EQ(some.block(0).calls, (Calls{"unpack 0 - from 2", "pack 0 -", "copy 1", "copy 2"}));
   EXPECT_EQ(some.block(1).calls, (Calls{"pack 0 +", "unpack 0 + from 2", "copy 1", "copy 2"}));
-  EXPECT_EQ(some.block(2).calls, (Calls{"pack 0 +", "unpack 0 - from 1", "pack 0 -",
-                                        "unpack 0 + from 0", "copy 1", "copy 2"}));
+  EXPECT_EQ(some.block(2).calls,
+            (Calls{"pack 0 +", "unpack 0 - from 1", "pack 0 -", "unpack 0 + from 0", "copy 1",
+                   "copy 2"}));
 
   // a block alone along a periodic dimension copies it only if its lower face is needed
   Blocks alone = make_blocks(3);
