@@ -534,6 +534,7 @@ void FixWetStereoCollide::resolve(bool check_overlap)
   std::vector<double> my_contacts, my_bodies, all_contacts, all_bodies;
   double max_overlap = -INFINITY;
 
+  std::map<std::pair<double, double>, std::array<double, 3>> warm_next;
   for (int round = 1;; round++) {
     comm->forward_comm_fix(this);
     my_contacts.clear();
@@ -613,6 +614,11 @@ void FixWetStereoCollide::resolve(bool check_overlap)
       sc.gap = r[C_GAP];
       sc.model = models_[static_cast<int>(r[C_MODEL])];
       sc.approach_velocity = r[C_APPROACH];
+      if (round == 1) {
+        const auto warm = warm_.find({r[C_TAG1], r[C_KEY2]});
+        if (warm != warm_.end())
+          sc.warm_impulse = Vec3(warm->second[0], warm->second[1], warm->second[2]);
+      }
     }
 
     WETLB::Collision::SolverOptions options;
@@ -627,6 +633,13 @@ void FixWetStereoCollide::resolve(bool check_overlap)
     step_[SHOCK_STEP] += result.shock_propagation;
     step_[ENERGY_STEP] += result.energy_dissipated * force->mvv2e;
     step_[SWEEPS_STEP] += result.sweeps + result.resting_sweeps;
+    for (std::size_t c = 0; c < result.resting_impulse.size(); c++) {
+      const Vec3 &p = result.resting_impulse[c];
+      if (p.isZero(0.0)) continue;
+      const double *r = &all_contacts[order[c] * C_SIZE];
+      std::array<double, 3> &w = warm_next[{r[C_TAG1], r[C_KEY2]}];
+      for (int d = 0; d < 3; d++) w[d] += p[d];
+    }
     open_rebound_windows(all_contacts, order, all_bodies, index, result.impacts);
 
     if (owned.empty())
@@ -675,6 +688,8 @@ void FixWetStereoCollide::resolve(bool check_overlap)
     if (result.impacts.empty()) break;    // only resting contacts within tolerance were left
   }
 
+  warm_.swap(warm_next);
+
   // the impulses change v and omega by as much as they changed the drift velocities
   for (int i = 0; i < nlocal; i++)
     for (int d = 0; d < 3; d++) {
@@ -711,12 +726,17 @@ double FixWetStereoCollide::compute_vector(int n)
   return step_[n];
 }
 
-// the totals, then the approach velocities: count, (atom ID, key, velocity) each; then the open
-// rebound windows: count, (atom ID, key, gap at which it ends) each
+// kRestartLayout (files written before it start with the impact total, >= 0, and have no resting
+// impulses), the totals, then the approach velocities: count, (atom ID, key, velocity) each; the
+// open rebound windows: count, (atom ID, key, gap at which it ends) each; the resting impulses of
+// the last step: count, (atom ID, key, impulse x, y, z) each
+static constexpr double kRestartLayout = -2.0;
+
 void FixWetStereoCollide::write_restart(FILE *fp)
 {
-  std::vector<double> list = {impacts_total_, energy_total_, unresolved_total_, max_overlap_total_,
-                              shock_total_, static_cast<double>(approach_.size())};
+  std::vector<double> list = {kRestartLayout, impacts_total_, energy_total_, unresolved_total_,
+                              max_overlap_total_, shock_total_,
+                              static_cast<double>(approach_.size())};
   for (const auto &entry : approach_) {
     list.push_back(entry.first.first);
     list.push_back(entry.first.second);
@@ -728,6 +748,12 @@ void FixWetStereoCollide::write_restart(FILE *fp)
     list.push_back(entry.first.second);
     list.push_back(entry.second);
   }
+  list.push_back(static_cast<double>(warm_.size()));
+  for (const auto &entry : warm_) {
+    list.push_back(entry.first.first);
+    list.push_back(entry.first.second);
+    for (int d = 0; d < 3; d++) list.push_back(entry.second[d]);
+  }
   if (comm->me == 0) {
     int size = static_cast<int>(list.size() * sizeof(double));
     fwrite(&size, sizeof(int), 1, fp);
@@ -738,6 +764,8 @@ void FixWetStereoCollide::write_restart(FILE *fp)
 void FixWetStereoCollide::restart(char *buf)
 {
   const auto *list = reinterpret_cast<const double *>(buf);
+  const bool with_resting = list[0] == kRestartLayout;
+  if (with_resting) list++;
   impacts_total_ = list[0];
   energy_total_ = list[1];
   unresolved_total_ = list[2];
@@ -752,6 +780,14 @@ void FixWetStereoCollide::restart(char *buf)
   const auto nwindows = static_cast<std::size_t>(windows[0]);
   for (std::size_t k = 0; k < nwindows; k++)
     rebound_[{windows[1 + 3 * k], windows[2 + 3 * k]}] = windows[3 + 3 * k];
+  warm_.clear();
+  if (!with_resting) return;
+  const double *resting = windows + 1 + 3 * nwindows;
+  const auto nresting = static_cast<std::size_t>(resting[0]);
+  for (std::size_t k = 0; k < nresting; k++) {
+    const double *e = resting + 1 + 5 * k;
+    warm_[{e[0], e[1]}] = {e[2], e[3], e[4]};
+  }
 }
 
 int FixWetStereoCollide::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/,

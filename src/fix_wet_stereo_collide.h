@@ -119,6 +119,10 @@ class FixWetStereoCollide : public WetHostFix {
   // rebounded from an impact and are within their window, (atom ID, key) -> the gap at which it
   // ends. The same on every rank; saved in restart files.
   std::map<std::pair<double, double>, double> rebound_;
+  // The impulse on body 2 of each resting contact in the last step ((atom ID, key) -> x, y, z),
+  // from which the next step's resting-contact solve starts (SolverContact::warm_impulse). The
+  // same on every rank; saved in restart files.
+  std::map<std::pair<double, double>, std::array<double, 3>> warm_;
   int ifluid_ = -1;    // the fix lb/ibm whose "fluid_force" the window undoes (-1: none)
   void fluid_accelerations();
   void rebound_window();

@@ -282,11 +282,13 @@ namespace Collision {
     // a steady flow). For one contact this is the stereomechanical impact with e = 0, P_n = m* C0,
     // P_t = min((2/7) m* S0, f P_n) (Eqs. 27-31, 44-46), since for spheres a tangential impulse
     // changes no normal velocity at the contact. Returns whether the sweeps converged.
-    // The passes end when no velocity changes by more than kRestingConvergence times the largest
-    // change of the first pass (or the velocity tolerance), or after kRestingSweeps; what is left
-    // approaching then goes to shock propagation. The change falls by about 0.9 per pass in a
-    // settled 64-sphere bed (unittest/lammps/inputs/in.bed64): 1e-5 after some 95 passes.
-    // (Over-relaxing the normal impulses converged faster at first but stalled with friction.)
+    // The passes start from the impulses of the last step (SolverContact::warm_impulse: a bed at
+    // rest needs nearly the same every step) and end when no velocity changes by more than
+    // kRestingConvergence times the fastest resting approach (or the velocity tolerance), or after
+    // kRestingSweeps; what is left approaching then goes to shock propagation. From rest the change
+    // falls by about 0.9 per pass in a settled 64-sphere bed (unittest/lammps/inputs/in.bed64):
+    // 1e-5 after some 95 passes. (Over-relaxing the normal impulses converged faster at first but
+    // stalled with friction.)
     constexpr double kRestingConvergence = 1e-5;
     constexpr int kRestingSweeps = 200;
 
@@ -312,8 +314,25 @@ namespace Collision {
               stereomechanical_impact(bodies[c.body1], b2, plastic, RestitutionLaw::dry(), c.model.mu);
         }
       }
+      // the scale of the convergence test: the fastest resting approach before any impulse
+      double scale = 0.0;
+      for (int k = 0; k < ncontacts; k++) scale = std::max(scale, approach[k]);
+      // warm start: the last step's impulses, within the Coulomb cone
+      for (int k = 0; k < ncontacts; k++) {
+        const SolverContact &c = contacts[k];
+        if (c.warm_impulse.isZero(0.0)) continue;
+        Body &b1 = bodies[c.body1];
+        Body &b2 = c.body2 >= 0 ? bodies[c.body2] : (wall = c.wall);
+        if (!(b1.inv_mass + b2.inv_mass > 0.0)) continue;
+        const Vec3 &n = c.contact.normal;
+        normal[k] = std::max(0.0, c.warm_impulse.dot(n));
+        Vec3 t = c.warm_impulse - c.warm_impulse.dot(n) * n;
+        const double limit = c.contact.friction * normal[k], size = t.norm();
+        if (size > limit) t *= size > 0.0 ? limit / size : 0.0;
+        tangential[k] = t;
+        apply_impulse(b1, b2, n, normal[k] * n + t);
+      }
       bool converged = false;
-      double first_change = 0.0;
       for (int sweep = 0; sweep < kRestingSweeps && !converged; sweep++) {
         double change = 0.0;
         for (int k = 0; k < ncontacts; k++) {
@@ -350,12 +369,13 @@ namespace Collision {
           }
         }
         result.resting_sweeps = sweep + 1;
-        if (sweep == 0) first_change = change;
-        converged = !(change > std::max(tolerance, kRestingConvergence * first_change));
+        converged = !(change > std::max(tolerance, kRestingConvergence * scale));
       }
+      result.resting_impulse.assign(ncontacts, Vec3::Zero());
       for (int k = 0; k < ncontacts; k++) {
         if (normal[k] == 0.0 && tangential[k].isZero(0.0)) continue;
         const Vec3 &n = contacts[k].contact.normal;
+        result.resting_impulse[k] = normal[k] * n + tangential[k];
         ResolvedImpact r;
         r.contact = k;
         r.impact = template_impact[k];

@@ -38,6 +38,9 @@ namespace Collision {
     // normal approach velocity before the film (stereomechanical_impact's approach_velocity), for
     // the first impact of this contact in the solve; 0: none
     double approach_velocity = 0.0;
+    // the impulse on body 2 this contact had from the resting-contact solve of the last step (its
+    // normal and tangential parts; 0: none), from which that solve starts (warm start)
+    Vec3 warm_impulse = Vec3::Zero();
   };
 
   // Sec. 2.3: a pair is corrected when it approaches (C0 > tolerance) and either its gap is below the
@@ -73,6 +76,9 @@ namespace Collision {
     int sweeps = 0;                         // Gauss-Seidel passes over the contact list
     bool shock_propagation = false;         // whether the shock-propagation pass was needed
     int resting_sweeps = 0;                 // passes of the resting-contact solve (0: not needed)
+    // per contact, the impulse on body 2 of the resting-contact solve (warm_impulse of the next
+    // step); empty when it was not needed
+    std::vector<Vec3> resting_impulse;
     int projections = 0;                    // bodies whose velocity the pass projected (see below)
     int unresolved = 0;                     // contacts still needing correction at the end
     double energy_dissipated = 0.0;
@@ -102,6 +108,11 @@ namespace Collision {
   // each impact uses the velocities left by the ones before it, and passes repeat until no contact
   // needs correction or max_sweeps passes were made. Velocities in bodies are updated in place.
   //
+  // With heights given, the passes apply the impact law to approaches faster than resting_velocity
+  // only; the slower ones are resting contacts, resolved at once as one perfectly plastic impact with
+  // Coulomb friction by projected Gauss-Seidel on accumulated impulses (resting_contacts in the
+  // source: a sphere in a hollow ends at rest, not spinning). What that leaves approaching goes to
+  // shock propagation, with frictionless plastic impacts.
   // Supported stacks (a bed resting on a floor under gravity) make these passes converge slowly: the
   // weight has to travel down the contact network one pass at a time. The shock-propagation pass
   // (Guendelman, Bridson & Fedkiw 2003, SIGGRAPH, Sec. 6) takes the bodies in levels from the lowest
