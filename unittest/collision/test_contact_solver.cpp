@@ -248,7 +248,8 @@ TEST(ContactSolver, RestingPyramidInABoxDoesNotSpin)
   // normals costs no slip), and in a fluid the spinning surfaces drive a steady flow (issue 12,
   // item 4). Bounds: surface speed omega R and speed below 1e-4 of g dt over the last half (ten
   // times the resting solve's convergence, 1e-5 of its first pass's change; impacts applied in
-  // turn gave 0.07 g dt for both), no sphere displaced by more than 1e-9 R.
+  // turn gave 0.07 g dt for both), no sphere displaced by more than 1e-9 R; each step's solve starts
+  // from the last step's impulses (warm start, as fix wet/stereo does).
   const double r = 0.5, g = 9.81, dt = 1e-3;
   const std::vector<Vec3> x0 = {Vec3(r, r, r), Vec3(3 * r, r, r), Vec3(r, 3 * r, r),
                                 Vec3(3 * r, 3 * r, r), Vec3(2 * r, 2 * r, r + std::sqrt(2.0) * r)};
@@ -269,6 +270,8 @@ TEST(ContactSolver, RestingPyramidInABoxDoesNotSpin)
       return c;
     };
     double spin = 0.0, speed = 0.0, moved = 0.0;
+    int most_sweeps = 0;
+    std::vector<Vec3> warm;    // the last step's resting impulses, as fix wet/stereo keeps them
     const int steps = 400;
     for (int step = 0; step < steps; step++) {
       for (Body &b : bodies) b.v.z() -= g * dt;
@@ -292,8 +295,12 @@ TEST(ContactSolver, RestingPyramidInABoxDoesNotSpin)
       options.max_sweeps = 50;
       options.heights = &heights;
       options.resting_velocity = 4 * g * dt;
+      if (warm.size() == contacts.size())
+        for (std::size_t k = 0; k < contacts.size(); k++) contacts[k].warm_impulse = warm[k];
       const SolveResult res = resolve_contacts(bodies, contacts, options);
       ASSERT_TRUE(res.converged()) << "f " << f << " step " << step;
+      warm = res.resting_impulse;
+      if (step >= steps / 2) most_sweeps = std::max(most_sweeps, res.resting_sweeps);
       for (int i = 0; i < 5; i++) {
         x[i] += dt * bodies[i].v;
         moved = std::max(moved, (x[i] - x0[i]).norm());
@@ -306,6 +313,8 @@ TEST(ContactSolver, RestingPyramidInABoxDoesNotSpin)
     EXPECT_LT(spin, 1e-4 * g * dt) << "f " << f;
     EXPECT_LT(speed, 1e-4 * g * dt) << "f " << f;
     EXPECT_LT(moved, 1e-9 * r) << "f " << f;
+    // started from the last step's impulses, the solve of a bed at rest needs a pass or two
+    EXPECT_LE(most_sweeps, 3) << "f " << f;
   }
 }
 
