@@ -473,7 +473,16 @@ namespace Collision {
     }
     if (shock && count_active() > 0) {
       resting_contacts(bodies, contacts, dt, tolerance, result);
-      if (count_active() > 0) shock_propagation(bodies, contacts, options, tolerance, result);
+      // what the passes left approaching, however slowly (they end at 1e-5 of the approach), goes
+      // to shock propagation, whose plastic impacts leave a column or a sphere on a wall exactly
+      // at rest
+      bool left = false;
+      for (const SolverContact &c : contacts) {
+        const Body &b2 = c.body2 >= 0 ? bodies[c.body2] : c.wall;
+        left = left || needs_correction(c.gap, approach(c, bodies[c.body1], b2), dt,
+                                        c.model.gap_threshold, 0.0);
+      }
+      if (left) shock_propagation(bodies, contacts, options, 0.0, result);
       result.unresolved = count_active();
     }
     return result;
