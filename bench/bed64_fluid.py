@@ -16,8 +16,9 @@ wet collision law), on one rank. Prints and (with --json) writes what the run me
 1e-6 d, the fluid's kinetic energy at the end below 1e-6 of its peak, the mass drift below 1e-9);
 with --short (the ctest case lammps.bed64_fluid, 20000 steps = 0.92 s) the fluid's energy must only
 fall over the second half. The bounds are printed with the measured values. Measured, 20000 steps
-(bench/results/bed64_fluid_20000.txt): overlap 1.2e-14 R*, fluid KE 3.7e-6 of its peak and falling
-with an e-folding time of 0.32 s, creep 1.1e-11 d over the last quarter, mass drift 1.4e-13.
+(bench/results/bed64_fluid_20000.txt): overlap 8.7e-15 R*, fluid KE 1.5e-7 of its peak and falling
+with an e-folding time of 0.09 s, creep 8.7e-10 d over the last quarter, mass drift 1.5e-13; 1e5
+steps (bench/results/bed64_fluid.txt): fluid KE 3.4e-8 of its peak, all bounds met.
 """
 import argparse
 import json
