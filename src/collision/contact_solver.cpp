@@ -443,8 +443,12 @@ namespace Collision {
         Body &b1 = bodies[c.body1];
         Body &b2 = c.body2 >= 0 ? bodies[c.body2] : (wall = c.wall);
         if (!active(c, b1, b2)) continue;
-        // with shock propagation, the slow approaches are resting contacts (resting_contacts)
-        if (shock && approach(c, b1, b2) <= options.resting_velocity) continue;
+        // with shock propagation, the slow approaches are resting contacts (resting_contacts),
+        // unless the pair came in fast before the film slowed it (an impact of the law, whose St
+        // is that of the approach before the film)
+        if (shock && approach(c, b1, b2) <= options.resting_velocity &&
+            !(approach_velocity[k] > options.resting_velocity))
+          continue;
         const double energy_before = b1.kinetic_energy() + b2.kinetic_energy();
         ResolvedImpact r;
         r.contact = k;
