@@ -131,8 +131,11 @@ namespace Collision {
       return b;
     }
 
+    // supported (optional): per body, whether the pass may treat it (levels of other bodies are
+    // left as they are)
     void shock_propagation(std::vector<Body> &bodies, const std::vector<SolverContact> &contacts,
-                           const SolverOptions &options, double tolerance, SolveResult &result)
+                           const SolverOptions &options, double tolerance, SolveResult &result,
+                           const std::vector<char> *supported = nullptr)
     {
       const double dt = options.dt;
       const Vec3 &up = options.up;
@@ -181,6 +184,7 @@ namespace Collision {
 
       for (int r = 0; r < nlevels; r++) {
         const int level = order[r];
+        if (supported && !(*supported)[level_root[level]]) continue;
         auto movable = [&](int b) {
           return b >= 0 && level_of[b] == level;
         };
@@ -480,13 +484,31 @@ namespace Collision {
       // what the passes left approaching, however slowly (they end at 1e-5 of the approach), goes
       // to shock propagation, whose plastic impacts leave a column or a sphere on a wall exactly
       // at rest
+      // at rest. Only for bodies that rest on a wall through the network of contacts (a wall
+      // contact with a resting impulse): the pass holds the levels below as immovable, which for
+      // spheres pressed together in free fall (drafting, kissing) would not conserve their momentum
+      const int nbodies = static_cast<int>(bodies.size());
+      std::vector<int> parent(nbodies);
+      for (int b = 0; b < nbodies; b++) parent[b] = b;
+      for (const SolverContact &c : contacts)
+        if (c.body2 >= 0) {
+          const int r1 = find_root(parent, c.body1), r2 = find_root(parent, c.body2);
+          if (r1 != r2) parent[std::max(r1, r2)] = std::min(r1, r2);
+        }
+      std::vector<char> supported(nbodies, 0);
+      for (std::size_t k = 0; k < contacts.size(); k++)
+        if (contacts[k].body2 < 0 && k < result.resting_impulse.size() &&
+            !result.resting_impulse[k].isZero(0.0))
+          supported[find_root(parent, contacts[k].body1)] = 1;
+      for (int b = 0; b < nbodies; b++) supported[b] = supported[find_root(parent, b)];
       bool left = false;
       for (const SolverContact &c : contacts) {
+        if (!supported[c.body1]) continue;
         const Body &b2 = c.body2 >= 0 ? bodies[c.body2] : c.wall;
         left = left || needs_correction(c.gap, approach(c, bodies[c.body1], b2), dt,
                                         c.model.gap_threshold, 0.0);
       }
-      if (left) shock_propagation(bodies, contacts, options, 0.0, result);
+      if (left) shock_propagation(bodies, contacts, options, 0.0, result, &supported);
       result.unresolved = count_active();
     }
     return result;
