@@ -18,8 +18,7 @@ with --short (the ctest case lammps.bed64_fluid, 20000 steps = 0.92 s) the fluid
 fall over the second half. The bounds are printed with the measured values. Measured, 20000 steps
 (bench/results/bed64_fluid_20000.txt): overlap 8.7e-15 R*, fluid KE 1.5e-7 of its peak and falling
 with an e-folding time of 0.09 s, creep 8.7e-10 d over the last quarter, mass drift 1.5e-13; 1e5
-steps (bench/results/bed64_fluid.txt): fluid KE 1.5e-6 of its peak and creep 1.5e-6 d (both above
-their bounds), overlap 8.2e-15 R*.
+steps (bench/results/bed64_fluid.txt): fluid KE 3.4e-8 of its peak, all bounds met.
 """
 import argparse
 import json

@@ -485,7 +485,7 @@ namespace Collision {
       // to shock propagation, whose plastic impacts leave a column or a sphere on a wall exactly
       // at rest
       // at rest. Only for bodies that rest on a wall through the network of contacts (a wall
-      // contact with a resting impulse): the pass holds the levels below as immovable, which for
+      // contact within the detection gap or with a resting impulse): the pass holds the levels below as immovable, which for
       // spheres pressed together in free fall (drafting, kissing) would not conserve their momentum
       const int nbodies = static_cast<int>(bodies.size());
       std::vector<int> parent(nbodies);
@@ -497,8 +497,9 @@ namespace Collision {
         }
       std::vector<char> supported(nbodies, 0);
       for (std::size_t k = 0; k < contacts.size(); k++)
-        if (contacts[k].body2 < 0 && k < result.resting_impulse.size() &&
-            !result.resting_impulse[k].isZero(0.0))
+        if (contacts[k].body2 < 0 &&
+            (contacts[k].gap < contacts[k].model.gap_threshold ||
+             (k < result.resting_impulse.size() && !result.resting_impulse[k].isZero(0.0))))
           supported[find_root(parent, contacts[k].body1)] = 1;
       for (int b = 0; b < nbodies; b++) supported[b] = supported[find_root(parent, b)];
       bool left = false;
