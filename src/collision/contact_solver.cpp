@@ -483,10 +483,10 @@ namespace Collision {
       resting_contacts(bodies, contacts, dt, tolerance, result);
       // what the passes left approaching, however slowly (they end at 1e-5 of the approach), goes
       // to shock propagation, whose plastic impacts leave a column or a sphere on a wall exactly
-      // at rest
       // at rest. Only for bodies that rest on a wall through the network of contacts (a wall
-      // contact within the detection gap or with a resting impulse): the pass holds the levels below as immovable, which for
-      // spheres pressed together in free fall (drafting, kissing) would not conserve their momentum
+      // contact within the detection gap or with a resting impulse): the pass holds the levels
+      // below as immovable, which for spheres pressed together in free fall (drafting, kissing)
+      // would not conserve their momentum. Elsewhere what is left is counted as unresolved.
       const int nbodies = static_cast<int>(bodies.size());
       std::vector<int> parent(nbodies);
       for (int b = 0; b < nbodies; b++) parent[b] = b;
