@@ -3,14 +3,20 @@
 
 The diffuse interface makes an immersed-boundary sphere look larger than its radius: with the
 markers retracted by 0.3 dx (Breugem 2012) the drag of a simple cubic array at phi = 0.064 is
-+8.5 % of Zick & Homsy's at d = 8 dx (regularized operator). This script measures the drag K at a
-few retractions r_d for each diameter d/dx (8, 12, 16), operator (regularized, trt) and viscosity
-(tau = 1 and 0.6 at d = 8-16 dx, tau = 0.52 at d = 8 dx), interpolates the r_d at which K = K_ZH (K is smooth and monotone in r_d over the
-range), and fits r_d = r_inf + c dx/d to the results (the error of the diffuse interface goes as
-dx/d). It writes bench/results/calibrate_radius.json; fix lb/ibm's `retraction calibrated` uses
-the fitted coefficients (lb_coupling/ib/markers.h), and unittest/lammps/ib_validation.py checks
-them on cases not used here (phi = 0.216, torque, terminal velocity).
-  bench/calibrate_radius.py [--lmp build/lmp] [--np 1] [--quick]
++8.5 % of Zick & Homsy's at d = 8 dx (regularized operator, tau = 1), and more as tau approaches
+1/2. This script measures the drag K at a few retractions r_d (--points, then further ones 0.15 dx
+apart until K falls below K_ZH) for each diameter d/dx, operator and relaxation time tau,
+interpolates the r_d at which K = K_ZH (K is smooth and monotone in r_d), and fits
+r_d = r_inf + c dx/d at each operator and tau (the error of the diffuse interface goes as dx/d).
+The runs are merged into the results file (a new run replaces the one of the same operator, tau
+and d), so that the table can be extended one case at a time. fix lb/ibm's `retraction
+calibrated` uses the fits (lb_coupling/ib/retraction.h); unittest/lammps/ib_validation.py
+--retraction calibrated checks them on cases not used here (phi = 0.216, torque, terminal
+velocity). Default sweep: regularized and trt, tau 1 and 0.6 at d = 8, 12, 16 dx, tau 0.52 at 8.
+Steady Stokes flow needs about 10 L^2 / (6 nu) steps: at tau = 0.503 (nu = 0.001) and d = 8 dx
+(L = 16) 4.3e5 steps, a few minutes per point on one core.
+  bench/calibrate_radius.py [--lmp build/lmp] [--np 1] [--quick] [--op OP ...] [--tau T ...]
+                            [--d D ...] [--points R ...] [--out FILE]
 """
 import argparse
 import json
@@ -37,15 +43,23 @@ def drag(lmp, np_, d, rd, op, nu):
     a = side * (3.0 * PHI / (4.0 * math.pi)) ** (1.0 / 3.0)
     # about 1.7 viscous times L^2 / nu: steady within 1e-4 (checked against twice as many)
     steps = int(10 * side * side * (1.0 / 6.0) / nu)
+    # Stokes flow at every tau: the body force scaled with nu^2 keeps the Reynolds number U d / nu
+    # of tau = 1 (G = 1e-6: Re 0.006 at d = 8 dx); with G fixed, tau = 0.52 ran at Re ~ 3.5 and
+    # inertia raised the drag
+    force = 1e-6 * (6.0 * nu) ** 2
     cmd = mpirun(np_) + [lmp, "-in", INPUT, "-log", "none", "-var", "L", str(side), "-var", "a", repr(a),
             "-var", "steps", str(steps), "-var", "rd", str(rd), "-var", "op", op,
-            "-var", "nu", repr(nu)]
+            "-var", "nu", repr(nu), "-var", "G", repr(force)]
     with tempfile.TemporaryDirectory() as work:
         out = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
     if out.returncode != 0 or "ERROR" in out.stdout:
         raise SystemExit(out.stdout[-2000:] + out.stderr[-1000:])
     rows = [l.split() for l in out.stdout.splitlines()]
     last = [r for r in rows if r and r[0] == str(steps)][-1]
+    # the Reynolds number of the superficial velocity U (column 2) over the sphere diameter
+    reynolds = float(last[1]) * 2.0 * a / nu
+    if reynolds > 0.05:
+        raise SystemExit(f"d {2 * a:.2f}, nu {nu:g}: Re = {reynolds:.3g}, not Stokes flow")
     return float(last[3]), 2.0 * a
 
 
@@ -63,6 +77,8 @@ def fit(rows):
     xs = [1.0 / r["d"] for r in rows if not math.isnan(r["rd"])]
     ys = [r["rd"] for r in rows if not math.isnan(r["rd"])]
     n = len(xs)
+    if n < 2:
+        return float("nan"), float("nan")
     mx, my = sum(xs) / n, sum(ys) / n
     c = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
     return my - c * mx, c
@@ -74,36 +90,63 @@ def main():
     p.add_argument("--lmp", default=os.path.join(ROOT, "build", "lmp"))
     p.add_argument("--np", type=int, default=1)
     p.add_argument("--quick", action="store_true", help="tau = 1 only")
+    p.add_argument("--op", nargs="+", default=["regularized", "trt"])
+    p.add_argument("--tau", nargs="+", type=float, default=None,
+                   help="default 1, 0.6, 0.52 (--quick: 1)")
+    p.add_argument("--d", nargs="+", type=int, default=None,
+                   help="default 8 12 16 (tau >= 0.6), 8 below")
+    p.add_argument("--out", default=RESULTS, help="results file, merged into")
+    p.add_argument("--points", nargs="+", type=float, default=[0.3, 0.45, 0.6],
+                   help="the retractions (dx) measured first (more follow until K < K_ZH)")
     args = p.parse_args()
-    taus = [1.0] if args.quick else [1.0, 0.6, 0.52]
+    taus = args.tau or ([1.0] if args.quick else [1.0, 0.6, 0.52])
+    # runs already measured (bench/results) are kept and replaced only by a new run of the same
+    # operator, tau and d, so that a sweep can be extended one case at a time
     results = []
-    print(f"{'op':<12} {'tau':>5} {'d/dx':>5} {'K(0.3)':>8} {'K(0.45)':>8} {'K(0.6)':>8} "
-          f"{'r_d*':>7}", flush=True)
-    for op in ("regularized", "trt"):
+    if os.path.exists(args.out):
+        with open(args.out) as f:
+            results = json.load(f)["runs"]
+    print(f"{'op':<12} {'tau':>5} {'d/dx':>5} {'r_d*':>7}  K(r_d) measured", flush=True)
+    for op in args.op:
         for tau in taus:
             nu = (tau - 0.5) / 3.0
-            for d in (8, 12, 16) if tau >= 0.6 else (8,):    # tau 0.52: 250 L^2 steps
+            ds = args.d or ((8, 12, 16) if tau >= 0.6 else (8,))    # tau 0.52: 250 L^2 steps
+            for d in ds:
                 pts = []
-                for rd in (0.3, 0.45, 0.6):
+                for rd in args.points:
+                    k, d_exact = drag(args.lmp, args.np, d, rd, op, nu)
+                    pts.append((rd, k))
+                # near tau = 1/2 the crossing lies beyond 0.6 dx: further points until K < K_ZH
+                while math.isnan(crossing(pts)) and pts[-1][0] < 1.0 and pts[-1][1] > ZH_0064:
+                    rd = pts[-1][0] + 0.15
                     k, d_exact = drag(args.lmp, args.np, d, rd, op, nu)
                     pts.append((rd, k))
                 row = {"op": op, "tau": tau, "d": d_exact, "points": pts, "rd": crossing(pts)}
+                results = [r for r in results if not (r["op"] == op and r["tau"] == tau and
+                                                      abs(r["d"] - d_exact) < 0.5)]
                 results.append(row)
-                print(f"{op:<12} {tau:5.2f} {d_exact:5.2f} " +
-                      " ".join(f"{k:8.4f}" for _, k in pts) + f" {row['rd']:7.4f}", flush=True)
+                print(f"{op:<12} {tau:5.3f} {d_exact:5.2f} " +
+                      f"{row['rd']:7.4f}  " + " ".join(f"K({r:g}) {k:.4f}" for r, k in pts),
+                      flush=True)
+                save(results, args.out)
+    save(results, args.out)
+
+
+def save(results, path):
+    """all runs and, per operator and tau with two diameters or more, the fit in dx / d"""
     fits = {}
-    for op in ("regularized", "trt"):
-        for tau in taus:
-            rows = [r for r in results if r["op"] == op and r["tau"] == tau]
-            r_inf, c = fit(rows)
-            fits[f"{op} tau {tau:g}"] = {"r_inf": r_inf, "c": c}
-            print(f"fit {op} tau {tau:g}: r_d = {r_inf:.4f} + {c:.4f} dx/d")
-    allrows = [r for r in results]
-    r_inf, c = fit(allrows)
-    fits["all"] = {"r_inf": r_inf, "c": c}
-    print(f"fit over all: r_d = {r_inf:.4f} + {c:.4f} dx/d")
-    os.makedirs(os.path.dirname(RESULTS), exist_ok=True)
-    with open(RESULTS, "w") as f:
+    for op, tau in sorted({(r["op"], r["tau"]) for r in results}):
+        rows = [r for r in results if r["op"] == op and r["tau"] == tau]
+        if len(rows) < 2:
+            continue
+        r_inf, c = fit(rows)
+        if math.isnan(r_inf):
+            continue
+        fits[f"{op} tau {tau:g}"] = {"op": op, "tau": tau, "r_inf": r_inf, "c": c}
+        print(f"fit {op} tau {tau:g}: r_d = {r_inf:.4f} + {c:.4f} dx/d")
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    results.sort(key=lambda r: (r["op"], -r["tau"], r["d"]))
+    with open(path, "w") as f:
         json.dump({"K_ZH": ZH_0064, "phi": PHI, "runs": results, "fits": fits}, f, indent=1)
 
 

@@ -42,10 +42,12 @@ RESULTS = os.path.join(HERE, "results", "speed_vs_error.json")
 REPORT = os.path.join(ROOT, "doc", "speed_vs_error.md")
 IMG = os.path.join(ROOT, "doc", "img")
 
-BASE = {"d": 8, "nevery": 1, "prec": "double", "op": "regularized", "it": 2, "kernel": "roma3"}
+BASE = {"d": 8, "nevery": 1, "prec": "double", "op": "regularized", "it": 2, "kernel": "roma3",
+        "rd": "0.3"}
 PVC = {"Re": 31.4648, "mu": 0.05748, "rho": 1208.0, "d": 0.0127}
 U_ABRAHAM = PVC["Re"] * PVC["mu"] / (PVC["rho"] * PVC["d"])
 ZH_0064 = 2.810
+ZH = {0.064: 2.810, 0.216: 7.442}    # Zick & Homsy (1982), Table 2
 
 
 def variants(mode):
@@ -66,6 +68,11 @@ def variants(mode):
     out.append(("d8_cheap", dict(BASE, it=1, prec="single")))
     out.append(("d10_cheap", dict(BASE, d=10, it=1, prec="single")))
     out.append(("d12_it1", dict(BASE, d=12, it=1)))
+    # the retraction calibrated by d/dx and tau (fix lb/ibm retraction calibrated): the diffuse
+    # interface's error taken out; the finest of them is the settling reference
+    for d in [6, 8, 10, 12] + ([16] if mode == "full" else []):
+        out.append((f"cal_d{d}", dict(BASE, d=d, rd="calibrated")))
+    out.append(("cal_d8_cheap", dict(BASE, it=1, prec="single", rd="calibrated")))
     return out
 
 
@@ -114,7 +121,7 @@ def run(lmp, name, variables, np_):
 def settling(lmp, s, np_, sim_time):
     """terminal velocity and cost of the PVC sphere with settings s"""
     var = {"ND": s["d"], "WD": 6, "nevery": s["nevery"], "time": sim_time, "op": s["op"],
-           "prec": s["prec"], "it": s["it"], "kernel": s["kernel"]}
+           "prec": s["prec"], "it": s["it"], "kernel": s["kernel"], "rd": s.get("rd", "0.3")}
     r = run(lmp, "in.ib_settling", var, np_)
     if "error" in r:
         return r
@@ -130,18 +137,19 @@ def settling(lmp, s, np_, sim_time):
     return out
 
 
-def drag(lmp, s, np_):
-    """K of the simple cubic array at phi 0.064 with settings s (nevery does not apply)"""
-    phi = 0.064
+def drag(lmp, s, np_, phi=0.064):
+    """K of the simple cubic array at phi (0.064 or 0.216) with settings s (nevery does not
+    apply)"""
     ratio = (4.0 * math.pi / (3.0 * phi)) ** (1.0 / 3.0) / 2.0    # L / d
     side = round(ratio * s["d"])
     a = side * (3.0 * phi / (4.0 * math.pi)) ** (1.0 / 3.0)
     r = run(lmp, "in.ib_zick_homsy", {"L": side, "a": a, "steps": 10 * side * side, "it": s["it"],
-                                      "kernel": s["kernel"], "op": s["op"], "prec": s["prec"]}, np_)
+                                      "kernel": s["kernel"], "op": s["op"], "prec": s["prec"],
+                                      "rd": s.get("rd", "0.3")}, np_)
     if "error" in r:
         return r
     k = r["names"].index("v_K")
-    return {"K": r["rows"][-1][k], "error": r["rows"][-1][k] / ZH_0064 - 1.0, "d_exact": 2 * a}
+    return {"K": r["rows"][-1][k], "error": r["rows"][-1][k] / ZH[phi] - 1.0, "d_exact": 2 * a}
 
 
 def scene64(lmp, res, np_, sim_time):
@@ -197,17 +205,22 @@ def measure(args):
         entry = {"settings": s, "settling": settling(args.lmp, s, args.np, sim_time)}
         if name not in ("base_repeat",) and s["nevery"] == 1:
             entry["drag"] = drag(args.lmp, s, args.np)
+            # the denser array: not used to calibrate the retraction
+            entry["drag216"] = drag(args.lmp, s, args.np, 0.216)
         results["runs"][name] = entry
         st = entry["settling"]
         msg = (f"U = {st['U']:.5f} m/s, {st['wall_per_s']:.1f} s per simulated s"
                if "U" in st else "ERROR: " + st["error"].splitlines()[-1])
         if "drag" in entry and "K" in entry["drag"]:
             msg += f", drag K = {entry['drag']['K']:.4f} ({100 * entry['drag']['error']:+.2f} %)"
+        if "drag216" in entry and "K" in entry["drag216"]:
+            msg += f", phi 0.216: {100 * entry['drag216']['error']:+.2f} %"
         print(f"{name:12s} {msg}  [{time.time() - start:.0f} s]", flush=True)
     measure_scene(args, results)
     finest = max((e["settings"]["d"] for n, e in results["runs"].items()
-                  if n.startswith("d") and "_" not in n and "U" in e["settling"]), default=None)
-    results["reference"] = f"d{finest}"
+                  if n.startswith("cal_d") and n[5:].isdigit() and "U" in e["settling"]),
+                 default=None)
+    results["reference"] = f"cal_d{finest}"
     os.makedirs(os.path.dirname(RESULTS), exist_ok=True)
     with open(RESULTS, "w") as fp:
         json.dump(results, fp, indent=1)
@@ -233,7 +246,7 @@ def report(results):
     base = runs["base"]["settling"]
     rep = runs.get("base_repeat", {}).get("settling", {})
     noise = (abs(rep["wall_per_s"] / base["wall_per_s"] - 1.0) if "wall_per_s" in rep else None)
-    rows, pts_s, pts_d, names = [], [], [], []
+    rows, pts_s, pts_d, pts_d2, names = [], [], [], [], []
     for name, e in runs.items():
         if name == "base_repeat" or "U" not in e["settling"]:
             continue
@@ -241,16 +254,22 @@ def report(results):
         err_s = abs(st["U"] / ref - 1.0) if name != results["reference"] else None
         dr = e.get("drag", {})
         err_d = abs(dr["error"]) if "error" in dr and isinstance(dr["error"], float) else None
+        d2 = e.get("drag216", {})
+        if "error" in d2 and isinstance(d2["error"], float):
+            dr = dict(dr, error216=d2["error"])
         rows.append((name, s, st, err_s, dr, err_d))
         names.append(name)
         if err_s is not None:
             pts_s.append((st["wall_per_s"], max(err_s, 1e-5), name))
         if err_d is not None:
             pts_d.append((st["wall_per_s"], err_d, name))
+        if "error216" in dr:
+            pts_d2.append((st["wall_per_s"], abs(dr["error216"]), name))
     os.makedirs(IMG, exist_ok=True)
     figs = {}
     for key, pts, label in (("settling", pts_s, "|U / U_ref - 1| (PVC terminal velocity)"),
-                            ("drag", pts_d, "|K / K_ZH - 1| (simple cubic array, phi 0.064)")):
+                            ("drag", pts_d, "|K / K_ZH - 1| (simple cubic array, phi 0.064)"),
+                            ("drag216", pts_d2, "|K / K_ZH - 1| (simple cubic array, phi 0.216)")):
         if not pts:
             continue
         front = pareto([(c, e) for c, e, _ in pts])
@@ -275,14 +294,18 @@ def report(results):
         "Written by `bench/speed_vs_error.py --mode " + results["mode"] + "` (the figures below are "
         "that run's; rerun it to reproduce them on your machine). Every knob is varied around the "
         "scenes' base setting (d = 8 dx, regularized, double precision, nevery 1, 2 direct-forcing "
-        "passes, Roma3), plus three combinations.",
+        "passes, Roma3, markers retracted by 0.3 dx), plus a few combinations; the runs named "
+        "cal_* retract the markers by the calibrated r_d(d/dx, tau) (fix lb/ibm *retraction "
+        "calibrated*, bench/calibrate_radius.py: fitted on the drag of the array at phi 0.064, "
+        "so that column is no test of it; phi 0.216 and the settling sphere are).",
         "",
         f"- Settling: the Table 1 PVC sphere in glycerine, periodic box 6 d x 6 d x 24 d, "
         f"{results['sim_time']} s simulated, lattice velocity 0.04 at the terminal velocity. "
-        f"Error against the finest base run in the same box ({results['reference']}: "
+        f"Error against the finest calibrated run in the same box ({results['reference']}: "
         f"U_ref = {ref:.5f} m/s; Abraham's law {U_ABRAHAM:.5f} m/s, "
         f"U_ref / U_Abraham = {ref / U_ABRAHAM:.4f}, the box's hindrance included).",
-        "- Drag: simple cubic array at phi 0.064, tau = 1, against Zick & Homsy's K = 2.810.",
+        "- Drag: simple cubic array at phi 0.064 and 0.216, tau = 1, against Zick & Homsy's K = "
+        "2.810 and 7.442.",
         f"- Cost: wall time per simulated second of the settling run on {results['np']} ranks, "
         "split into the fluid (lattice steps without the coupling), the coupling and the rest "
         "(integration, LAMMPS communication; no collisions in this run); memory per rank.",
@@ -290,16 +313,18 @@ def report(results):
         + (f"{100 * noise:.1f} % apart in wall time" if noise is not None else "not measured")
         + " (the machine is shared; compare costs within one run of the script).",
         "",
-        "| run | d/dx | nevery | precision | operator | passes | kernel | U (m/s) | error vs ref "
-        "| drag K | drag error | s / sim. s | fluid | coupling | other | MB / rank |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| run | d/dx | nevery | precision | operator | passes | kernel | retraction | U (m/s) | "
+        "error vs ref | drag K | drag error | phi 0.216 | s / sim. s | fluid | coupling | other | "
+        "MB / rank |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for name, s, st, err_s, dr, err_d in rows:
         lines.append(
             f"| {name} | {s['d']} | {s['nevery']} | {s['prec']} | {s['op']} | {s['it']} | "
-            f"{s['kernel']} | {st['U']:.5f} | "
+            f"{s['kernel']} | {s.get('rd', '0.3')} | {st['U']:.5f} | "
             + (f"{100 * err_s:.2f} %" if err_s is not None else "(reference)") + " | "
             + (f"{dr['K']:.4f} | {100 * dr['error']:+.2f} %" if err_d is not None else "- | -")
+            + (f" | {100 * dr['error216']:+.2f} %" if "error216" in dr else " | -")
             + f" | {st['wall_per_s']:.1f} | {st.get('fluid_per_s', float('nan')):.1f} | "
             f"{st.get('coupling_per_s', float('nan')):.1f} | {st.get('other_per_s', float('nan')):.1f}"
             f" | {st['memory_mb'] or 0:.0f} |")
@@ -349,7 +374,12 @@ def findings(rows, ref):
         dU = st["U"] / b[1]["U"] - 1.0
         out.append(f"- {what}: {cost:.2f} x the base's cost, U {100 * dU:+.2f} % from the base's"
                    + (f", drag error {100 * dr['error']:+.2f} % (base {100 * b[3]['error']:+.2f} %)"
-                      if err_d is not None and b[4] is not None else "") + ".")
+                      if err_d is not None and b[4] is not None else "")
+                   + (f", at phi 0.216 {100 * dr['error216']:+.2f} % (base "
+                      f"{100 * b[3]['error216']:+.2f} %)"
+                      if "error216" in dr and "error216" in b[3] else "")
+                   + (f", settling error {100 * err_s:.2f} % (base {100 * b[2]:.2f} %)"
+                      if err_s is not None and b[2] is not None else "") + ".")
 
     cmp("nevery2", "nevery 2 (the particles on a 2x finer clock than the fluid)")
     cmp("nevery4", "nevery 4")
@@ -363,6 +393,9 @@ def findings(rows, ref):
         cmp(f"d{d}", f"d = {d} dx")
     cmp("d8_cheap", "d = 8 dx with one pass and single precision")
     cmp("d10_cheap", "d = 10 dx with one pass and single precision")
+    for d in (6, 8, 10, 12, 16):
+        cmp(f"cal_d{d}", f"d = {d} dx with the calibrated retraction")
+    cmp("cal_d8_cheap", "d = 8 dx, calibrated retraction, one pass and single precision")
     return out
 
 

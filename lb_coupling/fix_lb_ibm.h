@@ -93,6 +93,8 @@ class FixLbIbm : public Fix {
   bool lattice_step();
   void check_state();
   void coupling_map_note();    // the stability map's verdict on the group's spheres
+  void calibrate_retraction(double d_min, double d_max);    // retraction calibrated, diameters in dx
+  std::string retraction_note(double r_min, double r_max) const;
   std::string taylor_green_map_note(std::string &msg) const;    // and on the fluid
   void compute_diagnostics();
   void write_vtk();
@@ -103,6 +105,7 @@ class FixLbIbm : public Fix {
   // immersed-boundary coupling of the group's spheres
   WETLB::IB::CouplingOptions ib_options_;
   bool buoyancy_;
+  bool retraction_calibrated_ = false;    // retraction calibrated (ib/retraction.h)
   std::unique_ptr<WETLB::IB::Coupler> coupler_;
   std::vector<WETLB::IB::Sphere> spheres_;
   // held by atom ID until the next lattice step: hydrodynamic force and torque, then the force and
@@ -137,6 +140,7 @@ class FixLbIbm : public Fix {
   std::map<tagint, std::array<double, 6>> *collision_jumps() const;
   // the communication cutoff this fix set (0: none), see set_ghost_cutoff()
   double ghost_cutoff_ = 0.0;
+  double sort_binsize_ = 0.0;    // the atom sort's bin size this fix set (0: none)
   void set_ghost_cutoff();
   void make_coupler();
   void gather_spheres();

@@ -146,9 +146,13 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
       iarg += 2;
     } else if (strcmp(key, "retraction") == 0) {
       need(1);
-      ib_options_.retraction = WetlbInput::finite_numeric(FLERR, arg[iarg + 1], lmp);
-      if (ib_options_.retraction < 0.0 || ib_options_.retraction > 1.0)
-        error->all(FLERR, "{}: retraction (in dx) must be in [0, 1] (got {})", kStyle,
+      retraction_calibrated_ = strcmp(arg[iarg + 1], "calibrated") == 0;
+      if (!retraction_calibrated_)
+        ib_options_.retraction = WetlbInput::finite_numeric(FLERR, arg[iarg + 1], lmp);
+      ib_options_.retraction_slope = 0.0;
+      if (!retraction_calibrated_ &&
+          (ib_options_.retraction < 0.0 || ib_options_.retraction > 2.0))
+        error->all(FLERR, "{}: retraction must be calibrated or in [0, 2] dx (got {})", kStyle,
                    ib_options_.retraction);
       iarg += 2;
     } else if (strcmp(key, "impulse_flow") == 0) {

@@ -5,6 +5,7 @@
 
 #include "fix_lb_ibm.h"
 #include "fix_lb_ibm_detail.h"
+#include "retraction.h"
 #include "stability_map.h"
 
 #include "atom.h"
@@ -34,18 +35,27 @@ using namespace LAMMPS_NS::LbIbmDetail;
 // gathers the owned spheres on every rank), and atoms still migrate to the neighbouring subdomains
 // when LAMMPS reneighbors. It sets the cutoff a pair style of touching spheres would have: the largest
 // sphere diameter plus the neighbor skin (one dx plus the skin without spheres). Its value is taken
-// back when a pair style or the user sets a cutoff, and when the fix is deleted.
+// back when a pair style or the user sets a cutoff, and when the fix is deleted; the same for the
+// bin size of the atom sort.
 void FixLbIbm::set_ghost_cutoff()
 {
   if (ghost_cutoff_ > 0.0 && comm->cutghostuser == ghost_cutoff_) comm->cutghostuser = 0.0;
-  ghost_cutoff_ = 0.0;
-  if (comm->mode != Comm::SINGLE || comm->cutghostuser > 0.0) return;
+  if (sort_binsize_ > 0.0 && atom->userbinsize == sort_binsize_) atom->userbinsize = 0.0;
+  ghost_cutoff_ = sort_binsize_ = 0.0;
   if (force->pair && force->pair->cutforce > 0.0) return;
   double rmax = 0.0, all_rmax = 0.0;
   if (atom->radius_flag)
     for (int i = 0; i < atom->nlocal; i++) rmax = std::max(rmax, atom->radius[i]);
   MPI_Allreduce(&rmax, &all_rmax, 1, MPI_DOUBLE, MPI_MAX, world);
-  ghost_cutoff_ = std::max(2.0 * all_rmax, dx_) + neighbor->skin;
+  const double cutoff = std::max(2.0 * all_rmax, dx_) + neighbor->skin;
+  // nor has Atom a bin size for its spatial sort (it warns "No pairwise cutoff or binsize set"
+  // and stops sorting): half that cutoff, what a pair style of touching spheres would give
+  if (atom->userbinsize == 0.0 && atom->sortfreq > 0) {
+    sort_binsize_ = 0.5 * cutoff;
+    atom->userbinsize = sort_binsize_;
+  }
+  if (comm->mode != Comm::SINGLE || comm->cutghostuser > 0.0) return;
+  ghost_cutoff_ = cutoff;
   comm->cutghostuser = ghost_cutoff_;
 }
 
@@ -85,6 +95,17 @@ void FixLbIbm::make_coupler()
                    kStyle, 2.0 * all_min / dx_, kWarnDiameter);
   if (coupler_) return;
   coupling_map_note();
+  if (retraction_calibrated_) calibrate_retraction(2.0 * all_min / dx_, 2.0 * all_max / dx_);
+  // the markers across the centre at least a kernel width (3 dx) apart, as for the smallest sphere
+  // with the default retraction
+  const double shell = all_min / dx_ - ib_options_.retraction_of(all_min / dx_);
+  if (std::isfinite(all_min) && shell < kMinShellRadius)
+    error->all(FLERR,
+               "{}: the markers of the smallest sphere (diameter {:.3g} dx) retracted by {:.3g} "
+               "dx lie on a shell of radius {:.3g} dx, below {} dx: use a finer lattice or a "
+               "smaller retraction",
+               kStyle, 2.0 * all_min / dx_, ib_options_.retraction_of(all_min / dx_), shell,
+               kMinShellRadius);
   const int halo = ib_options_.kernel == WETLB::IB::DeltaKernel::Roma3 ? 2 : 3;
   int thin = 0, any_thin = 0;
   for (int d = 0; d < 3; d++)
@@ -125,12 +146,12 @@ void FixLbIbm::make_coupler()
   if (comm->me == 0)
     utils::logmesg(lmp,
                    "{}: immersed boundary on the spheres of group {}: kernel {}, {} direct-forcing "
-                   "pass(es), markers retracted by {} dx, virtual mass C_v = {}, impulse flow {}, "
+                   "pass(es), markers retracted by {}, virtual mass C_v = {}, impulse flow {}, "
                    "buoyancy {}; sphere diameters {:.4g} to {:.4g} dx, density ratios {:.4g} to "
                    "{:.4g}\n",
                    kStyle, group->names[igroup],
                    ib_options_.kernel == WETLB::IB::DeltaKernel::Roma3 ? "roma3" : "peskin4",
-                   ib_options_.iterations, ib_options_.retraction, cv,
+                   ib_options_.iterations, retraction_note(all_min / dx_, all_max / dx_), cv,
                    ib_options_.impulse_flow == WETLB::IB::ImpulseFlow::Potential
                        ? fmt::format("potential (out to {} R)", ib_options_.impulse_reach)
                        : (ib_options_.impulse_flow == WETLB::IB::ImpulseFlow::Rigid ? "rigid"
@@ -350,4 +371,49 @@ std::map<tagint, std::array<double, 6>> *FixLbIbm::collision_jumps() const
   if (!jumps || dim != 0)
     error->all(FLERR, "{}: fix {} does not provide its impulse_jumps", kStyle, kCollisionFix);
   return static_cast<std::map<tagint, std::array<double, 6>> *>(jumps);
+}
+
+/* ----------------------------------------------------------------------
+   retraction calibrated: r_d = r_inf + c dx / d at this run's tau and operator (ib/retraction.h,
+   measured by bench/calibrate_radius.py); an ERROR where nothing was measured, a warning outside
+   the measured range
+------------------------------------------------------------------------- */
+
+void FixLbIbm::calibrate_retraction(double d_min, double d_max)
+{
+  const WETLB::IB::CalibratedRetraction fit = WETLB::IB::calibrated_retraction(op_, tau_);
+  if (!fit.available)
+    error->all(FLERR,
+               "{}: retraction calibrated is measured for the operators trt and regularized "
+               "only (operator {}); give the retraction in dx",
+               kStyle, WETLB::LB::operator_name(op_));
+  ib_options_.retraction = fit.r_inf;
+  ib_options_.retraction_slope = fit.c;
+  if (comm->me != 0) return;
+  if (!fit.in_range)
+    error->warning(FLERR,
+                   "{}: retraction calibrated: tau = {:.4g} is outside the measured taus of "
+                   "operator {}; using the nearest measured one",
+                   kStyle, tau_, WETLB::LB::operator_name(op_));
+  if (std::isfinite(d_min) &&
+      (d_min < WETLB::IB::kCalibratedMinDiameter || d_max > WETLB::IB::kCalibratedMaxDiameter))
+    error->warning(FLERR,
+                   "{}: retraction calibrated: sphere diameters {:.3g} to {:.3g} dx, measured "
+                   "for {} to {} dx; extrapolated in dx / d",
+                   kStyle, d_min, d_max, WETLB::IB::kCalibratedMinDiameter,
+                   WETLB::IB::kCalibratedMaxDiameter);
+  if (ib_options_.kernel != WETLB::IB::DeltaKernel::Roma3 || ib_options_.iterations != 2)
+    error->warning(FLERR,
+                   "{}: retraction calibrated is measured with kernel roma3 and 2 direct-forcing "
+                   "passes; with other settings the drag differs by a few percent",
+                   kStyle);
+}
+
+// the retraction as the set-up report states it (radii in dx)
+std::string FixLbIbm::retraction_note(double r_min, double r_max) const
+{
+  if (!retraction_calibrated_) return fmt::format("{} dx", ib_options_.retraction);
+  return fmt::format("r_d = {:.4f} + {:.4f} dx/d (calibrated at tau {:.4g}: {:.3f} to {:.3f} dx)",
+                     ib_options_.retraction, ib_options_.retraction_slope, tau_,
+                     ib_options_.retraction_of(r_max), ib_options_.retraction_of(r_min));
 }

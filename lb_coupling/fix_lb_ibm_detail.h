@@ -32,6 +32,8 @@ namespace LbIbmDetail {
   // within one kernel width of the centre; below the warning diameter the drag error exceeds ~5 %
   inline constexpr double kMinDiameter = 4.0;
   inline constexpr double kWarnDiameter = 8.0;
+  // the smallest radius of the markers' shell (dx): R - r_d for d = 4 dx and r_d = 0.5
+  inline constexpr double kMinShellRadius = 1.5;
   // per sphere in the restart companion file: ID, 7 inner-fluid sums, 12 held loads, 6 accelerations,
   // 6 velocity changes by impulses not yet seen by a lattice step
   inline constexpr int kRestartValues = 32;

@@ -12,7 +12,7 @@ gtest_discover_tests(test_collision TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
 
 add_executable(test_lb lb/test_d3q19.cpp lb/test_fluid_grid.cpp lb/test_fluid_grid_aa.cpp lb/test_ib.cpp
                lb/test_halo_exchange.cpp
-               lb/test_stability_map.cpp
+               lb/test_stability_map.cpp lb/test_retraction.cpp
                lb/test_ib_coupling.cpp)
 target_link_libraries(test_lb PRIVATE wetlb_lb GTest::gtest_main)
 target_compile_options(test_lb PRIVATE ${WETLB_WARNINGS})

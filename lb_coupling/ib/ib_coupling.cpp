@@ -181,7 +181,7 @@ namespace IB {
     for (std::size_t bi = 0; bi < boxes_.size(); bi++) {
       Box &b = boxes_[bi];
       const Sphere &sp = spheres[b.sphere];
-      b.ball = std::max(sp.radius - options_.retraction +
+      b.ball = std::max(sp.radius - options_.retraction_of(sp.radius) +
                             kernel_support(options_.kernel) * std::sqrt(3.0),
                         sp.radius + kHalfDiagonal) +
           1e-9;
@@ -266,8 +266,9 @@ namespace IB {
       first_marker_[s] = markers_.size();
       if (!relevant[s]) continue;
       const Sphere &sp = spheres_[s];
-      const double rm = sp.radius - options_.retraction;
-      const int count = marker_count(sp.radius, 1.0, options_.retraction);
+      const double rd = options_.retraction_of(sp.radius);
+      const double rm = sp.radius - rd;
+      const int count = marker_count(sp.radius, 1.0, rd);
       const double dv = 4.0 * kPi * rm * rm / count;
       auto found = directions_.find(count);
       if (found == directions_.end())

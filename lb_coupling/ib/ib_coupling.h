@@ -41,7 +41,14 @@ namespace IB {
   struct CouplingOptions {
     DeltaKernel kernel = DeltaKernel::Roma3;
     int iterations = 2;         // direct-forcing passes per lattice step (Breugem 2012)
-    double retraction = 0.3;    // markers at radius R - retraction (dx)
+    // markers at radius R - r_d, r_d = retraction + retraction_slope / d (dx; d in dx): a fixed
+    // retraction (slope 0) or the calibrated one (retraction.h)
+    double retraction = 0.3;
+    double retraction_slope = 0.0;
+    double retraction_of(double radius) const
+    {
+      return retraction + retraction_slope / (2.0 * radius);
+    }
     ImpulseFlow impulse_flow = ImpulseFlow::Potential;
     double impulse_reach = 3.0;    // the potential flow is set out to this many radii
     double impulse_shell = 1.0;    // the rigid jump reaches this far (dx) outside the surface

@@ -34,6 +34,9 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 INPUTS = os.path.join(HERE, "inputs")
+# the markers' retraction (--retraction): 0.3 dx, fix lb/ibm's default, or calibrated
+RETRACTION = {"rd": "0.3"}
+SETTLING_OPERATOR = ["trt"]    # --op (settling): the run is at tau 0.55
 # Zick & Homsy (1982), Table 2 (as in ../shared/reference/README.md)
 ZICK_HOMSY = {0.064: 2.810, 0.216: 7.442}
 
@@ -72,7 +75,7 @@ def zick_homsy(lmp, full):
     failures = []
     resolutions = [8, 12, 16] if full else [8, 12]
     print("Zick & Homsy drag, K = F / (6 pi mu a U); TRT tau = 1, Roma3 kernel, 2 passes, "
-          "retraction 0.3 dx")
+          f"retraction {RETRACTION['rd']}" + (" dx" if RETRACTION['rd'] != "calibrated" else ""))
     print(f"{'phi':>6} {'d/dx':>7} {'L':>4} {'K':>9} {'K_ZH':>7} {'error':>8} {'F/(G L^3)-1':>12}")
     for phi, reference in ZICK_HOMSY.items():
         errors = []
@@ -82,7 +85,8 @@ def zick_homsy(lmp, full):
             side = round(ratio * nominal)
             a = side * (3.0 * phi / (4.0 * math.pi)) ** (1.0 / 3.0)
             steps = 10 * side * side    # ~ 2 viscous times L^2 / nu
-            row = run(lmp, "in.ib_zick_homsy", {"L": side, "a": a, "steps": steps}, np_=2)
+            row = run(lmp, "in.ib_zick_homsy", {"L": side, "a": a, "steps": steps, **RETRACTION},
+                      np_=2)
             k = row["v_K"]
             err = k / reference - 1.0
             errors.append((2 * a, err))
@@ -90,6 +94,14 @@ def zick_homsy(lmp, full):
                   f"{row['v_balance']:12.2e}")
             if abs(row["v_balance"]) > 1e-6:
                 failures.append(f"phi {phi} d {2 * a:.2f}: force balance {row['v_balance']:.2e}")
+        if RETRACTION["rd"] == "calibrated":
+            # the calibrated retraction (fitted on phi 0.064 alone, bench/calibrate_radius.py):
+            # within 2 % at every resolution, the denser array included (issue 11's target)
+            for d, e in errors:
+                if abs(e) > 0.02:
+                    failures.append(f"phi {phi} d {d:.2f}: error {100 * e:+.2f} % with the "
+                                    "calibrated retraction above 2 %")
+            continue
         for (d0, e0), (d1, e1) in zip(errors, errors[1:]):
             order = math.log(abs(e0) / abs(e1)) / math.log(d1 / d0)
             print(f"  phi {phi}: observed order {order:.2f} between d/dx {d0:.1f} and {d1:.1f}")
@@ -111,7 +123,8 @@ def torque(lmp, full):
           "T / (8 pi mu R^3 Omega)")
     data = []
     for side in sides:
-        row = run(lmp, "in.ib_torque", {"L": side, "R": radius, "W": omega, "steps": 3000}, np_=2)
+        row = run(lmp, "in.ib_torque", {"L": side, "R": radius, "W": omega, "steps": 3000,
+                                        **RETRACTION}, np_=2)
         data.append(((radius / side) ** 3, row["v_ratio"]))
         print(f"  L = {side:3d} (L/R {side / radius:5.2f}): {row['v_ratio']:.5f}")
     # T(L) = T_inf (1 + c (R/L)^3): the two largest boxes give T_inf and c
@@ -190,12 +203,14 @@ PVC_RE, GLYCERINE = 31.4648, {"rho": 1208.0, "mu": 0.05748, "d": 0.0127}
 def settling(lmp, full):
     failures = []
     u_abraham = PVC_RE * GLYCERINE["mu"] / (GLYCERINE["rho"] * GLYCERINE["d"])
-    print(f"PVC sphere settling in glycerine, d = 12 dx, box W x W x 24 d periodic; Abraham: "
+    print(f"PVC sphere settling in glycerine, d = 12 dx, box W x W x 24 d periodic, operator "
+          f"{SETTLING_OPERATOR[0]}, retraction {RETRACTION['rd']}; Abraham: "
           f"Re = {PVC_RE}, U = {u_abraham:.5f} m/s")
     runs = [(6, 1), (8, 1), (6, 4)] if full else [(6, 1)]
     results = {}
     for width, nevery in runs:
-        row = run(lmp, "in.ib_settling", {"WD": width, "nevery": nevery, "time": 2.0}, np_=2)
+        row = run(lmp, "in.ib_settling", {"WD": width, "nevery": nevery, "time": 2.0,
+                                          "op": SETTLING_OPERATOR[0], **RETRACTION}, np_=2)
         history = row["_history"]
         u_end = -history[-1][2]
         u_before = -history[int(0.8 * (len(history) - 1))][2]
@@ -315,7 +330,14 @@ def main():
     parser.add_argument("case", choices=["zick_homsy", "torque", "shear", "stability", "settling",
                                          "rising"])
     parser.add_argument("--full", action="store_true", help="the full resolution study")
+    parser.add_argument("--retraction", default="0.3",
+                        help="fix lb/ibm's retraction for zick_homsy, torque and settling: a "
+                        "number (dx) or calibrated")
+    parser.add_argument("--op", default="trt", choices=["trt", "bgk", "regularized"],
+                        help="the operator of the settling case")
     args = parser.parse_args()
+    RETRACTION["rd"] = args.retraction
+    SETTLING_OPERATOR[0] = args.op
     failures = {"zick_homsy": zick_homsy, "torque": torque, "shear": shear,
                 "stability": stability, "settling": settling, "rising": rising}[args.case](
         os.path.abspath(args.lmp), args.full)

@@ -1,0 +1,65 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   WETLB - the marker retraction calibrated on the drag of a simple cubic array (fix lb/ibm
+   `retraction calibrated`): pure, no LAMMPS header
+------------------------------------------------------------------------- */
+
+#ifndef WETLB_IB_RETRACTION_H
+#define WETLB_IB_RETRACTION_H
+
+#include "collision.h"
+
+#include <cstddef>
+
+namespace WETLB {
+namespace IB {
+
+  // The diffuse interface makes an immersed-boundary sphere look larger than its radius, by an
+  // amount that falls as dx / d and grows as tau approaches 1/2. bench/calibrate_radius.py finds,
+  // per operator, tau and d/dx, the retraction r_d* at which a simple cubic array at solid fraction
+  // 0.064 has the drag of Zick & Homsy (1982), K = 2.810 (Roma3 kernel, 2 direct-forcing passes),
+  // and fits r_d* = r_inf + c dx / d at each tau (bench/results/calibrate_radius.json).
+  struct RetractionFit {
+    double tau, r_inf, c;
+  };
+
+  // the fits, in increasing tau
+  inline constexpr RetractionFit kRetractionRegularized[] = {
+      {1.0, 0.3056, 1.0178}};
+  inline constexpr RetractionFit kRetractionTRT[] = {{1.0, 0.3207, 1.0907}};
+
+  // the measured range: diameters, and the fits' taus (above)
+  inline constexpr double kCalibratedMinDiameter = 7.9, kCalibratedMaxDiameter = 15.9;
+
+  struct CalibratedRetraction {
+    bool available;    // the operator has a calibration
+    bool in_range;     // tau within the measured taus (outside: the nearest fit, not extrapolated)
+    double r_inf, c;   // r_d = r_inf + c dx / d
+  };
+
+  // the fit at this tau, interpolated linearly in tau between the measured ones
+  inline CalibratedRetraction calibrated_retraction(LB::CollisionOperator op, double tau)
+  {
+    const RetractionFit *fits = nullptr;
+    std::size_t n = 0;
+    if (op == LB::CollisionOperator::Regularized) {
+      fits = kRetractionRegularized;
+      n = sizeof(kRetractionRegularized) / sizeof(RetractionFit);
+    } else if (op == LB::CollisionOperator::TRT) {
+      fits = kRetractionTRT;
+      n = sizeof(kRetractionTRT) / sizeof(RetractionFit);
+    }
+    if (n == 0) return {false, false, 0.0, 0.0};
+    if (tau <= fits[0].tau) return {true, tau == fits[0].tau, fits[0].r_inf, fits[0].c};
+    if (tau >= fits[n - 1].tau)
+      return {true, tau == fits[n - 1].tau, fits[n - 1].r_inf, fits[n - 1].c};
+    std::size_t k = 1;
+    while (fits[k].tau < tau) k++;
+    const RetractionFit &a = fits[k - 1], &b = fits[k];
+    const double s = (tau - a.tau) / (b.tau - a.tau);
+    return {true, true, a.r_inf + s * (b.r_inf - a.r_inf), a.c + s * (b.c - a.c)};
+  }
+
+}    // namespace IB
+}    // namespace WETLB
+
+#endif

@@ -1,0 +1,66 @@
+// Unit tests of the calibrated retraction's lookup (lb_coupling/ib/retraction.h), no LAMMPS.
+
+#include "retraction.h"
+
+#include <gtest/gtest.h>
+
+using namespace WETLB;
+using namespace WETLB::IB;
+
+TEST(CalibratedRetraction, MeasuredTausGiveTheirFit)
+{
+  for (const RetractionFit &f : kRetractionRegularized) {
+    const CalibratedRetraction r = calibrated_retraction(LB::CollisionOperator::Regularized, f.tau);
+    EXPECT_TRUE(r.available);
+    EXPECT_TRUE(r.in_range);
+    EXPECT_DOUBLE_EQ(r.r_inf, f.r_inf);
+    EXPECT_DOUBLE_EQ(r.c, f.c);
+  }
+}
+
+TEST(CalibratedRetraction, LinearInTauBetweenMeasuredTaus)
+{
+  const std::size_t n = sizeof(kRetractionRegularized) / sizeof(RetractionFit);
+  for (std::size_t k = 1; k < n; k++) {
+    const RetractionFit &a = kRetractionRegularized[k - 1], &b = kRetractionRegularized[k];
+    const double tau = 0.25 * a.tau + 0.75 * b.tau;
+    const CalibratedRetraction r = calibrated_retraction(LB::CollisionOperator::Regularized, tau);
+    EXPECT_TRUE(r.in_range);
+    EXPECT_NEAR(r.r_inf, 0.25 * a.r_inf + 0.75 * b.r_inf, 1e-14);
+    EXPECT_NEAR(r.c, 0.25 * a.c + 0.75 * b.c, 1e-14);
+  }
+}
+
+TEST(CalibratedRetraction, OutsideTheMeasuredTausTheNearestFitFlagged)
+{
+  const std::size_t n = sizeof(kRetractionRegularized) / sizeof(RetractionFit);
+  const RetractionFit &lo = kRetractionRegularized[0], &hi = kRetractionRegularized[n - 1];
+  const CalibratedRetraction below =
+      calibrated_retraction(LB::CollisionOperator::Regularized, 0.5 * (0.5 + lo.tau));
+  EXPECT_FALSE(below.in_range);
+  EXPECT_DOUBLE_EQ(below.r_inf, lo.r_inf);
+  const CalibratedRetraction above =
+      calibrated_retraction(LB::CollisionOperator::Regularized, hi.tau + 1.0);
+  EXPECT_FALSE(above.in_range);
+  EXPECT_DOUBLE_EQ(above.c, hi.c);
+  EXPECT_FALSE(calibrated_retraction(LB::CollisionOperator::BGK, 1.0).available);
+}
+
+TEST(CalibratedRetraction, TheSphereLooksLargerNearHalfAndOnCoarseLattices)
+{
+  // the measurements' trend, which the tables must keep: more retraction at smaller d/dx and
+  // at smaller tau, and within the physical range (0, 1) dx over the measured diameters
+  for (auto op : {LB::CollisionOperator::Regularized, LB::CollisionOperator::TRT}) {
+    double previous_at_8 = 1e9;
+    for (double tau : {0.5001, 0.505, 0.52, 0.55, 0.6, 0.8, 1.0, 1.5}) {
+      const CalibratedRetraction r = calibrated_retraction(op, tau);
+      const double at8 = r.r_inf + r.c / kCalibratedMinDiameter;
+      const double at16 = r.r_inf + r.c / kCalibratedMaxDiameter;
+      EXPECT_GT(at8, at16) << "tau " << tau;
+      EXPECT_GT(at16, 0.0);
+      EXPECT_LT(at8, 1.0);
+      EXPECT_LE(at8, previous_at_8 + 1e-12) << "tau " << tau;
+      previous_at_8 = at8;
+    }
+  }
+}
