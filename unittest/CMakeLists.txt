@@ -125,6 +125,11 @@ foreach(_case zick_homsy torque shear stability settling)
                    --lmp $<TARGET_FILE:lmp> ${_case})
   set_tests_properties(ib.${_case} PROPERTIES PROCESSORS 2 TIMEOUT 900)
 endforeach()
+# the calibrated retraction (fitted on phi 0.064 alone): phi 0.064 and 0.216 within 2 % at d/dx 8, 12
+add_test(NAME ib.zick_homsy_calibrated
+         COMMAND ${WETLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/ib_validation.py
+                 --lmp $<TARGET_FILE:lmp> zick_homsy --retraction calibrated)
+set_tests_properties(ib.zick_homsy_calibrated PROPERTIES PROCESSORS 2 TIMEOUT 900)
 # a light sphere (density ratio 0.3, d = 8 dx, virtual mass by density ratio) rising to the lid:
 # stable, its terminal velocity against Abraham's law, at rest under the lid (one rank)
 add_test(NAME ib.rising

@@ -22,10 +22,17 @@ namespace IB {
     double tau, r_inf, c;
   };
 
-  // the fits, in increasing tau
+  // the fits, in increasing tau. Measured r_d* (dx) at d/dx = 7.94 / 11.91 / 15.88, Stokes flow
+  // (Re = U d / nu about 0.006):
+  //   regularized  tau 0.503: 0.741 (d = 7.94 only: 4.3e5 steps per point; the slope c is tau
+  //                0.52's), tau 0.52: 0.628 / 0.537, tau 0.6: 0.570 / 0.498 / 0.462,
+  //                tau 1: 0.433 / 0.392 / 0.369;
+  //   trt          tau 0.6: 0.497 / 0.439, tau 1: 0.458 / 0.413 / 0.389 (magic 3/16).
+  // The sphere looks larger as tau approaches 1/2, by up to 0.74 dx at d = 8 dx.
   inline constexpr RetractionFit kRetractionRegularized[] = {
-      {1.0, 0.3056, 1.0178}};
-  inline constexpr RetractionFit kRetractionTRT[] = {{1.0, 0.3207, 1.0907}};
+      {0.503, 0.4700, 2.1534}, {0.52, 0.3564, 2.1534},
+      {0.6, 0.3540, 1.7165},   {1.0, 0.3056, 1.0178}};
+  inline constexpr RetractionFit kRetractionTRT[] = {{0.6, 0.3231, 1.3789}, {1.0, 0.3207, 1.0907}};
 
   // the measured range: diameters, and the fits' taus (above)
   inline constexpr double kCalibratedMinDiameter = 7.9, kCalibratedMaxDiameter = 15.9;

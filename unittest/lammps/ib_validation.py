@@ -4,7 +4,9 @@ published or analytic numbers, with stated tolerances. Prints every measured fig
 
   ib_validation.py --lmp build/lmp zick_homsy [--full]   drag of a simple cubic array (Zick & Homsy
                                                        1982, Table 2) at phi 0.064 and 0.216;
-                                                       d/dx 8 and 12 (--full: 8, 12, 16)
+                                                       d/dx 8 and 12 (--full: 8, 12, 16); TRT at
+                                                       tau 1 unless --op and --tau
+  --retraction calibrated: fix lb/ibm's calibrated retraction in zick_homsy, torque and settling
   ib_validation.py --lmp build/lmp torque [--full]       rotating sphere vs 8 pi mu R^3 Omega, box
                                                        sizes L/R 4 and 6 (--full: 4, 5.33, 8),
                                                        extrapolated to L -> infinity
@@ -37,6 +39,7 @@ INPUTS = os.path.join(HERE, "inputs")
 # the markers' retraction (--retraction): 0.3 dx, fix lb/ibm's default, or calibrated
 RETRACTION = {"rd": "0.3"}
 SETTLING_OPERATOR = ["trt"]    # --op (settling): the run is at tau 0.55
+ZH_FLOW = {"op": "trt", "tau": 1.0}    # --op and --tau of zick_homsy
 # Zick & Homsy (1982), Table 2 (as in ../shared/reference/README.md)
 ZICK_HOMSY = {0.064: 2.810, 0.216: 7.442}
 
@@ -74,19 +77,26 @@ def run(lmp, name, variables, np_=1):
 def zick_homsy(lmp, full):
     failures = []
     resolutions = [8, 12, 16] if full else [8, 12]
-    print("Zick & Homsy drag, K = F / (6 pi mu a U); TRT tau = 1, Roma3 kernel, 2 passes, "
+    op, tau = ZH_FLOW["op"], ZH_FLOW["tau"]
+    nu = (tau - 0.5) / 3.0
+    print(f"Zick & Homsy drag, K = F / (6 pi mu a U); {op} tau = {tau:g}, Roma3 kernel, 2 passes, "
           f"retraction {RETRACTION['rd']}" + (" dx" if RETRACTION['rd'] != "calibrated" else ""))
     print(f"{'phi':>6} {'d/dx':>7} {'L':>4} {'K':>9} {'K_ZH':>7} {'error':>8} {'F/(G L^3)-1':>12}")
     for phi, reference in ZICK_HOMSY.items():
+        if ZH_FLOW.get("phi") and phi != ZH_FLOW["phi"]:
+            continue
         errors = []
-        for nominal in resolutions:
+        for nominal in ZH_FLOW.get("d") or resolutions:
             # the cube side is a whole number of dx; the radius then gives phi exactly
             ratio = (4.0 * math.pi / (3.0 * phi)) ** (1.0 / 3.0) / 2.0    # L / d
             side = round(ratio * nominal)
             a = side * (3.0 * phi / (4.0 * math.pi)) ** (1.0 / 3.0)
-            steps = 10 * side * side    # ~ 2 viscous times L^2 / nu
-            row = run(lmp, "in.ib_zick_homsy", {"L": side, "a": a, "steps": steps, **RETRACTION},
-                      np_=2)
+            # ~ 2 viscous times L^2 / nu; the body force scaled with nu^2: Stokes flow (Re 0.006 at
+            # d = 8 dx) at any tau
+            steps = int(10 * side * side / (6.0 * nu))
+            flow = {"op": op, "nu": repr(nu), "G": repr(1e-6 * (6.0 * nu) ** 2)}
+            row = run(lmp, "in.ib_zick_homsy", {"L": side, "a": a, "steps": steps, **flow,
+                                                **RETRACTION}, np_=2)
             k = row["v_K"]
             err = k / reference - 1.0
             errors.append((2 * a, err))
@@ -334,10 +344,15 @@ def main():
                         help="fix lb/ibm's retraction for zick_homsy, torque and settling: a "
                         "number (dx) or calibrated")
     parser.add_argument("--op", default="trt", choices=["trt", "bgk", "regularized"],
-                        help="the operator of the settling case")
+                        help="the operator of the settling and zick_homsy cases")
+    parser.add_argument("--tau", type=float, default=1.0, help="tau of the zick_homsy case")
+    parser.add_argument("--phi", type=float, choices=[0.064, 0.216],
+                        help="zick_homsy: this solid fraction only")
+    parser.add_argument("--d", type=int, nargs="+", help="zick_homsy: these d/dx only")
     args = parser.parse_args()
     RETRACTION["rd"] = args.retraction
     SETTLING_OPERATOR[0] = args.op
+    ZH_FLOW.update(op=args.op, tau=args.tau, phi=args.phi, d=args.d)
     failures = {"zick_homsy": zick_homsy, "torque": torque, "shear": shear,
                 "stability": stability, "settling": settling, "rising": rising}[args.case](
         os.path.abspath(args.lmp), args.full)
