@@ -8,6 +8,7 @@
 
 #include "collision.h"
 
+#include <cmath>
 #include <cstddef>
 
 namespace WETLB {
@@ -39,7 +40,8 @@ namespace IB {
 
   struct CalibratedRetraction {
     bool available;    // the operator has a calibration
-    bool in_range;     // tau within the measured taus (outside: the nearest fit, not extrapolated)
+    bool in_range;     // tau within the measured taus, or within 5 % of tau - 1/2 of the nearest
+                       // (outside: the nearest fit, not extrapolated)
     double r_inf, c;   // r_d = r_inf + c dx / d
   };
 
@@ -56,9 +58,13 @@ namespace IB {
       n = sizeof(kRetractionTRT) / sizeof(RetractionFit);
     }
     if (n == 0) return {false, false, 0.0, 0.0};
-    if (tau <= fits[0].tau) return {true, tau == fits[0].tau, fits[0].r_inf, fits[0].c};
+    // within 5 % of tau - 1/2 of the end of the measured range counts as measured
+    const auto near = [](double t, double end) {
+      return std::fabs(t - end) <= 0.05 * (end - 0.5);
+    };
+    if (tau <= fits[0].tau) return {true, near(tau, fits[0].tau), fits[0].r_inf, fits[0].c};
     if (tau >= fits[n - 1].tau)
-      return {true, tau == fits[n - 1].tau, fits[n - 1].r_inf, fits[n - 1].c};
+      return {true, near(tau, fits[n - 1].tau), fits[n - 1].r_inf, fits[n - 1].c};
     std::size_t k = 1;
     while (fits[k].tau < tau) k++;
     const RetractionFit &a = fits[k - 1], &b = fits[k];

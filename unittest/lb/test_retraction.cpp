@@ -44,6 +44,11 @@ TEST(CalibratedRetraction, OutsideTheMeasuredTausTheNearestFitFlagged)
   EXPECT_FALSE(above.in_range);
   EXPECT_DOUBLE_EQ(above.c, hi.c);
   EXPECT_FALSE(calibrated_retraction(LB::CollisionOperator::BGK, 1.0).available);
+  // a scene's tau a few per cent of tau - 1/2 beside a measured one is measured
+  const CalibratedRetraction close =
+      calibrated_retraction(LB::CollisionOperator::Regularized, lo.tau - 0.03 * (lo.tau - 0.5));
+  EXPECT_TRUE(close.in_range);
+  EXPECT_DOUBLE_EQ(close.r_inf, lo.r_inf);
 }
 
 TEST(CalibratedRetraction, TheSphereLooksLargerNearHalfAndOnCoarseLattices)
