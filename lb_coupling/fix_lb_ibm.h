@@ -106,6 +106,7 @@ class FixLbIbm : public Fix {
   WETLB::IB::CouplingOptions ib_options_;
   bool buoyancy_;
   bool retraction_calibrated_ = false;    // retraction calibrated (ib/retraction.h)
+  double calibrated_tau_ = 0.0;           // the tau it was calibrated at
   std::unique_ptr<WETLB::IB::Coupler> coupler_;
   std::vector<WETLB::IB::Sphere> spheres_;
   // held by atom ID until the next lattice step: hydrodynamic force and torque, then the force and

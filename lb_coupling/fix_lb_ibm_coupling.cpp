@@ -93,7 +93,15 @@ void FixLbIbm::make_coupler()
                    "{}: the smallest sphere is {:.3g} dx across; below {} dx the drag error "
                    "of the immersed boundary grows beyond a few percent",
                    kStyle, 2.0 * all_min / dx_, kWarnDiameter);
-  if (coupler_) return;
+  if (coupler_) {
+    // the markers stay where the first run put them
+    if (retraction_calibrated_ && tau_ != calibrated_tau_ && comm->me == 0)
+      error->warning(FLERR,
+                     "{}: retraction calibrated keeps the retraction of tau = {:.6g}, the first "
+                     "run's; tau is now {:.6g} (define the fix again to recalibrate)",
+                     kStyle, calibrated_tau_, tau_);
+    return;
+  }
   coupling_map_note();
   if (retraction_calibrated_) calibrate_retraction(2.0 * all_min / dx_, 2.0 * all_max / dx_);
   // the markers across the centre at least a kernel width (3 dx) apart, as for the smallest sphere
@@ -389,6 +397,7 @@ void FixLbIbm::calibrate_retraction(double d_min, double d_max)
                kStyle, WETLB::LB::operator_name(op_));
   ib_options_.retraction = fit.r_inf;
   ib_options_.retraction_slope = fit.c;
+  calibrated_tau_ = tau_;
   if (comm->me != 0) return;
   if (!fit.in_range)
     error->warning(FLERR,
@@ -405,7 +414,8 @@ void FixLbIbm::calibrate_retraction(double d_min, double d_max)
   if (ib_options_.kernel != WETLB::IB::DeltaKernel::Roma3 || ib_options_.iterations != 2)
     error->warning(FLERR,
                    "{}: retraction calibrated is measured with kernel roma3 and 2 direct-forcing "
-                   "passes; with other settings the drag differs by a few percent",
+                   "passes; with one pass the array's drag is 5-11 % below Zick & Homsy's "
+                   "(doc/speed_vs_error.md)",
                    kStyle);
 }
 
