@@ -30,6 +30,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "unittest", "lammps"))
 from regress import mpirun_command as mpirun  # noqa: E402
+from ib_validation import zick_homsy_case  # noqa: E402  (geometry, steps, Stokes forcing)
 INPUT = os.path.join(ROOT, "unittest", "lammps", "inputs", "in.ib_zick_homsy")
 RESULTS = os.path.join(HERE, "results", "calibrate_radius.json")
 ZH_0064 = 2.810
@@ -38,18 +39,11 @@ PHI = 0.064
 
 def drag(lmp, np_, d, rd, op, nu):
     """K of the simple cubic array at PHI with sphere diameter d (lattice units)"""
-    ratio = (4.0 * math.pi / (3.0 * PHI)) ** (1.0 / 3.0) / 2.0    # L / d
-    side = round(ratio * d)
-    a = side * (3.0 * PHI / (4.0 * math.pi)) ** (1.0 / 3.0)
-    # about 1.7 viscous times L^2 / nu: steady within 1e-4 (checked against twice as many)
-    steps = int(10 * side * side * (1.0 / 6.0) / nu)
-    # Stokes flow at every tau: the body force scaled with nu^2 keeps the Reynolds number U d / nu
-    # of tau = 1 (G = 1e-6: Re 0.006 at d = 8 dx); with G fixed, tau = 0.52 ran at Re ~ 3.5 and
-    # inertia raised the drag
-    force = 1e-6 * (6.0 * nu) ** 2
-    cmd = mpirun(np_) + [lmp, "-in", INPUT, "-log", "none", "-var", "L", str(side), "-var", "a", repr(a),
-            "-var", "steps", str(steps), "-var", "rd", str(rd), "-var", "op", op,
-            "-var", "nu", repr(nu), "-var", "G", repr(force)]
+    case, d_exact = zick_homsy_case(PHI, d, nu)
+    cmd = mpirun(np_) + [lmp, "-in", INPUT, "-log", "none", "-var", "rd", str(rd), "-var", "op", op]
+    for key, value in case.items():
+        cmd += ["-var", key, str(value)]
+    steps = case["steps"]
     with tempfile.TemporaryDirectory() as work:
         out = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
     if out.returncode != 0 or "ERROR" in out.stdout:
@@ -57,10 +51,10 @@ def drag(lmp, np_, d, rd, op, nu):
     rows = [l.split() for l in out.stdout.splitlines()]
     last = [r for r in rows if r and r[0] == str(steps)][-1]
     # the Reynolds number of the superficial velocity U (column 2) over the sphere diameter
-    reynolds = float(last[1]) * 2.0 * a / nu
+    reynolds = float(last[1]) * d_exact / nu
     if reynolds > 0.05:
-        raise SystemExit(f"d {2 * a:.2f}, nu {nu:g}: Re = {reynolds:.3g}, not Stokes flow")
-    return float(last[3]), 2.0 * a
+        raise SystemExit(f"d {d_exact:.2f}, nu {nu:g}: Re = {reynolds:.3g}, not Stokes flow")
+    return float(last[3]), d_exact
 
 
 def crossing(points):

@@ -79,6 +79,7 @@ def variants(mode):
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
                                 "unittest", "lammps"))
 from regress import mpirun_command as mpirun  # noqa: E402  (the one mpirun command line)
+from ib_validation import zick_homsy_case  # noqa: E402  (the array's geometry and forcing)
 
 
 def run(lmp, name, variables, np_):
@@ -140,16 +141,13 @@ def settling(lmp, s, np_, sim_time):
 def drag(lmp, s, np_, phi=0.064):
     """K of the simple cubic array at phi (0.064 or 0.216) with settings s (nevery does not
     apply)"""
-    ratio = (4.0 * math.pi / (3.0 * phi)) ** (1.0 / 3.0) / 2.0    # L / d
-    side = round(ratio * s["d"])
-    a = side * (3.0 * phi / (4.0 * math.pi)) ** (1.0 / 3.0)
-    r = run(lmp, "in.ib_zick_homsy", {"L": side, "a": a, "steps": 10 * side * side, "it": s["it"],
-                                      "kernel": s["kernel"], "op": s["op"], "prec": s["prec"],
-                                      "rd": s.get("rd", "0.3")}, np_)
+    case, d_exact = zick_homsy_case(phi, s["d"])    # tau = 1
+    r = run(lmp, "in.ib_zick_homsy", {**case, "it": s["it"], "kernel": s["kernel"], "op": s["op"],
+                                      "prec": s["prec"], "rd": s.get("rd", "0.3")}, np_)
     if "error" in r:
         return r
     k = r["names"].index("v_K")
-    return {"K": r["rows"][-1][k], "error": r["rows"][-1][k] / ZH[phi] - 1.0, "d_exact": 2 * a}
+    return {"K": r["rows"][-1][k], "error": r["rows"][-1][k] / ZH[phi] - 1.0, "d_exact": d_exact}
 
 
 def scene64(lmp, res, np_, sim_time):

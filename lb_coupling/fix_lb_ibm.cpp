@@ -26,8 +26,7 @@ FixLbIbm::~FixLbIbm()
 {
   memory->destroy(hydro_);
   memory->destroy(fluid_force_);
-  if (ghost_cutoff_ > 0.0 && comm->cutghostuser == ghost_cutoff_) comm->cutghostuser = 0.0;
-  if (sort_binsize_ > 0.0 && atom->userbinsize == sort_binsize_) atom->userbinsize = 0.0;
+  release_ghost_cutoff();
 }
 
 int FixLbIbm::setmask()

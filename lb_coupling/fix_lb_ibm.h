@@ -143,6 +143,7 @@ class FixLbIbm : public Fix {
   double ghost_cutoff_ = 0.0;
   double sort_binsize_ = 0.0;    // the atom sort's bin size this fix set (0: none)
   void set_ghost_cutoff();
+  void release_ghost_cutoff();    // the cutoff and sort bin size back, if still this fix's
   void make_coupler();
   void gather_spheres();
   void couple();

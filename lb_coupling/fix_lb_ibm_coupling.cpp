@@ -37,11 +37,16 @@ using namespace LAMMPS_NS::LbIbmDetail;
 // sphere diameter plus the neighbor skin (one dx plus the skin without spheres). Its value is taken
 // back when a pair style or the user sets a cutoff, and when the fix is deleted; the same for the
 // bin size of the atom sort.
-void FixLbIbm::set_ghost_cutoff()
+void FixLbIbm::release_ghost_cutoff()
 {
   if (ghost_cutoff_ > 0.0 && comm->cutghostuser == ghost_cutoff_) comm->cutghostuser = 0.0;
   if (sort_binsize_ > 0.0 && atom->userbinsize == sort_binsize_) atom->userbinsize = 0.0;
   ghost_cutoff_ = sort_binsize_ = 0.0;
+}
+
+void FixLbIbm::set_ghost_cutoff()
+{
+  release_ghost_cutoff();
   if (force->pair && force->pair->cutforce > 0.0) return;
   double rmax = 0.0, all_rmax = 0.0;
   if (atom->radius_flag)

@@ -48,6 +48,21 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from regress import mpirun_command as mpirun  # noqa: E402  (the one mpirun command line)
 
 
+def zick_homsy_case(phi, diameter, nu=(1.0 - 0.5) / 3.0):
+    """the -var settings of in.ib_zick_homsy for a simple cubic array at solid fraction phi of
+    spheres about `diameter` dx across, lattice viscosity nu: the cube side a whole number of dx
+    and the radius that gives phi exactly, about 1.7 viscous times L^2 / nu (steady within 1e-4),
+    and the body force scaled with nu^2 so that the flow is Stokes flow at any tau (Re = U d / nu
+    about 0.006 at d = 8 dx; with G fixed, tau = 0.52 ran at Re ~ 3.5 and inertia raised the drag).
+    Also returns the exact diameter."""
+    ratio = (4.0 * math.pi / (3.0 * phi)) ** (1.0 / 3.0) / 2.0    # L / d
+    side = round(ratio * diameter)
+    a = side * (3.0 * phi / (4.0 * math.pi)) ** (1.0 / 3.0)
+    steps = round(10 * side * side / (6.0 * nu))
+    return {"L": side, "a": repr(a), "steps": steps, "nu": repr(nu),
+            "G": repr(1e-6 * (6.0 * nu) ** 2)}, 2.0 * a
+
+
 def run(lmp, name, variables, np_=1):
     """run inputs/in.NAME with -var settings; the columns of the last thermo row by name"""
     with tempfile.TemporaryDirectory() as work:
@@ -87,16 +102,9 @@ def zick_homsy(lmp, full):
             continue
         errors = []
         for nominal in ZH_FLOW.get("d") or resolutions:
-            # the cube side is a whole number of dx; the radius then gives phi exactly
-            ratio = (4.0 * math.pi / (3.0 * phi)) ** (1.0 / 3.0) / 2.0    # L / d
-            side = round(ratio * nominal)
-            a = side * (3.0 * phi / (4.0 * math.pi)) ** (1.0 / 3.0)
-            # ~ 2 viscous times L^2 / nu; the body force scaled with nu^2: Stokes flow (Re 0.006 at
-            # d = 8 dx) at any tau
-            steps = int(10 * side * side / (6.0 * nu))
-            flow = {"op": op, "nu": repr(nu), "G": repr(1e-6 * (6.0 * nu) ** 2)}
-            row = run(lmp, "in.ib_zick_homsy", {"L": side, "a": a, "steps": steps, **flow,
-                                                **RETRACTION}, np_=2)
+            case, diameter = zick_homsy_case(phi, nominal, nu)
+            side, a = case["L"], diameter / 2.0
+            row = run(lmp, "in.ib_zick_homsy", {**case, "op": op, **RETRACTION}, np_=2)
             k = row["v_K"]
             err = k / reference - 1.0
             errors.append((2 * a, err))
