@@ -4,26 +4,40 @@
 Each knob is varied around a base setting (the scenes' own: d = 8 dx, regularized operator,
 double precision, nevery 1, 2 direct-forcing passes, Roma3 kernel), plus a few combinations:
   d/dx 6, 8, 10, 12 (--mode full: and 16); nevery 1, 2, 4; precision double, single; operator
-  trt, bgk, regularized; iterations 1, 2, 3; kernel roma3, peskin4.
+  trt, bgk, regularized; iterations 1, 2, 3; kernel roma3, peskin4; the retraction 0.3 dx and
+  calibrated.
+Modes: quick (the default, about 10 minutes on the 2-core machine: the knobs that matter most,
+PVC and Teflon, into bench/results/quick/ or --out), standard (every knob, the published figures
+of doc/speed_vs_error.md and the table scripts/plan-scene reads, about 75 minutes), full (and the
+finer references, 2 s of settling).
 Observables and their references:
   settling  terminal velocity of the Table 1 PVC sphere in glycerine (unittest/lammps/inputs/
             in.ib_settling: periodic box 6 d x 6 d x 24 d, lattice velocity 0.04 at Abraham's
             terminal velocity, tau 0.53-0.56 over d = 6-16 dx): against the finest base run in the
-            same box (d = 12 dx, --mode full: 16 dx), so that the box's hindrance cancels; the
+            same box (the finest calibrated run), so that the box's hindrance cancels; the
             distance from Abraham's law (box effect included) is printed beside it;
   drag      drag of a simple cubic array at phi 0.064 (in.ib_zick_homsy, tau = 1, steady Stokes
             flow) against Zick & Homsy (1982), K = 2.810; nevery does not apply (a held sphere).
-Scene: the 64-sphere scene (examples/scenes/in.sediment64) for its first 0.2 s at d = 6, 8, 10 dx
+  materials the terminal velocity of all four Table 1 spheres (PVC, Teflon, steel, brass: Re
+            31-331) in the same box, with the default and the calibrated retraction over d/dx,
+            each against its finest calibrated run;
+  wall      the effective restitution of a sphere-wall impact in the fluid (examples/coupling/
+            wet_rebound.py, density ratio 8, St 20 and 60) against the law's e(St), and the
+            approach loss beside Brenner's resistance.
+Scenes: the 64-sphere scene (examples/scenes/in.sediment64) for its first 0.2 s at d = 6, 8, 10 dx
 (full: and 12): the cluster's mean height against the finest run, and its costs per node update
-and per sphere and step (the cost model of scripts/plan-scene).
+and per sphere and step (the cost model of scripts/plan-scene); the Sec. 3.1 scene (examples/
+scenes/in.settling_neutral, PVC) for 0.3 s at d = 6 to 16 dx (full: and 20): the time the settling
+sphere first comes within d/4 of the neutrally buoyant one, against the finest run.
 Cost: wall time per simulated second of the settling run (loop time / simulated time), split by
 the timing line fix lb/ibm prints into the fluid (lattice steps without the coupling), the
 coupling and the rest (collisions, integration, LAMMPS's communication), and memory per rank
 (LAMMPS's allocation line). The base run is repeated to state the machine's noise.
 Writes bench/results/speed_vs_error.json (read by scripts/plan-scene), doc/speed_vs_error.md
 and doc/img/speed_vs_error_*.png.
-  bench/speed_vs_error.py [--lmp build/lmp] [--mode quick|full] [--np 2]
+  bench/speed_vs_error.py [--lmp build/lmp] [--mode quick|standard|full] [--np 2] [--out DIR]
                           [--report-only]   (rewrite the report and plots from the JSON)
+                          [--part scene|reach|wall|materials]   (rerun one part into the JSON)
 """
 import argparse
 import json
@@ -47,11 +61,30 @@ BASE = {"d": 8, "nevery": 1, "prec": "double", "op": "regularized", "it": 2, "ke
 PVC = {"Re": 31.4648, "mu": 0.05748, "rho": 1208.0, "d": 0.0127}
 U_ABRAHAM = PVC["Re"] * PVC["mu"] / (PVC["rho"] * PVC["d"])
 ZH_0064 = 2.810
+# Table 1 of the seed paper: rho_p (kg/m^3) and Abraham's unbounded terminal Reynolds number
+TABLE1 = {"pvc": (1410.0, 31.4648), "teflon": (2160.0, 91.7935), "steel": (7830.0, 311.1846),
+          "brass": (8530.0, 330.5544)}
+# the settling run per sphere: simulated time, box height (diameters) and lattice velocity at
+# Abraham's terminal velocity. Abraham's drag and the added mass put the sphere within 0.5 % of
+# it after 0.49 (PVC), 0.38 (Teflon), 0.53 (steel) and 0.55 s (brass) from rest, 3.6, 8.2, 38 and
+# 42 d below its start. Steel and brass fall farther than the 24 d of the periodic box before
+# then and would draft in their own wake (measured in a 24 d box: steel 1.19 to 1.37 m/s from run
+# to run, against Abraham's 1.17): their box is 48 d high, their time 0.55 s, and their lattice
+# velocity the scene's (Mach 0.09 at 1.03 U_A, examples/scenes/in.settling_neutral).
+CONVERGED = 0.01    # the two finest calibrated runs within 1 %: the finest is the reference
+MATERIAL_RUN = {"pvc": (1.2, 24, 0.04), "teflon": (0.8, 24, 0.04), "steel": (0.55, 48, 0.05),
+                "brass": (0.55, 48, 0.05)}
 ZH = {0.064: 2.810, 0.216: 7.442}    # Zick & Homsy (1982), Table 2
 
 
 def variants(mode):
-    """(name, settings) around BASE: each knob alone, then combinations"""
+    """(name, settings) around BASE: each knob alone, then combinations (quick: the knobs that
+    matter most, about 10 minutes with the other parts)"""
+    if mode == "quick":
+        return ([("base", dict(BASE)), ("d6", dict(BASE, d=6)), ("d10", dict(BASE, d=10)),
+                 ("single", dict(BASE, prec="single")), ("trt", dict(BASE, op="trt")),
+                 ("it1", dict(BASE, it=1))]
+                + [(f"cal_d{d}", dict(BASE, d=d, rd="calibrated")) for d in (6, 8, 10)])
     out = [("base", dict(BASE))]
     ds = [6, 10, 12] + ([16] if mode == "full" else [])
     for d in ds:
@@ -119,18 +152,32 @@ def run(lmp, name, variables, np_):
     return res
 
 
-def settling(lmp, s, np_, sim_time):
-    """terminal velocity and cost of the PVC sphere with settings s"""
+def abraham(material):
+    """Abraham's (1970) unbounded terminal velocity of a Table 1 sphere (its Re column)"""
+    return TABLE1[material][1] * PVC["mu"] / (PVC["rho"] * PVC["d"])
+
+
+def settling(lmp, s, np_, sim_time, material="pvc"):
+    """terminal velocity and cost of a Table 1 sphere (default PVC) with settings s: U at the
+    end, U_mean over the last 20 % of the run (the wakes of steel and brass at Re 311-331 are
+    unsteady) and the drift over that window"""
     var = {"ND": s["d"], "WD": 6, "nevery": s["nevery"], "time": sim_time, "op": s["op"],
            "prec": s["prec"], "it": s["it"], "kernel": s["kernel"], "rd": s.get("rd", "0.3")}
+    if material != "pvc":    # the default input is the PVC sphere's
+        ut = abraham(material)
+        _, height, ulat = MATERIAL_RUN[material]
+        var.update(rho_p=TABLE1[material][0], ut=repr(ut), umax=f"{1.3 * ut:.4g}", HD=height,
+                   ulat=ulat)
     r = run(lmp, "in.ib_settling", var, np_)
     if "error" in r:
         return r
     k = r["names"].index("v_vz")
     u_end = -r["rows"][-1][k]
-    u_before = -r["rows"][int(0.8 * (len(r["rows"]) - 1))][k]
-    out = {"U": u_end, "drift": (u_end - u_before) / u_end, "wall_per_s": r["loop"] / sim_time,
-           "memory_mb": r["memory_mb"]}
+    first = int(0.8 * (len(r["rows"]) - 1))
+    u_before = -r["rows"][first][k]
+    tail = [-row[k] for row in r["rows"][first:]]
+    out = {"U": u_end, "U_mean": sum(tail) / len(tail), "drift": (u_end - u_before) / u_end,
+           "wall_per_s": r["loop"] / sim_time, "memory_mb": r["memory_mb"]}
     if "lattice" in r:
         out["fluid_per_s"] = (r["lattice"] - r["coupling"]) / sim_time
         out["coupling_per_s"] = r["coupling"] / sim_time
@@ -179,7 +226,7 @@ def scene64(lmp, res, np_, sim_time):
 def measure_scene(args, results):
     """the scene observable: the 64-sphere cluster's mean height at t = 0.2 s against the finest
     run, with its costs (what scripts/plan-scene's cost model uses)"""
-    resolutions = [6, 8, 10] + ([12] if args.mode == "full" else [])
+    resolutions = {"quick": [6, 8], "standard": [6, 8, 10], "full": [6, 8, 10, 12]}[args.mode]
     out = {}
     for res in resolutions:
         start = time.time()
@@ -192,9 +239,138 @@ def measure_scene(args, results):
     return results
 
 
+def save(results):
+    """write the results so far (a long part survives an interruption)"""
+    os.makedirs(os.path.dirname(RESULTS), exist_ok=True)
+    with open(RESULTS, "w") as fp:
+        json.dump(results, fp, indent=1)
+
+
+def material_settings(mode):
+    """the settings the four Table 1 spheres are settled with: the default retraction at the base
+    resolution, the calibrated one over d/dx; the finest is the reference"""
+    out = [("d8", dict(BASE))]
+    for d in [6, 8, 10] + ([12] if mode == "full" else []):    # quick: PVC and Teflon only
+        out.append((f"cal_d{d}", dict(BASE, d=d, rd="calibrated")))
+    return out
+
+
+def measure_materials(args, results):
+    """the terminal velocity of the four Table 1 spheres in the settling run's box (6 d x 6 d x
+    24 d, periodic), each against the finest calibrated run of the same sphere in the same box"""
+    out = results.setdefault("materials", {})
+    for material in args.materials or (["pvc", "teflon"] if args.mode == "quick" else TABLE1):
+        out[material] = {}
+        for name, s in material_settings(args.mode):
+            start = time.time()
+            r = settling(args.lmp, s, args.np, MATERIAL_RUN[material][0], material)
+            r["settings"] = s
+            out[material][name] = r
+            save(results)
+            print(f"{material:7s} {name:9s} " + (
+                f"U = {r['U_mean']:.5f} m/s (last {r['U']:.5f}), {r['wall_per_s']:.1f} s per "
+                f"simulated s" if "U" in r else "ERROR: " + r["error"].splitlines()[-1])
+                + f"  [{time.time() - start:.0f} s]", flush=True)
+    return results
+
+
+def wall_settings(mode):
+    """the settings of the sphere-wall impact: default and calibrated retraction over d/dx, and
+    one direct-forcing pass"""
+    if mode == "quick":
+        return [("d8", dict(BASE)), ("cal_d8", dict(BASE, rd="calibrated"))]
+    ds = [6, 8, 12] + ([16] if mode == "full" else [])
+    out = []
+    for d in ds:
+        out.append((f"d{d}", dict(BASE, d=d)))
+        out.append((f"cal_d{d}", dict(BASE, d=d, rd="calibrated")))
+    out.append(("it1", dict(BASE, it=1)))
+    out.append(("cal_d8_it1", dict(BASE, it=1, rd="calibrated")))
+    return out
+
+
+def measure_wall(args, results):
+    """the effective restitution of a sphere-wall impact in the fluid (examples/coupling/
+    in.wet_rebound_wall: density ratio 8, St about 20 and 60 at the approach, lattice units) against
+    the law's e(St) (Eq. 2), with the settings of wall_settings"""
+    sys.path.insert(0, os.path.join(ROOT, "examples", "coupling"))
+    import wet_rebound as wr
+    out = results["wall"] = {}
+    sts = (60,) if args.mode == "quick" else WALL_ST
+    for (setting, s), st in ((a, b) for b in sts for a in wall_settings(args.mode)):
+        start = time.time()
+        name = f"{setting}_st{st}"
+        c = wr.case("wall", s["d"], 8, st)
+        c["vars"] = {"op": s["op"], "prec": s["prec"], "it": s["it"], "kernel": s["kernel"],
+                     "rd": s["rd"]}
+        with tempfile.TemporaryDirectory() as work:
+            t0 = time.time()
+            rows = wr.run(args.lmp, args.np, c, work, "potential")
+            wall = time.time() - t0
+        r = wr.analyse(c, rows)
+        entry = {"settings": s, "st_target": st, "St": r["St"], "e_eff": r["e_eff"], "e_law": r["e_law"],
+                 "loss": r["loss"], "brenner": r.get("brenner"),
+                 "brenner_held": r.get("brenner_sn"), "wall": wall,
+                 "steps": len(rows)}
+        out[name] = entry
+        print(f"wall {name:11s} St {r['St']:.1f}, e_eff {r['e_eff']:.3f}, e_law "
+              f"{r['e_law']:.3f} ({100 * (r['e_eff'] / r['e_law'] - 1):+.1f} %)"
+              f"  [{time.time() - start:.0f} s]", flush=True)
+    return results
+
+
+WALL_ST = (20, 60)    # near St_c (e = e_dry / 2) and well above it
+
+
+REACH_GAP = 0.25 * PVC["d"]    # "reached": the surfaces within a quarter diameter
+
+
+def measure_reach(args, results):
+    """the Sec. 3.1 scene (examples/scenes/in.settling_neutral, PVC): the time the settling
+    sphere first comes within d/4 of the neutrally buoyant one, over d/dx (the scene's own:
+    12.7), against the finest run"""
+    out = results.setdefault("reach", {})
+    for res in {"quick": [6, 8, 10], "standard": [6, 8, 10, 12.7, 16],
+                "full": [6, 8, 10, 12.7, 16, 20]}[args.mode]:
+        start = time.time()
+        dx = PVC["d"] / res
+        with tempfile.TemporaryDirectory() as work:
+            cmd = mpirun(args.np) + [args.lmp, "-in", os.path.join(ROOT, "examples", "scenes",
+                                                                   "in.settling_neutral"),
+                                     "-log", "none", "-var", "material", "pvc", "-var", "time",
+                                     "0.3", "-var", "dx", repr(dx)]
+            proc = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
+        text = proc.stdout
+        entry = {"res": res, "dx": dx}
+        if proc.returncode != 0 or "ERROR" in text:
+            entry["error"] = text[-1500:]
+        else:
+            lines = text.splitlines()
+            head = next(i for i, l in enumerate(lines) if l.split()[:2] == ["Step", "v_t"])
+            names = lines[head].split()
+            it, ig = names.index("v_t"), names.index("v_gap")
+            rows = []
+            for line in lines[head + 1:]:
+                parts = line.split()
+                if len(parts) != len(names):
+                    break
+                rows.append([float(p) for p in parts])
+            k = next((k for k in range(1, len(rows)) if rows[k][ig] < REACH_GAP), None)
+            if k is not None:
+                (t0, g0), (t1, g1) = (rows[k - 1][it], rows[k - 1][ig]), (rows[k][it], rows[k][ig])
+                entry["t_reach"] = t0 + (REACH_GAP - g0) / (g1 - g0) * (t1 - t0)
+            entry["loop"] = float(re.findall(r"Loop time of ([0-9.eE+-]+) on", text)[-1])
+            entry["t_end"] = rows[-1][it]
+        out[str(res)] = entry
+        print(f"reach d{res:<5g} " + (f"t = {entry['t_reach']:.4f} s, {entry['loop']:.0f} s"
+                                     if "t_reach" in entry else "no reach / ERROR")
+              + f"  [{time.time() - start:.0f} s]", flush=True)
+    return results
+
+
 def measure(args):
     results = {"mode": args.mode, "np": args.np, "base": BASE, "runs": {}}
-    sim_time = 1.2 if args.mode == "quick" else 2.0
+    sim_time = 2.0 if args.mode == "full" else 1.2
     results["sim_time"] = sim_time
     todo = variants(args.mode)
     todo.insert(1, ("base_repeat", dict(BASE)))
@@ -215,13 +391,14 @@ def measure(args):
             msg += f", phi 0.216: {100 * entry['drag216']['error']:+.2f} %"
         print(f"{name:12s} {msg}  [{time.time() - start:.0f} s]", flush=True)
     measure_scene(args, results)
+    measure_reach(args, results)
+    measure_wall(args, results)
+    measure_materials(args, results)
     finest = max((e["settings"]["d"] for n, e in results["runs"].items()
                   if n.startswith("cal_d") and n[5:].isdigit() and "U" in e["settling"]),
                  default=None)
     results["reference"] = f"cal_d{finest}"
-    os.makedirs(os.path.dirname(RESULTS), exist_ok=True)
-    with open(RESULTS, "w") as fp:
-        json.dump(results, fp, indent=1)
+    save(results)
     return results
 
 
@@ -270,22 +447,9 @@ def report(results):
                             ("drag216", pts_d2, "|K / K_ZH - 1| (simple cubic array, phi 0.216)")):
         if not pts:
             continue
-        front = pareto([(c, e) for c, e, _ in pts])
-        fig, ax = plt.subplots(figsize=(7, 5))
-        ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o", color="tab:blue")
-        for c, e, n in pts:
-            ax.annotate(n, (c, e), fontsize=7, xytext=(3, 3), textcoords="offset points")
-        ax.loglog([pts[i][0] for i in front], [pts[i][1] for i in front], "-", color="tab:red",
-                  label="Pareto front")
-        ax.set_xlabel(f"wall time per simulated second (s, {results['np']} ranks, settling run)")
-        ax.set_ylabel(label)
-        ax.legend()
-        ax.grid(True, which="both", lw=0.3)
-        fig.tight_layout()
-        path = os.path.join(IMG, f"speed_vs_error_{key}.png")
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        figs[key] = ([pts[i][2] for i in front], os.path.relpath(path, os.path.dirname(REPORT)))
+        fronts, path = front_plot(plt, key, {key: pts}, f"wall time per simulated second (s, "
+                                  f"{results['np']} ranks, settling run)", label)
+        figs[key] = (fronts[key], path)
     lines = [
         "# Speed against error of fix lb/ibm",
         "",
@@ -352,10 +516,183 @@ def report(results):
                          + ("(reference)" if res == finest else f"{100 * err:+.2f}")
                          + f" | {r['loop']:.0f} | {1e9 * r['fluid_per_update']:.2f} | "
                          f"{1e6 * r['sphere_per_step']:.0f} | {1e6 * r['coupling_per_sphere_step']:.0f} |")
+    lines += (reach_section(results, plt) + wall_section(results, plt)
+              + materials_section(results, plt))
     lines += ["", "## What it shows", ""] + findings(rows, ref)
     with open(REPORT, "w") as fp:
         fp.write("\n".join(lines) + "\n")
     print(f"report: {REPORT}")
+
+
+def front_plot(plt, key, series, xlabel, ylabel):
+    """a log-log plot of error against cost, series {label: [(cost, error, name)]}, each with its
+    Pareto front; returns the fronts' names per label and the image's path relative to the doc"""
+    fig, ax = plt.subplots(figsize=(7, 5))
+    fronts = {}
+    colors = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple")
+    for (label, pts), color in zip(series.items(), colors):
+        pts = [(c, max(e, 1e-5), n) for c, e, n in pts]
+        ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o", color=color,
+                  label=label if len(series) > 1 else None)
+        for c, e, n in pts:
+            ax.annotate(n, (c, e), fontsize=7, xytext=(3, 3), textcoords="offset points")
+        front = pareto([(c, e) for c, e, _ in pts])
+        ax.loglog([pts[i][0] for i in front], [pts[i][1] for i in front], "-", color=color,
+                  label="Pareto front" if len(series) == 1 else None)
+        fronts[label] = [pts[i][2] for i in front]
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.legend()
+    ax.grid(True, which="both", lw=0.3)
+    fig.tight_layout()
+    path = os.path.join(IMG, f"speed_vs_error_{key}.png")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return fronts, os.path.relpath(path, os.path.dirname(REPORT))
+
+
+def reach_section(results, plt):
+    """the PVC sphere's first reach of the neutrally buoyant one (Sec. 3.1 scene) over d/dx"""
+    rc = {k: v for k, v in results.get("reach", {}).items() if "t_reach" in v}
+    if not rc:
+        return []
+    finest = max(rc, key=float)
+    tf = rc[finest]["t_reach"]
+    out = ["", "## Scene: the PVC sphere's first reach (Sec. 3.1)", "",
+           "`examples/scenes/in.settling_neutral -var material pvc -var dx DX`, its first 0.3 s: "
+           "the time the settling sphere first comes within d/4 of the neutrally buoyant one "
+           "(surface gap, interpolated between the millisecond thermo lines), against the finest "
+           f"run (d = {float(finest):g} dx; the scene's own is 12.7 dx, dx = 1 mm). Regularized, "
+           "single precision, calibrated retraction (the scene's settings); the box lengths are "
+           "rounded to whole numbers of dx.", "",
+           "| d/dx | dx (mm) | first reach (s) | error vs finest | wall (s) |", "|---|---|---|---|---|"]
+    for res in sorted(rc, key=float):
+        r = rc[res]
+        err = r["t_reach"] / tf - 1.0
+        out.append(f"| {float(res):g} | {1e3 * r['dx']:.3f} | {r['t_reach']:.4f} | "
+                   + ("(reference)" if res == finest else f"{100 * err:+.2f} %")
+                   + f" | {r['loop']:.0f} |")
+    pts = [(rc[res]["loop"] / rc[res]["t_end"], abs(rc[res]["t_reach"] / tf - 1.0), f"d{float(res):g}")
+           for res in rc if res != finest]
+    if pts:
+        fronts, path = front_plot(plt, "reach", {"reach": pts}, f"wall time per simulated second "
+                                  f"(s, {results['np']} ranks)", "|t / t_ref - 1| (first reach)")
+        out += ["", f"![reach]({path})", "",
+                "On the Pareto front (cheapest first): " + ", ".join(fronts["reach"]) + "."]
+    return out
+
+
+def wall_section(results, plt):
+    """the effective restitution of the sphere-wall impact against the law"""
+    wl = results.get("wall")
+    if not wl:
+        return []
+    out = ["", "## Sphere-wall restitution in the fluid", "",
+           "`examples/coupling/in.wet_rebound_wall` through `examples/coupling/wet_rebound.py`: a "
+           "sphere of density ratio 8 sent at a wall at St about 20 and 60 through fluid at rest (lattice units, the "
+           "regularized operator), released 1.5 d from it; e_eff is the mean normal speed over the "
+           "first 0.05 d of rise over the approach speed at a gap of d/2, against the law's e(St) "
+           "(Eq. 2, e_dry 0.97, St_c 10) at the St of that approach speed (Eq. 4). The approach "
+           "loss is the speed lost between d/2 and the hand-off, beside Brenner's (1961) Stokes "
+           "resistance over the same gaps and the same plus the far-field drag beyond Stokes the "
+           "held sphere had before its release (+held; wet_rebound.py: the sphere's Re is 9 St / "
+           "8, so 23 and 68 here, where the far field is not Stokes's).", "",
+           "| run | d/dx | retraction | passes | St | e_eff | e_law | e_eff / e_law - 1 | approach "
+           "loss | Brenner | +held | wall (s) |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name, r in wl.items():
+        s = r["settings"]
+        out.append(f"| {name} | {s['d']} | {s['rd']} | {s['it']} | {r['St']:.1f} | "
+                   f"{r['e_eff']:.3f} | {r['e_law']:.3f} | "
+                   f"{100 * (r['e_eff'] / r['e_law'] - 1):+.1f} % | {r['loss']:.3f} | "
+                   f"{r['brenner']:.3f} | {r.get('brenner_held') or float('nan'):.3f} | "
+                   f"{r['wall']:.0f} |")
+    series = {}
+    for name, r in wl.items():
+        st = r.get("st_target", 60)
+        series.setdefault(f"St {st}", []).append((r["wall"] / r["steps"] * 1e3,
+                                                   abs(r["e_eff"] / r["e_law"] - 1),
+                                                   name.rsplit("_st", 1)[0]))
+    fronts, path = front_plot(plt, "wall", series, "wall time per lattice step (ms, "
+                              f"{results['np']} ranks, the whole run)", "|e_eff / e_law - 1|")
+    out += ["", f"![wall]({path})", "",
+            "On the Pareto front (cheapest first): "
+            + "; ".join(f"{k}: " + ", ".join(v) for k, v in fronts.items()) + "."]
+    worst = max(abs(r["e_eff"] / r["e_law"] - 1) for r in wl.values())
+    out += ["", f"Largest |e_eff / e_law - 1| over these settings: {100 * worst:.1f} %: the "
+            "restitution the fluid leaves after the hand-off does not depend on the resolution, "
+            "the retraction or the number of passes; these knobs buy nothing for it."]
+    return out
+
+
+def materials_section(results, plt):
+    """the terminal velocities of the four Table 1 spheres, error against cost"""
+    mt = results.get("materials")
+    if not mt:
+        return []
+    out = ["", "## Terminal velocity of the four Table 1 spheres", "",
+           "`unittest/lammps/inputs/in.ib_settling -var rho_p RHO -var ut U_A`: each sphere "
+           "settles from rest in a periodic box 6 d x 6 d x H (regularized, double precision, 2 "
+           "passes): "
+           + "; ".join(f"{m}: H = {MATERIAL_RUN[m][1]} d, {MATERIAL_RUN[m][0]} s, lattice "
+                       f"velocity {MATERIAL_RUN[m][2]} at Abraham's terminal velocity U_A"
+                       for m in mt)
+           + " (steel and brass fall farther than 24 d before they are within 0.5 % of U_A; in a "
+           "24 d box they drafted in their own wake). U is the mean over the last 20 % of the run "
+           "(the wakes of steel and brass, at Re 311-331, are unsteady); drift is the change of U "
+           "over that window. The reference: the finest calibrated run of the same sphere in the "
+           f"same box (the box's hindrance cancels) where the two finest calibrated runs agree "
+           f"within {100 * CONVERGED:g} %; where they do not, the sphere is not resolved by them and "
+           "the error is against Abraham's law U_A (the box's hindrance is then left in it: "
+           "measured for PVC and Teflon as 1 - U_ref / U_A, it falls with Re).", "",
+           "| sphere | run | d/dx | retraction | tau | U (m/s) | error vs ref | U / U_A | drift | "
+           "s / sim. s | MB / rank |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    pts, notes = {}, []
+    for material, runs in mt.items():
+        ok = {n: r for n, r in runs.items() if "U_mean" in r}
+        if not ok:
+            continue
+        cal = sorted((n for n in ok if n.startswith("cal_")), key=lambda n: ok[n]["settings"]["d"])
+        ua = abraham(material)
+        converged = len(cal) > 1 and \
+            abs(ok[cal[-2]]["U_mean"] / ok[cal[-1]]["U_mean"] - 1.0) <= CONVERGED
+        finest = cal[-1] if converged else None
+        uref = ok[finest]["U_mean"] if converged else ua
+        notes.append(f"{material}: " + (
+            f"converged (the two finest calibrated runs "
+            f"{100 * (ok[cal[-2]]['U_mean'] / uref - 1):+.2f} % apart), box hindrance "
+            f"{100 * (1 - uref / ua):.1f} %" if converged else
+            "not converged (the calibrated runs at d = "
+            + " / ".join(str(ok[n]["settings"]["d"]) for n in cal) + " dx: U / U_A "
+            + " / ".join(f"{ok[n]['U_mean'] / ua:.3f}" for n in cal) + "), error against U_A"))
+        for name, r in ok.items():
+            s = r["settings"]
+            err = r["U_mean"] / uref - 1.0
+            # tau of the run: 3 nu dt / dx^2 + 1/2, dt = ulat dx / U_A
+            ulat = MATERIAL_RUN[material][2]
+            tau = 0.5 + 3 * PVC["mu"] / PVC["rho"] * ulat / (ua * PVC["d"] / s["d"])
+            out.append(f"| {material} | {name} | {s['d']} | {s['rd']} | {tau:.4f} | "
+                       f"{r['U_mean']:.5f} | "
+                       + ("(reference)" if name == finest else f"{100 * err:+.2f} %")
+                       + f" | {r['U_mean'] / ua:.4f} | {100 * r['drift']:+.2f} % | "
+                       f"{r['wall_per_s']:.1f} | {r['memory_mb'] or 0:.0f} |")
+            if name != finest:
+                pts.setdefault(material, []).append((r["wall_per_s"], max(abs(err), 1e-5), name))
+    out += ["", "References: " + "; ".join(notes) + "."]
+    worst = {}
+    for material, p in pts.items():
+        for c, e, name in p:
+            worst[name] = max(worst.get(name, 0.0), e)
+    if worst:
+        out += ["", "Largest |U / U_ref - 1| over the spheres, per setting: "
+                + ", ".join(f"{n} {100 * e:.2f} %" for n, e in worst.items()) + "."]
+    if pts:
+        fronts, path = front_plot(plt, "materials", pts, f"wall time per simulated second (s, "
+                                  f"{results['np']} ranks)", "|U / U_ref - 1| (terminal velocity)")
+        out += ["", f"![materials]({path})", "",
+                "On the Pareto front (cheapest first; lines in the plot): "
+                + "; ".join(f"{k}: " + ", ".join(v) for k, v in fronts.items())
+                + "."]
+    return out
 
 
 def findings(rows, ref):
@@ -401,20 +738,41 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--lmp", default=os.path.join(ROOT, "build", "lmp"))
-    parser.add_argument("--mode", choices=["quick", "full"], default="quick")
+    parser.add_argument("--mode", choices=["quick", "standard", "full"],
+                        help="quick (the default): about 10 minutes, into --out; standard: the published "
+                        "figures (doc/speed_vs_error.md, bench/results/speed_vs_error.json, "
+                        "which scripts/plan-scene reads; about 75 minutes); full: and finer "
+                        "references")
+    parser.add_argument("--out", help="directory of the JSON, report and plots (default: "
+                        "bench/results/quick/ for --mode quick, else the repository's doc/ and "
+                        "bench/results/)")
     parser.add_argument("--np", type=int, default=2)
     parser.add_argument("--report-only", action="store_true")
-    parser.add_argument("--scene-only", action="store_true",
-                        help="rerun only the 64-sphere scene part, into the existing JSON")
+    parser.add_argument("--materials", nargs="*", choices=sorted(TABLE1),
+                        help="with --part materials: only these spheres")
+    parser.add_argument("--part", choices=["scene", "reach", "wall", "materials"],
+                        help="rerun only this part (the 64-sphere scene, the PVC sphere's first "
+                        "reach, the wall impact, the four Table 1 spheres) into the existing JSON")
     args = parser.parse_args()
-    if args.report_only:
-        results = json.load(open(RESULTS))
-    elif args.scene_only:
-        results = measure_scene(args, json.load(open(RESULTS)))
-        with open(RESULTS, "w") as fp:
-            json.dump(results, fp, indent=1)
-    else:
+    global RESULTS, REPORT, IMG
+    measuring = not (args.report_only or args.part)
+    if measuring:
+        args.mode = args.mode or "quick"
+    out = args.out or (os.path.join(HERE, "results", "quick")
+                       if measuring and args.mode == "quick" else None)
+    if out:
+        RESULTS = os.path.join(out, "speed_vs_error.json")
+        REPORT = os.path.join(out, "speed_vs_error.md")
+        IMG = os.path.join(out, "img")
+    if measuring:
         results = measure(args)
+    else:
+        results = json.load(open(RESULTS))
+        args.mode = args.mode or results["mode"]
+        if args.part:
+            {"scene": measure_scene, "reach": measure_reach, "wall": measure_wall,
+             "materials": measure_materials}[args.part](args, results)
+            save(results)
     report(results)
 
 

@@ -416,6 +416,15 @@ void FixLbIbm::calibrate_retraction(double d_min, double d_max)
                    "for {} to {} dx; extrapolated in dx / d",
                    kStyle, d_min, d_max, WETLB::IB::kCalibratedMinDiameter,
                    WETLB::IB::kCalibratedMaxDiameter);
+  // the sphere Reynolds number of umax (the set-up report's largest expected speed)
+  const double re_max = umax_ * d_max * dx_ * rho_f_ / mu_;
+  if (std::isfinite(d_max) && re_max > WETLB::IB::kCalibratedMaxReynolds)
+    error->warning(FLERR,
+                   "{}: retraction calibrated is fitted in Stokes flow and holds for settling "
+                   "spheres to Re 92; the Reynolds number of umax here is {:.3g}. At Re 311-331 "
+                   "(steel and brass in glycerine, d = 8-10 dx) it left the terminal velocity "
+                   "6-9 % above Abraham's law, retraction 0.3 3 % below (doc/speed_vs_error.md)",
+                   kStyle, re_max);
   if (ib_options_.kernel != WETLB::IB::DeltaKernel::Roma3 || ib_options_.iterations != 2)
     error->warning(FLERR,
                    "{}: retraction calibrated is measured with kernel roma3 and 2 direct-forcing "

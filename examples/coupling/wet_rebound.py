@@ -24,8 +24,8 @@ A sphere sent at a wall (in.wet_rebound_wall), or two equal spheres sent at each
           of its velocity change (what the definition of e_eff takes away by physics)
 and plots e_eff against the law curves (wet_rebound.png) and gap and speed around contact for one
 case (wet_rebound_trajectory.png).
-  wet_rebound.py [--lmp LMP] [--np N] [--out DIR] [--set quick|full|test] [--case NAME ...]
-                 [--flow potential|rigid|forced] [--reuse]
+  wet_rebound.py [--lmp LMP] [--np N] [--out DIR] [--set quick|full|test|reynolds] [--case NAME ...]
+                 [--flow potential|rigid|forced] [--reuse] [--retraction 0.3|R|calibrated]
 The test set (ctest examples.wet_rebound) checks |e_eff/e_law - 1| <= 0.10 (the issue's 10 %; the
 measured ratios of these cases are 0.94-0.97), the wall's approach loss within 20 % of Brenner +
 far field (measured 4-7 %), and below St_c no rebound with the gap held at 1 dx.
@@ -63,6 +63,11 @@ SETS = {
              [case("pair", 12, 8, s) for s in (15, 60, 250)] +
              [case("wall", 12, 8, s, "exponential") for s in (30, 120)],
 }
+# the approach at a fixed St with the sphere's Reynolds number falling as the density ratio grows
+# (Re = 9 St / ratio for the wall, 4.5 St / ratio for each sphere of a pair): where Brenner's and
+# Jeffrey's Stokes resistances become the physics of the approach
+SETS["reynolds"] = [case(g, 12, r, 60) for g in ("pair", "wall") for r in (8, 20, 40)] + \
+    [case("pair", d, 40, 60) for d in (8, 16)]
 SETS["full"] = SETS["quick"] + \
     [case("wall", 12, 5, s) for s in (20, 100)] + [case("wall", 12, 10, 1000)] + \
     [case("wall", d, 8, s) for d in (8, 16) for s in (20, 200)] + \
@@ -293,9 +298,15 @@ def main():
     parser.add_argument("--rst", help="also write the table as an RST list-table to this file")
     parser.add_argument("--reuse", action="store_true",
                         help="analyse the rows kept in --out by an earlier run instead of running")
+    parser.add_argument("--retraction", default="0.3",
+                        help="fix lb/ibm's retraction (a number of dx, or calibrated)")
     args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
     cases = [c for c in SETS[args.set] if not args.case or c["name"] in args.case]
+    if args.retraction != "0.3":
+        for c in cases:
+            c["vars"] = dict(c.get("vars", {}), rd=args.retraction)
+            c["name"] += "_cal" if args.retraction == "calibrated" else f"_rd{args.retraction}"
     print(f"impulse_flow {args.flow}, {args.np} rank(s); loss and model losses from gap d/2 to "
           "the hand-off")
     print(f"{'case':<24} {'nu':>8} {'St':>7} {'h_hand':>6} {'loss':>6} {'brenner':>7} "

@@ -37,6 +37,14 @@ namespace IB {
 
   // the measured range: diameters, and the fits' taus (above)
   inline constexpr double kCalibratedMinDiameter = 7.9, kCalibratedMaxDiameter = 15.9;
+  // the fits are Stokes flow's. Settling from rest to the terminal velocity
+  // (bench/speed_vs_error.py, materials; doc/speed_vs_error.md) they hold to Re 92 (Teflon: d = 8
+  // against 10 dx +0.65 %, U / U_Abraham 0.984 at d = 10 dx, the PVC sphere's box hindrance 4 %
+  // at Re 31), not at Re 311-331 (steel and brass, tau 0.503-0.505): U / U_Abraham 0.94 / 1.06 /
+  // 1.08-1.09 at d = 6 / 8 / 10 dx, against 0.97 with 0.3 dx at 8 dx; the boundary layer (d /
+  // sqrt(Re) = 0.5 dx at d = 10 dx) is not resolved there. Above this sphere Reynolds number of
+  // umax, a warning.
+  inline constexpr double kCalibratedMaxReynolds = 100.0;
 
   struct CalibratedRetraction {
     bool available;    // the operator has a calibration

@@ -131,6 +131,22 @@ namespace Collision {
       return b;
     }
 
+    // union-find over the bodies: those joined by a sphere-sphere contact for which joins(c)
+    // holds share a root (the smallest index of the group); find_root gives it
+    template <class Joins>
+    std::vector<int> join_bodies(int nbodies, const std::vector<SolverContact> &contacts,
+                                 Joins joins)
+    {
+      std::vector<int> parent(nbodies);
+      for (int b = 0; b < nbodies; b++) parent[b] = b;
+      for (const SolverContact &c : contacts)
+        if (c.body2 >= 0 && joins(c)) {
+          const int r1 = find_root(parent, c.body1), r2 = find_root(parent, c.body2);
+          if (r1 != r2) parent[std::max(r1, r2)] = std::min(r1, r2);
+        }
+      return parent;
+    }
+
     // supported (optional): per body, whether the pass may treat it (levels of other bodies are
     // left as they are)
     void shock_propagation(std::vector<Body> &bodies, const std::vector<SolverContact> &contacts,
@@ -145,13 +161,9 @@ namespace Collision {
       const int ncontacts = static_cast<int>(contacts.size());
 
       // levels: bodies joined by near-horizontal contacts, ordered by their lowest height
-      std::vector<int> parent(nbodies);
-      for (int b = 0; b < nbodies; b++) parent[b] = b;
-      for (const SolverContact &c : contacts)
-        if (c.body2 >= 0 && std::fabs(c.contact.normal.dot(up)) < kLateralContact) {
-          const int r1 = find_root(parent, c.body1), r2 = find_root(parent, c.body2);
-          if (r1 != r2) parent[std::max(r1, r2)] = std::min(r1, r2);
-        }
+      std::vector<int> parent = join_bodies(nbodies, contacts, [&](const SolverContact &c) {
+        return std::fabs(c.contact.normal.dot(up)) < kLateralContact;
+      });
       std::vector<int> level_of(nbodies, -1), level_root;
       std::vector<double> level_height;
       for (int b = 0; b < nbodies; b++) {
@@ -488,13 +500,8 @@ namespace Collision {
       // below as immovable, which for spheres pressed together in free fall (drafting, kissing)
       // would not conserve their momentum. Elsewhere what is left is counted as unresolved.
       const int nbodies = static_cast<int>(bodies.size());
-      std::vector<int> parent(nbodies);
-      for (int b = 0; b < nbodies; b++) parent[b] = b;
-      for (const SolverContact &c : contacts)
-        if (c.body2 >= 0) {
-          const int r1 = find_root(parent, c.body1), r2 = find_root(parent, c.body2);
-          if (r1 != r2) parent[std::max(r1, r2)] = std::min(r1, r2);
-        }
+      std::vector<int> parent =
+          join_bodies(nbodies, contacts, [](const SolverContact &) { return true; });
       std::vector<char> supported(nbodies, 0);
       for (std::size_t k = 0; k < contacts.size(); k++)
         if (contacts[k].body2 < 0 &&
