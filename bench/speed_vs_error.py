@@ -7,7 +7,8 @@ double precision, nevery 1, 2 direct-forcing passes, Roma3 kernel), plus a few c
   trt, bgk, regularized; iterations 1, 2, 3; kernel roma3, peskin4; the retraction 0.3 dx and
   calibrated.
 Modes: quick (the default, about 10 minutes on the 2-core machine: the knobs that matter most,
-PVC and Teflon, into bench/results/quick/ or --out), standard (every knob, the published figures
+the Teflon sphere, the PVC sphere's first reach, no 64-sphere scene; into bench/results/quick/
+or --out), standard (every knob, the published figures
 of doc/speed_vs_error.md and the table scripts/plan-scene reads, about 75 minutes), full (and the
 finer references, 2 s of settling).
 Observables and their references:
@@ -249,8 +250,8 @@ def save(results):
 def material_settings(mode):
     """the settings the four Table 1 spheres are settled with: the default retraction at the base
     resolution, the calibrated one over d/dx; the finest is the reference"""
-    out = [("d8", dict(BASE))]
-    for d in [6, 8, 10] + ([12] if mode == "full" else []):    # quick: PVC and Teflon only
+    out = [] if mode == "quick" else [("d8", dict(BASE))]
+    for d in [6, 8, 10] + ([12] if mode == "full" else []):
         out.append((f"cal_d{d}", dict(BASE, d=d, rd="calibrated")))
     return out
 
@@ -259,12 +260,20 @@ def measure_materials(args, results):
     """the terminal velocity of the four Table 1 spheres in the settling run's box (6 d x 6 d x
     24 d, periodic), each against the finest calibrated run of the same sphere in the same box"""
     out = results.setdefault("materials", {})
-    for material in args.materials or (["pvc", "teflon"] if args.mode == "quick" else TABLE1):
-        out[material] = {}
-        for name, s in material_settings(args.mode):
+    for material in args.materials or (["teflon"] if args.mode == "quick" else TABLE1):
+        if args.settings:    # added to the sphere's runs
+            todo = [(n, dict(BASE, d=int(n.rsplit("d", 1)[1]),
+                             rd="calibrated" if n.startswith("cal_") else "0.3"))
+                    for n in args.settings]
+            out.setdefault(material, {})
+        else:
+            todo = material_settings(args.mode)
+            out[material] = {}
+        for name, s in todo:
             start = time.time()
             r = settling(args.lmp, s, args.np, MATERIAL_RUN[material][0], material)
-            r["settings"] = s
+            r.update(settings=s, rho_p=TABLE1[material][0], U_A=abraham(material),
+                     Re_A=TABLE1[material][1])
             out[material][name] = r
             save(results)
             print(f"{material:7s} {name:9s} " + (
@@ -390,14 +399,16 @@ def measure(args):
         if "drag216" in entry and "K" in entry["drag216"]:
             msg += f", phi 0.216: {100 * entry['drag216']['error']:+.2f} %"
         print(f"{name:12s} {msg}  [{time.time() - start:.0f} s]", flush=True)
-    measure_scene(args, results)
-    measure_reach(args, results)
-    measure_wall(args, results)
-    measure_materials(args, results)
     finest = max((e["settings"]["d"] for n, e in results["runs"].items()
                   if n.startswith("cal_d") and n[5:].isdigit() and "U" in e["settling"]),
                  default=None)
     results["reference"] = f"cal_d{finest}"
+    save(results)
+    if args.mode != "quick":    # quick: the Sec. 3.1 scene's observable only
+        measure_scene(args, results)
+    measure_reach(args, results)
+    measure_wall(args, results)
+    measure_materials(args, results)
     save(results)
     return results
 
@@ -750,6 +761,9 @@ def main():
     parser.add_argument("--report-only", action="store_true")
     parser.add_argument("--materials", nargs="*", choices=sorted(TABLE1),
                         help="with --part materials: only these spheres")
+    parser.add_argument("--settings", nargs="*",
+                        help="with --part materials: add these runs (dN: 0.3 dx at d = N dx, "
+                        "cal_dN: calibrated) to the spheres' existing ones")
     parser.add_argument("--part", choices=["scene", "reach", "wall", "materials"],
                         help="rerun only this part (the 64-sphere scene, the PVC sphere's first "
                         "reach, the wall impact, the four Table 1 spheres) into the existing JSON")
