@@ -607,7 +607,7 @@ def wall_section(results, plt):
            "loss is the speed lost between d/2 and the hand-off, beside Brenner's (1961) Stokes "
            "resistance over the same gaps and the same plus the far-field drag beyond Stokes the "
            "held sphere had before its release (+held; wet_rebound.py: the sphere's Re is 9 St / "
-           "8, so 23 and 68 here, where the far field is not Stokes's).", "",
+           "8, about 23 and 76 here, where the far field is not Stokes's).", "",
            "| run | d/dx | retraction | passes | St | e_eff | e_law | e_eff / e_law - 1 | approach "
            "loss | Brenner | +held | wall (s) |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, r in wl.items():
@@ -652,9 +652,9 @@ def materials_section(results, plt):
            "(the wakes of steel and brass, at Re 311-331, are unsteady); drift is the change of U "
            "over that window. The reference: the finest calibrated run of the same sphere in the "
            f"same box (the box's hindrance cancels) where the two finest calibrated runs agree "
-           f"within {100 * CONVERGED:g} %; where they do not, the sphere is not resolved by them and "
-           "the error is against Abraham's law U_A (the box's hindrance is then left in it: "
-           "measured for PVC and Teflon as 1 - U_ref / U_A, it falls with Re).", "",
+           f"within {100 * CONVERGED:g} % and settle below U_A (periodic images only hinder); "
+           "otherwise the error is against Abraham's law U_A (the box's hindrance is then left in "
+           "it: measured for PVC and Teflon as 1 - U_ref / U_A, it falls with Re).", "",
            "| sphere | run | d/dx | retraction | tau | U (m/s) | error vs ref | U / U_A | drift | "
            "s / sim. s | MB / rank |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     pts, notes = {}, []
@@ -664,15 +664,18 @@ def materials_section(results, plt):
             continue
         cal = sorted((n for n in ok if n.startswith("cal_")), key=lambda n: ok[n]["settings"]["d"])
         ua = abraham(material)
+        # a box of periodic images only hinders (hindered settling): a reference above U_A is not
+        # the sphere's terminal velocity, however well two resolutions agree on it
         converged = len(cal) > 1 and \
-            abs(ok[cal[-2]]["U_mean"] / ok[cal[-1]]["U_mean"] - 1.0) <= CONVERGED
+            abs(ok[cal[-2]]["U_mean"] / ok[cal[-1]]["U_mean"] - 1.0) <= CONVERGED and \
+            ok[cal[-1]]["U_mean"] < ua
         finest = cal[-1] if converged else None
         uref = ok[finest]["U_mean"] if converged else ua
         notes.append(f"{material}: " + (
             f"converged (the two finest calibrated runs "
             f"{100 * (ok[cal[-2]]['U_mean'] / uref - 1):+.2f} % apart), box hindrance "
             f"{100 * (1 - uref / ua):.1f} %" if converged else
-            "not converged (the calibrated runs at d = "
+            "not converged, or above U_A (the calibrated runs at d = "
             + " / ".join(str(ok[n]["settings"]["d"]) for n in cal) + " dx: U / U_A "
             + " / ".join(f"{ok[n]['U_mean'] / ua:.3f}" for n in cal) + "), error against U_A"))
         for name, r in ok.items():
