@@ -61,7 +61,6 @@ BASE = {"d": 8, "nevery": 1, "prec": "double", "op": "regularized", "it": 2, "ke
         "rd": "0.3"}
 PVC = {"Re": 31.4648, "mu": 0.05748, "rho": 1208.0, "d": 0.0127}
 U_ABRAHAM = PVC["Re"] * PVC["mu"] / (PVC["rho"] * PVC["d"])
-ZH_0064 = 2.810
 # Table 1 of the seed paper: rho_p (kg/m^3) and Abraham's unbounded terminal Reynolds number
 TABLE1 = {"pvc": (1410.0, 31.4648), "teflon": (2160.0, 91.7935), "steel": (7830.0, 311.1846),
           "brass": (8530.0, 330.5544)}
