@@ -18,6 +18,9 @@ namespace IB {
     // half the diagonal of a cell: a node farther than this from the surface is fully in or out
     constexpr double kHalfDiagonal = 0.8660254037844387;
     constexpr std::uint32_t kClaimMask = (1u << 24) - 1;    // the sphere of a claim
+    // the inner-fluid sums take the nodes within R + kHalfDiagonal + kInnerMargin of the centre:
+    // every node with alpha > 0, whatever the rounding of the local centre (a ball's rows hold them)
+    constexpr double kInnerMargin = 1e-6;
 
     void cross(const double a[3], const double b[3], double out[3])
     {
@@ -129,23 +132,7 @@ namespace IB {
   {
     grid.enable_force_field();
     grid_ = &grid;
-    double *field[3] = {grid.force_field(0), grid.force_field(1), grid.force_field(2)};
-    unsigned char *rows = grid.forced_rows();
-    if (!field_cleared_) {
-      // a field read from a restart file, or the first step: clear it all (afterwards only the
-      // nodes the last step spread to are cleared)
-      for (int c = 0; c < 3; c++) std::fill(field[c], field[c] + grid.nodes(), 0.0);
-      std::fill(rows, rows + static_cast<std::size_t>(n_[1]) * n_[2], 0);
-      field_cleared_ = true;
-      previous_rows_.clear();
-    }
-    // the last step spread only to nodes of its window balls (a stencil node with a weight lies
-    // within R - r_d + w sqrt(3) of the centre): clear those
-    for (const Row &r : previous_rows_) {
-      rows[r.j + static_cast<std::size_t>(n_[1]) * r.k] = 0;
-      const std::size_t f = findex(0, r.j, r.k);
-      for (int c = 0; c < 3; c++) std::fill(field[c] + f + r.i0, field[c] + f + r.i1, 0.0);
-    }
+    // the force field keeps the last step's force until accumulate stores this step's (store_force)
 
     spheres_ = spheres;
     boxes_.clear();
@@ -183,7 +170,7 @@ namespace IB {
       const Sphere &sp = spheres[b.sphere];
       b.ball = std::max(sp.radius - options_.retraction_of(sp.radius) +
                             kernel_support(options_.kernel) * std::sqrt(3.0),
-                        sp.radius + kHalfDiagonal) +
+                        sp.radius + kHalfDiagonal + kInnerMargin) +
           1e-9;
       for (int k = b.lo[2]; k < b.hi[2]; k++)
         for (int j = b.lo[1]; j < b.hi[1]; j++) {
@@ -192,6 +179,12 @@ namespace IB {
             rows_.push_back({static_cast<int>(bi), j, k, i0, i1});
         }
     }
+    // in memory order (planes, then rows, then along the row): the 19 population streams, the
+    // window and the force field are then read and written forwards, as the hardware prefetchers
+    // follow them (every use of rows_ below is independent of their order)
+    std::sort(rows_.begin(), rows_.end(), [](const Row &a, const Row &b) {
+      return a.k != b.k ? a.k < b.k : a.j != b.j ? a.j < b.j : a.i0 < b.i0;
+    });
     // u* from the streamed populations at the nodes of the rows (a row that meets a ball can get
     // a force, and the kernel reads the field there), the force lanes of the records cleared for
     // the spreading; the populations and records of the rows ahead prefetched (short rows of 19
@@ -218,7 +211,6 @@ namespace IB {
       const Row &row = rows_[r];
       const int i0 = row.i0, i1 = row.i1, j = row.j, k = row.k, sphere = boxes_[row.box].sphere;
       const std::uint32_t mine = stamp | (static_cast<std::uint32_t>(sphere) & kClaimMask);
-      rows[j + static_cast<std::size_t>(n_[1]) * k] = 1;
       span_rho_.resize(i1 - i0);
       span_mom_.resize(3 * (i1 - i0));
       grid.incoming_moments_span(i0, i1, j, k, span_rho_.data(), span_mom_.data());
@@ -243,7 +235,8 @@ namespace IB {
       make_markers<3>(relevant);
     else
       make_markers<4>(relevant);
-    previous_rows_ = rows_;
+    pass_ = 0;
+    slip_contained_ = 0.0;
   }
 
   namespace {
@@ -262,9 +255,12 @@ namespace IB {
   {
     const int stride[3] = {kRecord, kRecord * wn_[0], kRecord * wn_[0] * wn_[1]};
     first_marker_.assign(spheres_.size() + 1, 0);
+    contained_.assign(spheres_.size(), 0);
+    constexpr unsigned kFull = (1u << P) - 1;
     for (std::size_t s = 0; s < spheres_.size(); s++) {
       first_marker_[s] = markers_.size();
       if (!relevant[s]) continue;
+      bool contained = isolated_[s] != 0;
       const Sphere &sp = spheres_[s];
       const double rd = options_.retraction_of(sp.radius);
       const double rm = sp.radius - rd;
@@ -307,6 +303,8 @@ namespace IB {
           }
           mk.wmask[d] = static_cast<unsigned char>(wmask);
           mk.omask[d] = static_cast<unsigned char>(omask);
+          contained &= wmask == kFull && omask == kFull;
+          for (int p = 0; p < P; p++) contained &= mk.window[d][p] == mk.own[d][p];
           touches = any;
           home &= own_index(d, static_cast<long>(std::floor(x[d]))) >= 0;
         }
@@ -325,6 +323,9 @@ namespace IB {
         }
         mk.dforce[3] = 0.0;
       }
+      // (a marker whose stencil has no own node was dropped: its stencil may read the halo)
+      contained_[s] = contained &&
+          markers_.size() - first_marker_[s] == static_cast<std::size_t>(count);
     }
     first_marker_[spheres_.size()] = markers_.size();
   }
@@ -562,21 +563,91 @@ namespace IB {
     // nodes it reads: first the spheres that share nodes with others, then sphere by sphere the
     // isolated ones (which read and write only their own ball) followed by each sphere's
     // spreading, in the order of the markers, so that every node gets its terms in the same order.
+    // The contained spheres (see contained_) take all their passes in the first call, one sphere
+    // after the other: the same operations on the same records in the same order as pass by pass.
     const std::size_t ns = spheres_.size();
+    auto spread_sphere = [&](std::size_t s) {
+      for (std::size_t m = first_marker_[s]; m < first_marker_[s + 1]; m++) spread(markers_[m]);
+    };
+    if (pass_ == 0) {
+      for (std::size_t s = 0; s < ns; s++) {
+        if (!contained_[s]) continue;
+        for (int it = 0; it < options_.iterations; it++) {
+          slip_max = 0.0;
+          interpolate_sphere(s);
+          spread_sphere(s);
+          slip_contained_ = std::max(slip_contained_, slip_max);
+        }
+      }
+      slip_max = 0.0;
+    }
+    pass_++;
+    if (pass_ > options_.iterations) {
+      // more calls than passes: from here the contained spheres take theirs with the others
+      std::fill(contained_.begin(), contained_.end(), 0);
+      slip_contained_ = 0.0;
+    }
     for (std::size_t s = 0; s < ns; s++)
       if (!isolated_[s]) interpolate_sphere(s);
     for (std::size_t s = 0; s < ns; s++) {
+      if (contained_[s]) continue;
       if (isolated_[s]) interpolate_sphere(s);
-      for (std::size_t m = first_marker_[s]; m < first_marker_[s + 1]; m++)
-        spread(markers_[m]);
+      spread_sphere(s);
     }
-    slip_ = slip_max;
+    slip_ = std::max(slip_max, slip_contained_);
   }
 
-  // the force density spread so far into the block's force field, at the nodes of the balls
-  void Coupler::store_force(LB::FluidBlock &grid) const
+  // The inner-fluid sums of the row's sphere over the nodes of the row with alpha > 0 (records from
+  // the row's first node on): integer sums, the same bits in any order of the rows.
+  void Coupler::inner_sums(const Row &r, const double *row)
+  {
+    const Box &b = boxes_[r.box];
+    const Sphere &sp = spheres_[b.sphere];
+    int i0, i1;
+    if (!ball_range(b, sp.radius + kHalfDiagonal + kInnerMargin, r.j, r.k, i0, i1)) return;
+    ExactSum *s = &sums_[kSums * b.sphere];
+    // centre - node, nearest image, in y and z for the row
+    double dyz[2];
+    for (int e = 1; e < 3; e++) {
+      dyz[e - 1] = sp.x[e] - ((e == 1 ? lo_[1] + r.j : lo_[2] + r.k) + 0.5);
+      if (periodic_[e]) dyz[e - 1] -= global_[e] * std::round(dyz[e - 1] / global_[e]);
+    }
+    const double *record = row + kRecord * (i0 - r.i0);
+    for (int i = i0; i < i1; i++, record += kRecord) {
+      double d[3] = {sp.x[0] - ((lo_[0] + i) + 0.5), dyz[0], dyz[1]};
+      if (periodic_[0]) d[0] -= global_[0] * std::round(d[0] / global_[0]);
+      const double alpha = solid_fraction(d, sp.radius);
+      if (alpha == 0.0) continue;
+      const double rho = record[kRho];
+      const double mom[3] = {rho * record[kU], rho * record[kU + 1], rho * record[kU + 2]};
+      const double rr[3] = {-d[0], -d[1], -d[2]};
+      double l[3];
+      cross(rr, mom, l);
+      for (int e = 0; e < 3; e++) {
+        s[kInnerMomentum + e].add(alpha * mom[e]);
+        s[kInnerAngular + e].add(alpha * l[e]);
+      }
+      s[kInnerVolume].add(alpha);
+    }
+  }
+
+  // The force density spread this step into the block's force field at the nodes of the balls,
+  // the rows flagged, and the inner-fluid sums of the same rows while their records are in cache;
+  // then the nodes of the last step's rows that no ball of this step loaded (their claim is of an
+  // older step) cleared, while those lines are in cache, and the rows no longer forced unflagged.
+  // A field read from a restart file, or the first step: cleared whole first.
+  void Coupler::store_force(LB::FluidBlock &grid)
   {
     double *field[3] = {grid.force_field(0), grid.force_field(1), grid.force_field(2)};
+    unsigned char *flags = grid.forced_rows();
+    const std::size_t ny = n_[1];
+    if (!field_cleared_) {
+      for (int c = 0; c < 3; c++) std::fill(field[c], field[c] + grid.nodes(), 0.0);
+      std::fill(flags, flags + ny * n_[2], 0);
+      field_cleared_ = true;
+      previous_rows_.clear();
+    }
+    for (const Row &r : previous_rows_) flags[r.j + ny * r.k] = 0;
     constexpr std::size_t kAhead = 2;    // rows prefetched ahead
     for (std::size_t n = 0; n < rows_.size(); n++) {
       const Row &r = rows_[n];
@@ -588,16 +659,30 @@ namespace IB {
           __builtin_prefetch(field[c] + f + (next.i1 - next.i0) - 1, 1);
         }
       }
+      flags[r.j + ny * r.k] = 1;
       const std::size_t f = findex(0, r.j, r.k);
-      const double *record = &window_[kRecord * windex(r.i0, r.j, r.k)];
+      const double *row = &window_[kRecord * windex(r.i0, r.j, r.k)];
+      const double *record = row;
       for (int i = r.i0; i < r.i1; i++, record += kRecord)
         for (int c = 0; c < 3; c++) field[c][f + i] = record[kF + c];
+      inner_sums(r, row);
     }
+    const std::uint32_t stamp = stamp_ << kClaimBits;
+    for (const Row &r : previous_rows_) {
+      const std::size_t f = findex(0, r.j, r.k);
+      const std::uint32_t *claim = &claim_[windex(r.i0, r.j, r.k)];
+      for (int i = r.i0; i < r.i1; i++, claim++)
+        if ((*claim & ~kClaimMask) != stamp)
+          for (int c = 0; c < 3; c++) field[c][f + i] = 0.0;
+    }
+    previous_rows_ = rows_;
   }
 
   void Coupler::accumulate()
   {
-    if (grid_ && !boxes_.empty()) store_force(*grid_);
+    // the force field and the inner-fluid sums, row by row
+    if (grid_ && (!field_cleared_ || !rows_.empty() || !previous_rows_.empty()))
+      store_force(*grid_);
     for (const Marker &mk : markers_) {
       if (!mk.home) continue;
       double f[3], t[3];
@@ -608,50 +693,6 @@ namespace IB {
         s[kMarkerForce + d].add(f[d]);
         s[kMarkerTorque + d].add(t[d]);
       }
-    }
-    for (const Box &b : boxes_) {
-      const Sphere &sp = spheres_[b.sphere];
-      // the box's terms into local sums (kept in registers), added to the sphere's at the end:
-      // integer sums, the same bits in any grouping
-      ExactSum mom_sum[3], ang_sum[3], volume_sum;
-      // only the nodes within R + half a cell diagonal of the centre can have alpha > 0: the
-      // others are skipped per row (with a margin, so that every node with alpha > 0 is summed
-      // exactly as before, whatever the rounding of the local centre)
-      const double ball = sp.radius + kHalfDiagonal + 1e-6;
-      for (int k = b.lo[2]; k < b.hi[2]; k++)
-        for (int j = b.lo[1]; j < b.hi[1]; j++) {
-          int i0, i1;
-          if (!ball_range(b, ball, j, k, i0, i1)) continue;
-          // centre - node, nearest image, in y and z for the row
-          double dyz[2];
-          for (int e = 1; e < 3; e++) {
-            dyz[e - 1] = sp.x[e] - ((e == 1 ? lo_[1] + j : lo_[2] + k) + 0.5);
-            if (periodic_[e]) dyz[e - 1] -= global_[e] * std::round(dyz[e - 1] / global_[e]);
-          }
-          const double *record = &window_[kRecord * windex(i0, j, k)];
-          for (int i = i0; i < i1; i++, record += kRecord) {
-            double d[3] = {sp.x[0] - ((lo_[0] + i) + 0.5), dyz[0], dyz[1]};
-            if (periodic_[0]) d[0] -= global_[0] * std::round(d[0] / global_[0]);
-            const double alpha = solid_fraction(d, sp.radius);
-            if (alpha == 0.0) continue;
-            const double rho = record[kRho];
-            const double mom[3] = {rho * record[kU], rho * record[kU + 1], rho * record[kU + 2]};
-            const double r[3] = {-d[0], -d[1], -d[2]};
-            double l[3];
-            cross(r, mom, l);
-            for (int e = 0; e < 3; e++) {
-              mom_sum[e].add(alpha * mom[e]);
-              ang_sum[e].add(alpha * l[e]);
-            }
-            volume_sum.add(alpha);
-          }
-        }
-      ExactSum *s = &sums_[kSums * b.sphere];
-      for (int e = 0; e < 3; e++) {
-        s[kInnerMomentum + e] += mom_sum[e];
-        s[kInnerAngular + e] += ang_sum[e];
-      }
-      s[kInnerVolume] += volume_sum;
     }
   }
 

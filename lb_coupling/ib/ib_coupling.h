@@ -126,6 +126,8 @@ namespace IB {
     // slip of the surface left to correct instead of the whole inner fluid and a kernel-wide
     // shell, which took back up to half the law's rebound within a lattice step.
     void impulse_flow(const std::vector<double> &jumps, LB::FluidBlock &grid);
+    // one direct-forcing pass; called options.iterations times a step (with the window halo
+    // exchanged before each), or more (a sphere then gets one pass per call)
     void iterate(LB::FluidBlock &grid);
     void accumulate();
     // per-sphere sums, kSums per sphere in the order of the list given to begin
@@ -155,7 +157,7 @@ namespace IB {
 
     // inner integrals of the last step by tag, for restart files (7 values: momentum, angular, volume)
     std::map<long, std::vector<double>> &previous_inner() { return previous_; }
-    // largest |U_b - U_m| over the local markers at the start of the last pass (lattice velocity)
+    // largest |U_b - U_m| over the local markers at the start of their last pass (lattice velocity)
     double last_slip() const { return slip_; }
     // markers whose stencil touches a local node (this step)
     std::size_t markers() const { return markers_.size(); }
@@ -198,7 +200,8 @@ namespace IB {
     int wn_[3];                        // window size per dimension
     std::vector<double> window_;       // window records (Lane), kRecord per node
     std::vector<Box> boxes_;
-    std::vector<Row> rows_, previous_rows_;    // the balls' rows of this step and the last
+    // the balls' rows of this step, and those whose force the field holds (the last step's)
+    std::vector<Row> rows_, previous_rows_;
     std::vector<Marker> markers_;
     std::vector<Sphere> spheres_;
     std::vector<ExactSum> sums_;
@@ -212,6 +215,12 @@ namespace IB {
     // markers in one go, while they are in cache)
     std::vector<std::size_t> first_marker_;
     std::vector<char> isolated_;
+    // per sphere: isolated, and every stencil point of its markers an own node of the block (no
+    // halo read, no periodic image): no other sphere and no halo exchange changes what its passes
+    // read, so the first call of iterate runs all its passes in a row while its ball is in cache
+    std::vector<char> contained_;
+    int pass_ = 0;                     // calls of iterate since begin
+    double slip_contained_ = 0.0;      // slip of the contained spheres' last pass
     // per window node: (step stamp << kClaimBits) | sphere of the last ball that loaded it in
     // the step of the stamp (8 bits, counted modulo 256: a stale claim can only make two spheres
     // share, which is always safe)
@@ -256,7 +265,8 @@ namespace IB {
     template <int P> void make_markers(const std::vector<char> &relevant);
     // the nodes of box b's row (j, k) within its ball (all of the row if it has no centre)
     static bool ball_range(const Box &b, double ball, int j, int k, int &i0, int &i1);
-    void store_force(LB::FluidBlock &grid) const;
+    void store_force(LB::FluidBlock &grid);
+    void inner_sums(const Row &r, const double *row);
     void add_boxes(int sphere, const Sphere &s);
     void offset(const Sphere &s, const long g[3], double d[3]) const;
     void impulse_velocity(const Sphere &s, const double d[3], const double dv[3],
