@@ -242,9 +242,14 @@ namespace IB {
     int own_index(int d, long g) const
     {
       const long N = global_[d];
-      if (periodic_[d])
-        g = ((g % N) + N) % N;
-      else if (g < 0 || g >= N)
+      if (periodic_[d]) {
+        // one period off in the common case, without the integer divisions of the modulo
+        if (g < 0)
+          g += N;
+        else if (g >= N)
+          g -= N;
+        if (g < 0 || g >= N) g = ((g % N) + N) % N;
+      } else if (g < 0 || g >= N)
         return -1;
       const long l = g - lo_[d];
       return (l >= 0 && l < n_[d]) ? static_cast<int>(l) : -1;

@@ -10,6 +10,7 @@
 
 #include "block_storage.h"
 
+#include <cstring>
 #include <type_traits>
 #include <utility>
 
@@ -341,8 +342,8 @@ namespace LB {
       if (n > 0) __builtin_prefetch(last - 1);
     }
 
-    // x += c g for a lattice velocity component c of -1, 0 or 1
-    inline void add_velocity_term(int c, double g, double &x)
+    // x += c g for a lattice velocity component c of -1, 0 or 1 (g and x doubles or lanes of them)
+    template <typename T> inline void add_velocity_term(int c, const T &g, T &x)
     {
       if (c > 0)
         x += g;
@@ -357,7 +358,32 @@ namespace LB {
                             double *rho, double *mom)
     {
       constexpr int Q = D3Q19::Q;
-      for (int i = 0; i < n; i++) {
+      // four nodes at a time as lanes: lane by lane the same additions in the same order as the
+      // scalar loop below (which takes the rest of the row), so the same bits, with four chains of
+      // 19 dependent additions in flight instead of one
+      typedef double Lanes __attribute__((vector_size(4 * sizeof(double))));
+      typedef Real RealLanes __attribute__((vector_size(4 * sizeof(Real))));
+      int i = 0;
+      for (; i + 4 <= n; i += 4) {
+        Lanes r = {0.0, 0.0, 0.0, 0.0}, x = r, y = r, z = r;
+#pragma GCC unroll 19
+        for (int q = 0; q < Q; q++) {
+          RealLanes v;
+          std::memcpy(&v, src[q] + i, sizeof v);
+          const Lanes g = __builtin_convertvector(v, Lanes) + shift[q];
+          r += g;
+          add_velocity_term(D3Q19::c[q][0], g, x);
+          add_velocity_term(D3Q19::c[q][1], g, y);
+          add_velocity_term(D3Q19::c[q][2], g, z);
+        }
+        std::memcpy(rho + i, &r, sizeof r);
+        for (int l = 0; l < 4; l++) {
+          mom[3 * (i + l)] = x[l];
+          mom[3 * (i + l) + 1] = y[l];
+          mom[3 * (i + l) + 2] = z[l];
+        }
+      }
+      for (; i < n; i++) {
         double r = 0.0, x = 0.0, y = 0.0, z = 0.0;
 #pragma GCC unroll 19
         for (int q = 0; q < Q; q++) {
