@@ -612,11 +612,19 @@ namespace IB {
       dyz[e - 1] = sp.x[e] - ((e == 1 ? lo_[1] + r.j : lo_[2] + r.k) + 0.5);
       if (periodic_[e]) dyz[e - 1] -= global_[e] * std::round(dyz[e - 1] / global_[e]);
     }
+    // nodes surely farther than half a cell diagonal inside the surface have alpha = 1 (what
+    // solid_fraction returns for them; the margin covers the rounding of its distance): no corner
+    // distances, and their volume terms counted, then added as one exact integer term
+    const double deep = sp.radius - kHalfDiagonal;
+    const double deep2 = deep > 0.0 ? deep * deep * (1.0 - 1e-12) : -1.0;
+    const double dyz2 = dyz[0] * dyz[0] + dyz[1] * dyz[1];
+    long inside = 0;
     const double *record = row + kRecord * (i0 - r.i0);
     for (int i = i0; i < i1; i++, record += kRecord) {
       double d[3] = {sp.x[0] - ((lo_[0] + i) + 0.5), dyz[0], dyz[1]};
       if (periodic_[0]) d[0] -= global_[0] * std::round(d[0] / global_[0]);
-      const double alpha = solid_fraction(d, sp.radius);
+      const bool whole = d[0] * d[0] + dyz2 <= deep2;
+      const double alpha = whole ? 1.0 : solid_fraction(d, sp.radius);
       if (alpha == 0.0) continue;
       const double rho = record[kRho];
       const double mom[3] = {rho * record[kU], rho * record[kU + 1], rho * record[kU + 2]};
@@ -627,8 +635,12 @@ namespace IB {
         s[kInnerMomentum + e].add(alpha * mom[e]);
         s[kInnerAngular + e].add(alpha * l[e]);
       }
-      s[kInnerVolume].add(alpha);
+      if (whole)
+        inside++;
+      else
+        s[kInnerVolume].add(alpha);
     }
+    if (inside > 0) s[kInnerVolume].add(static_cast<double>(inside));
   }
 
   // The force density spread this step into the block's force field at the nodes of the balls,
