@@ -64,8 +64,8 @@ SETS = {
              [case("wall", 12, 8, s, "exponential") for s in (30, 120)],
 }
 # the approach at a fixed St with the sphere's Reynolds number falling as the density ratio grows
-# (Re = 9 St / ratio for the wall, 4.5 St / ratio for each sphere of a pair): where Brenner's and
-# Jeffrey's Stokes resistances become the physics of the approach
+# (Re = 9 St / ratio for the wall, 2.25 St / ratio for each sphere of a pair, with its own speed
+# V_a / 2): where Brenner's and Jeffrey's Stokes resistances become the physics of the approach
 SETS["reynolds"] = [case(g, 12, r, 60) for g in ("pair", "wall") for r in (8, 20, 40)] + \
     [case("pair", d, 40, 60) for d in (8, 16)]
 SETS["full"] = SETS["quick"] + \
@@ -309,7 +309,7 @@ def main():
             c["name"] += "_cal" if args.retraction == "calibrated" else f"_rd{args.retraction}"
     print(f"impulse_flow {args.flow}, {args.np} rank(s); loss and model losses from gap d/2 to "
           "the hand-off")
-    print(f"{'case':<24} {'nu':>8} {'St':>7} {'h_hand':>6} {'loss':>6} {'brenner':>7} "
+    print(f"{'case':<24} {'nu':>8} {'St':>7} {'Re':>5} {'h_hand':>6} {'loss':>6} {'brenner':>7} "
           f"{'+held':>6} {'+free':>6} {'e_3':>6} {'e_eff':>6} {'e_law':>6} {'ratio':>6} {'e_hist':>6}")
     results = []
     failures = []
@@ -318,7 +318,9 @@ def main():
                            args.reuse))
         results.append((c, r))
         ratio = r["e_eff"] / r["e_law"] if r["e_law"] > 0 else float("nan")
-        print(f"{c['name']:<24} {c['nu']:8.5f} {r['St']:7.1f} {r.get('h_hand', float('nan')):6.3f} "
+        each = 0.5 * r["v_a"] if c["geom"] == "pair" else r["v_a"]    # one sphere's speed
+        print(f"{c['name']:<24} {c['nu']:8.5f} {r['St']:7.1f} {each * c['d'] / c['nu']:5.0f} "
+              f"{r.get('h_hand', float('nan')):6.3f} "
               f"{r['loss']:6.3f} {r.get('brenner', float('nan')):7.3f} "
               f"{r.get('brenner_sn', float('nan')):6.3f} {r.get('brenner_free', float('nan')):6.3f} "
               f"{r.get('e_3', float('nan')):6.3f} "
