@@ -421,9 +421,10 @@ void FixLbIbm::calibrate_retraction(double d_min, double d_max)
   if (std::isfinite(d_max) && re_max > WETLB::IB::kCalibratedMaxReynolds)
     error->warning(FLERR,
                    "{}: retraction calibrated is fitted in Stokes flow and holds for settling "
-                   "spheres to Re 92; the Reynolds number of umax here is {:.3g}. At Re 311-331 "
-                   "(steel and brass in glycerine, d = 8-10 dx) it left the terminal velocity "
-                   "6-9 % above Abraham's law, retraction 0.3 3 % below (doc/speed_vs_error.md)",
+                   "spheres to Re 92; the Reynolds number of umax here is {:.3g}. At Re 311 "
+                   "(steel in glycerine) it leaves the terminal velocity 5-8 % above the "
+                   "converged one at d = 8-12 dx, which retraction 0.3 reaches at d = 12-16 dx "
+                   "(1.005 of Abraham's law; doc/fix_lb_ibm.rst, Resolution)",
                    kStyle, re_max);
   if (ib_options_.kernel != WETLB::IB::DeltaKernel::Roma3 || ib_options_.iterations != 2)
     error->warning(FLERR,

@@ -41,9 +41,10 @@ namespace IB {
   // (bench/speed_vs_error.py, materials; doc/speed_vs_error.md) they hold to Re 92 (Teflon: d = 8
   // against 10 dx +0.65 %, U / U_Abraham 0.984 at d = 10 dx, the PVC sphere's box hindrance 4 %
   // at Re 31), not at Re 311-331 (steel and brass, tau 0.503-0.505): U / U_Abraham 0.94 / 1.06 /
-  // 1.08-1.09 at d = 6 / 8 / 10 dx (steel 1.074 at 12 dx), against 0.97 with 0.3 dx at 8 dx;
-  // the boundary layer (d / sqrt(Re) = 0.5 dx at d = 10 dx) is not resolved there. Above this
-  // sphere Reynolds number of umax, a warning.
+  // 1.08-1.09 at d = 6 / 8 / 10 dx (steel 1.074 at 12 dx), against 0.973 / 1.014 / 1.005 with
+  // 0.3 dx at 8 / 12 / 16 dx (converged: bench/results/steel_d16.json); the boundary layer
+  // (d / sqrt(Re) = 0.5 dx at d = 10 dx) is not resolved there. Above this sphere Reynolds number
+  // of umax, a warning.
   inline constexpr double kCalibratedMaxReynolds = 100.0;
 
   struct CalibratedRetraction {
