@@ -71,7 +71,8 @@ namespace IB {
 
   // One step of the coupling (Uhlmann 2005, Breugem 2012, in lattice-Boltzmann form):
   //  begin:      u*(x) = (sum_q c_q f_q + F_ext / 2) / rho at the nodes near the spheres, from the
-  //              streamed populations (FluidBlock::incoming_moments); the force field is cleared.
+  //              streamed populations (FluidBlock::incoming_moments); the force field still
+  //              holds the last step's force (accumulate replaces it).
   //  iterate:    (repeated) U_m = sum_x u(x) delta(x - X_m) at each marker; dF_m = 2 (U_b - U_m)
   //              with U_b = V + Omega x r_m the rigid-body velocity of the surface, since the Guo
   //              scheme's velocity is u = u* + F / (2 rho); F_m += dF_m; the node force density
@@ -79,7 +80,8 @@ namespace IB {
   //              u(x) += f / (2 rho) prepares the next pass. Between passes the caller exchanges the
   //              velocity halo (pack_face / unpack_halo / copy_periodic, width halo(), only the
   //              faces with face_needed).
-  //  accumulate: f(x) into the block's force field; the sums above over the markers homed here
+  //  accumulate: f(x) into the block's force field (the last step's nodes no ball holds now
+  //              cleared, the forced rows flagged); the sums above over the markers homed here
   //              (the nearest node is local) and the local nodes, with the solid volume fraction
   //              alpha of each node's cell from the signed distance at its 8 corners (the
   //              level-set estimate of Kempe & Froehlich 2012).
