@@ -71,9 +71,14 @@ TABLE1 = {"pvc": (1410.0, 31.4648), "teflon": (2160.0, 91.7935), "steel": (7830.
 # then and would draft in their own wake (measured in a 24 d box: steel 1.19 to 1.37 m/s from run
 # to run, against Abraham's 1.17): their box is 48 d high, their time 0.55 s, and their lattice
 # velocity the scene's (Mach 0.09 at 1.03 U_A, examples/scenes/in.settling_neutral).
+# spheres between Table 1's Reynolds numbers, to place the calibrated retraction's limit (Re 92 to
+# 311): their density gives Abraham's terminal Re in glycerine (abraham_reynolds); the run is
+# steel's
+PROBES = {"re150": 3240.6, "re200": 4421.6}
 CONVERGED = 0.01    # the two finest calibrated runs within 1 %: the finest is the reference
 MATERIAL_RUN = {"pvc": (1.2, 24, 0.04), "teflon": (0.8, 24, 0.04), "steel": (0.55, 48, 0.05),
                 "brass": (0.55, 48, 0.05)}
+MATERIAL_RUN.update({p: MATERIAL_RUN["steel"] for p in PROBES})
 ZH = {0.064: 2.810, 0.216: 7.442}    # Zick & Homsy (1982), Table 2
 
 
@@ -152,9 +157,30 @@ def run(lmp, name, variables, np_):
     return res
 
 
+def abraham_reynolds(rho_p, g=9.81):
+    """Abraham's (1970) terminal Reynolds number of a 1.27 cm sphere of density rho_p in the
+    glycerine of Table 1: C_D = 24 / 9.06^2 (1 + 9.06 / sqrt(Re))^2 against the buoyant weight
+    (gives Table 1's Re within 5e-4: 31.454 / 91.792 / 311.20 / 330.57)"""
+    mu, rho, d = PVC["mu"], PVC["rho"], PVC["d"]
+    lo, hi = 1e-3, 1e4
+    for _ in range(200):
+        re_ = math.sqrt(lo * hi)
+        cd = 24.0 / 9.06 ** 2 * (1.0 + 9.06 / math.sqrt(re_)) ** 2
+        u = re_ * mu / (rho * d)
+        if cd * 0.5 * rho * u * u * math.pi * d * d / 4 > (rho_p - rho) * g * math.pi * d ** 3 / 6:
+            hi = re_
+        else:
+            lo = re_
+    return math.sqrt(lo * hi)
+
+
+# every sphere the materials part can settle: rho_p and Abraham's Re
+SPHERES = dict(TABLE1, **{p: (rho, abraham_reynolds(rho)) for p, rho in PROBES.items()})
+
+
 def abraham(material):
-    """Abraham's (1970) unbounded terminal velocity of a Table 1 sphere (its Re column)"""
-    return TABLE1[material][1] * PVC["mu"] / (PVC["rho"] * PVC["d"])
+    """Abraham's (1970) unbounded terminal velocity of a Table 1 (or probe) sphere (its Re)"""
+    return SPHERES[material][1] * PVC["mu"] / (PVC["rho"] * PVC["d"])
 
 
 def settling(lmp, s, np_, sim_time, material="pvc"):
@@ -166,7 +192,7 @@ def settling(lmp, s, np_, sim_time, material="pvc"):
     if material != "pvc":    # the default input is the PVC sphere's
         ut = abraham(material)
         _, height, ulat = MATERIAL_RUN[material]
-        var.update(rho_p=TABLE1[material][0], ut=repr(ut), umax=f"{1.3 * ut:.4g}", HD=height,
+        var.update(rho_p=SPHERES[material][0], ut=repr(ut), umax=f"{1.3 * ut:.4g}", HD=height,
                    ulat=ulat)
     r = run(lmp, "in.ib_settling", var, np_)
     if "error" in r:
@@ -271,8 +297,8 @@ def measure_materials(args, results):
         for name, s in todo:
             start = time.time()
             r = settling(args.lmp, s, args.np, MATERIAL_RUN[material][0], material)
-            r.update(settings=s, rho_p=TABLE1[material][0], U_A=abraham(material),
-                     Re_A=TABLE1[material][1])
+            r.update(settings=s, rho_p=SPHERES[material][0], U_A=abraham(material),
+                     Re_A=SPHERES[material][1])
             out[material][name] = r
             save(results)
             print(f"{material:7s} {name:9s} " + (
@@ -761,8 +787,9 @@ def main():
                         "bench/results/)")
     parser.add_argument("--np", type=int, default=2)
     parser.add_argument("--report-only", action="store_true")
-    parser.add_argument("--materials", nargs="*", choices=sorted(TABLE1),
-                        help="with --part materials: only these spheres")
+    parser.add_argument("--materials", nargs="*", choices=sorted(SPHERES),
+                        help="with --part materials: only these spheres (Table 1's, or the "
+                        "probes between their Reynolds numbers: " + ", ".join(PROBES) + ")")
     parser.add_argument("--settings", nargs="*",
                         help="with --part materials: add these runs (dN: 0.3 dx at d = N dx, "
                         "cal_dN: calibrated) to the spheres' existing ones")
