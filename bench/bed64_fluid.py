@@ -9,8 +9,14 @@ wet collision law), on one rank. Prints and (with --json) writes what the run me
   creep     the largest displacement of a sphere since the half of the run (c_creep), at 3/4 and at
             the end: a bed that has stopped moving keeps it constant
   impacts   sphere-sphere and sphere-wall impacts (c_wet[2]), the largest sphere speed at the end
+  residual  the largest drift speed and surface speed of spin R |omega| the spheres move with in
+            the next step (c_vdmax, c_wdmax): what a bed at rest still gives the fluid
 
-  bed64_fluid.py [--lmp build/lmp] [--steps 100000] [--check] [--json FILE]
+  --friction F, --spacing S (d, within a layer; 1: touching) and --nevery N vary the input
+  (doc/fix_lb_ibm.rst, "Many contacts", for what they showed).
+
+  bed64_fluid.py [--lmp build/lmp] [--steps 100000] [--check] [--json FILE] [--friction F]
+                 [--spacing S] [--nevery N]
 
 --check applies the bounds of issue 12 (overlap < 1e-3 R*, no creep over the last quarter beyond
 1e-6 d, the fluid's kinetic energy at the end below 1e-6 of its peak, the mass drift below 1e-9);
@@ -50,11 +56,21 @@ def main():
     parser.add_argument("--short", action="store_true",
                         help="the ctest bounds (no fluid-energy bound: 1.8 s is too short)")
     parser.add_argument("--json")
+    parser.add_argument("--friction", type=float, help="Coulomb f of the contacts (input: 0.1)")
+    parser.add_argument("--spacing", type=float,
+                        help="centre distance within a layer, d (input: 1, touching)")
+    parser.add_argument("--nevery", type=int, help="MD steps per lattice step (input: 8; the "
+                        "MD step is the lattice step / nevery, --steps counts MD steps)")
     args = parser.parse_args()
     start = time.time()
     with tempfile.TemporaryDirectory(prefix="wetlb-bed64f-") as work:
         rc, log, screen = regress.run_lammps(args.lmp, INPUT, 1, work,
-                                             ["-var", "nsteps", str(args.steps)],
+                                             ["-var", "nsteps", str(args.steps)] + sum(
+                                                 (["-var", k, str(v)] for k, v in
+                                                  (("friction", args.friction),
+                                                   ("spacing", args.spacing),
+                                                   ("nevery", args.nevery)) if v is not None),
+                                                 []),
                                              timeout=3600)
     wall = time.time() - start
     errors = [l for l in screen.splitlines() if l.startswith("ERROR")]
@@ -89,6 +105,9 @@ def main():
         "sphere_ke_end": rows2[-1][col2["c_ke"]], "sphere_speed_end": rows2[-1][col2["c_vmax"]],
         "creep_since_half_at_3_4_over_d": creep_34 / D, "creep_since_half_end_over_d": creep_end / D,
         "creep_last_quarter_over_d": (creep_end - creep_34) / D,
+        "drift_speed_end": rows2[-1][col2["c_vdmax"]],
+        "spin_surface_speed_end": rows2[-1][col2["c_wdmax"]],
+        "spin_surface_speed_3_4": quarter[col2["c_wdmax"]],
         "zmin": rows2[-1][col2["c_zmin"]], "zmax": rows2[-1][col2["c_zmax"]],
         "ke_history": [[s, k] for s, k in zip(steps, ke)],
     }
@@ -102,6 +121,10 @@ def main():
     print(f"  spheres at the end: KE {result['sphere_ke_end']:.3g} J, largest speed "
           f"{result['sphere_speed_end']:.3g} m/s; creep since the half: {creep_34 / D:.3g} d at 3/4, "
           f"{creep_end / D:.3g} d at the end (last quarter {result['creep_last_quarter_over_d']:.3g} d)")
+    print(f"  what they move with in the next step: largest drift speed "
+          f"{result['drift_speed_end']:.3g} m/s, largest surface speed of spin R |omega| "
+          f"{result['spin_surface_speed_3_4']:.3g} m/s at 3/4, "
+          f"{result['spin_surface_speed_end']:.3g} at the end")
     print(f"  bed from z = {result['zmin']:.5f} to {result['zmax']:.5f} m (centres)")
     if args.json:
         json.dump(result, open(args.json, "w"), indent=1)
