@@ -75,6 +75,9 @@ TABLE1 = {"pvc": (1410.0, 31.4648), "teflon": (2160.0, 91.7935), "steel": (7830.
 # 311): their density gives Abraham's terminal Re in glycerine (abraham_reynolds); the run is
 # steel's
 PROBES = {"re150": 3240.6, "re200": 4421.6}
+# the sphere Reynolds number from which retraction calibrated is 0.3 dx (kInertialReynolds of
+# lb_coupling/ib/retraction.h)
+INERTIAL_REYNOLDS = 200.0
 CONVERGED = 0.01    # the two finest calibrated runs within 1 %: the finest is the reference
 MATERIAL_RUN = {"pvc": (1.2, 24, 0.04), "teflon": (0.8, 24, 0.04), "steel": (0.55, 48, 0.05),
                 "brass": (0.55, 48, 0.05)}
@@ -183,12 +186,24 @@ def abraham(material):
     return SPHERES[material][1] * PVC["mu"] / (PVC["rho"] * PVC["d"])
 
 
+def retraction_words(rd, reynolds):
+    """fix lb/ibm's retraction words for a settling run: "calibrated" is blended by the sphere's
+    terminal Reynolds number (Abraham's, the reynolds keyword), "stokes" is the Stokes-flow fit
+    at every Re (reynolds 0), a number is the retraction in dx"""
+    if rd == "calibrated":
+        return f"calibrated reynolds {reynolds:.6g}"
+    if rd == "stokes":
+        return "calibrated reynolds 0"
+    return rd
+
+
 def settling(lmp, s, np_, sim_time, material="pvc"):
     """terminal velocity and cost of a Table 1 sphere (default PVC) with settings s: U at the
     end, U_mean over the last 20 % of the run (the wakes of steel and brass at Re 311-331 are
     unsteady) and the drift over that window"""
     var = {"ND": s["d"], "WD": 6, "nevery": s["nevery"], "time": sim_time, "op": s["op"],
-           "prec": s["prec"], "it": s["it"], "kernel": s["kernel"], "rd": s.get("rd", "0.3")}
+           "prec": s["prec"], "it": s["it"], "kernel": s["kernel"],
+           "rd": retraction_words(s.get("rd", "0.3"), SPHERES[material][1])}
     if material != "pvc":    # the default input is the PVC sphere's
         ut = abraham(material)
         _, height, ulat = MATERIAL_RUN[material]
@@ -288,7 +303,8 @@ def measure_materials(args, results):
     for material in args.materials or (["teflon"] if args.mode == "quick" else TABLE1):
         if args.settings:    # added to the sphere's runs
             todo = [(n, dict(BASE, d=int(n.rsplit("d", 1)[1]),
-                             rd="calibrated" if n.startswith("cal_") else "0.3"))
+                             rd={"cal": "calibrated", "stokes": "stokes"}.get(n.split("_")[0],
+                                                                             "0.3")))
                     for n in args.settings]
             out.setdefault(material, {})
         else:
@@ -679,7 +695,14 @@ def materials_section(results, plt):
            f"same box (the box's hindrance cancels) where the two finest calibrated runs agree "
            f"within {100 * CONVERGED:g} % and settle below U_A (periodic images only hinder); "
            "otherwise the error is against Abraham's law U_A (the box's hindrance is then left in "
-           "it: measured for PVC and Teflon as 1 - U_ref / U_A, it falls with Re).", "",
+           "it). Retraction: 0.3 dx; *calibrated* (cal_dN), the Stokes-flow fit blended towards "
+           "0.3 dx by the sphere's terminal Reynolds number (fix lb/ibm reynolds Re_A: the fit at "
+           f"Re <= 92, 0.3 dx at Re >= {INERTIAL_REYNOLDS:g}, so there the 0.3 dx runs are the "
+           "calibrated family); *stokes* (stokes_dN), the Stokes-flow fit at every Re (reynolds "
+           "0: what retraction calibrated was before the blend). re150 and re200 are probe "
+           "spheres between Table 1's Reynolds numbers (densities 3241 and 4422 kg/m^3, the "
+           "steel run). (native): lmp built with -march=native, about 3 times faster fluid; "
+           "its costs are left off the front.", "",
            "| sphere | run | d/dx | retraction | tau | U (m/s) | error vs ref | U / U_A | drift | "
            "s / sim. s | MB / rank |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     pts, notes = {}, []
@@ -687,7 +710,12 @@ def materials_section(results, plt):
         ok = {n: r for n, r in runs.items() if "U_mean" in r}
         if not ok:
             continue
-        cal = sorted((n for n in ok if n.startswith("cal_")), key=lambda n: ok[n]["settings"]["d"])
+        # the calibrated family: the calibrated runs, and at Re >= 200, where the calibrated
+        # retraction is 0.3 dx (lb_coupling/ib/retraction.h), the 0.3 dx runs
+        inertial = SPHERES[material][1] >= INERTIAL_REYNOLDS
+        cal = sorted((n for n in ok if n.startswith("cal_") or
+                      (inertial and ok[n]["settings"].get("rd") == "0.3")),
+                     key=lambda n: ok[n]["settings"]["d"])
         ua = abraham(material)
         # a box of periodic images only hinders (hindered settling): a reference above U_A is not
         # the sphere's terminal velocity, however well two resolutions agree on it
@@ -713,8 +741,10 @@ def materials_section(results, plt):
                        f"{r['U_mean']:.5f} | "
                        + ("(reference)" if name == finest else f"{100 * err:+.2f} %")
                        + f" | {r['U_mean'] / ua:.4f} | {100 * r['drift']:+.2f} % | "
-                       f"{r['wall_per_s']:.1f} | {r['memory_mb'] or 0:.0f} |")
-            if name != finest:
+                       f"{r['wall_per_s']:.1f}" + (" (native)" if r.get("build") == "native" else "")
+                       + f" | {r['memory_mb'] or 0:.0f} |")
+            # costs of a -march=native build (about 3 times faster fluid here) stay off the front
+            if name != finest and r.get("build") != "native":
                 pts.setdefault(material, []).append((r["wall_per_s"], max(abs(err), 1e-5), name))
     out += ["", "References: " + "; ".join(notes) + "."]
     worst = {}
@@ -792,7 +822,8 @@ def main():
                         "probes between their Reynolds numbers: " + ", ".join(PROBES) + ")")
     parser.add_argument("--settings", nargs="*",
                         help="with --part materials: add these runs (dN: 0.3 dx at d = N dx, "
-                        "cal_dN: calibrated) to the spheres' existing ones")
+                        "cal_dN: calibrated, blended by the sphere's Re; stokes_dN: the Stokes "
+                        "fit at every Re) to the spheres' existing ones")
     parser.add_argument("--part", choices=["scene", "reach", "wall", "materials"],
                         help="rerun only this part (the 64-sphere scene, the PVC sphere's first "
                         "reach, the wall impact, the four Table 1 spheres) into the existing JSON")

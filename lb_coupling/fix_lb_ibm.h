@@ -106,6 +106,7 @@ class FixLbIbm : public Fix {
   WETLB::IB::CouplingOptions ib_options_;
   bool buoyancy_;
   bool retraction_calibrated_ = false;    // retraction calibrated (ib/retraction.h)
+  double reynolds_ = -1.0;    // reynolds keyword: every sphere's Re for the blend (< 0: umax's)
   double calibrated_tau_ = 0.0;           // the tau it was calibrated at
   std::unique_ptr<WETLB::IB::Coupler> coupler_;
   std::vector<WETLB::IB::Sphere> spheres_;

@@ -155,6 +155,11 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, "{}: retraction must be calibrated or in [0, 2] dx (got {})", kStyle,
                    ib_options_.retraction);
       iarg += 2;
+    } else if (strcmp(key, "reynolds") == 0) {
+      need(1);
+      reynolds_ = WetlbInput::finite_numeric(FLERR, arg[iarg + 1], lmp);
+      if (reynolds_ < 0.0) error->all(FLERR, "{}: reynolds must be >= 0 (got {})", kStyle, reynolds_);
+      iarg += 2;
     } else if (strcmp(key, "impulse_flow") == 0) {
       need(1);
       const char *kind = arg[iarg + 1];
@@ -226,6 +231,9 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
       error->all(FLERR, "{}: unknown keyword {}", kStyle, key);
     }
   }
+  if (reynolds_ >= 0.0 && !retraction_calibrated_)
+    error->all(FLERR, "{}: reynolds chooses the blend of retraction calibrated; it needs "
+               "retraction calibrated", kStyle);
 
   vector_flag = 1;
   size_vector = 7;

@@ -402,6 +402,13 @@ void FixLbIbm::calibrate_retraction(double d_min, double d_max)
                kStyle, WETLB::LB::operator_name(op_));
   ib_options_.retraction = fit.r_inf;
   ib_options_.retraction_slope = fit.c;
+  // the sphere Reynolds number: above Stokes flow the calibrated retraction is blended towards
+  // 0.3 dx (ib/retraction.h). The reynolds keyword's (one for every sphere), else that of umax
+  // (the set-up report's largest expected speed) for each sphere's diameter; with neither, the
+  // Stokes fit as measured
+  ib_options_.reynolds = reynolds_ >= 0.0 ? reynolds_ : 0.0;
+  ib_options_.reynolds_per_diameter =
+      reynolds_ < 0.0 && umax_ > 0.0 ? umax_ * dx_ * rho_f_ / mu_ : 0.0;
   calibrated_tau_ = tau_;
   if (comm->me != 0) return;
   if (!fit.in_range)
@@ -416,16 +423,6 @@ void FixLbIbm::calibrate_retraction(double d_min, double d_max)
                    "for {} to {} dx; extrapolated in dx / d",
                    kStyle, d_min, d_max, WETLB::IB::kCalibratedMinDiameter,
                    WETLB::IB::kCalibratedMaxDiameter);
-  // the sphere Reynolds number of umax (the set-up report's largest expected speed)
-  const double re_max = umax_ * d_max * dx_ * rho_f_ / mu_;
-  if (std::isfinite(d_max) && re_max > WETLB::IB::kCalibratedMaxReynolds)
-    error->warning(FLERR,
-                   "{}: retraction calibrated is fitted in Stokes flow and holds for settling "
-                   "spheres to Re 92; the Reynolds number of umax here is {:.3g}. At Re 311 "
-                   "(steel in glycerine) it leaves the terminal velocity 5-8 % above the "
-                   "converged one at d = 8-12 dx, which retraction 0.3 reaches at d = 12-16 dx "
-                   "(1.005 of Abraham's law; doc/fix_lb_ibm.rst, Resolution)",
-                   kStyle, re_max);
   if (ib_options_.kernel != WETLB::IB::DeltaKernel::Roma3 || ib_options_.iterations != 2)
     error->warning(FLERR,
                    "{}: retraction calibrated is measured with kernel roma3 and 2 direct-forcing "
@@ -438,7 +435,19 @@ void FixLbIbm::calibrate_retraction(double d_min, double d_max)
 std::string FixLbIbm::retraction_note(double r_min, double r_max) const
 {
   if (!retraction_calibrated_) return fmt::format("{} dx", ib_options_.retraction);
-  return fmt::format("r_d = {:.4f} + {:.4f} dx/d (calibrated at tau {:.4g}: {:.3f} to {:.3f} dx)",
-                     ib_options_.retraction, ib_options_.retraction_slope, tau_,
+  const std::string fit =
+      fmt::format("r_d = {:.4f} + {:.4f} dx/d (calibrated at tau {:.4g}", ib_options_.retraction,
+                  ib_options_.retraction_slope, tau_);
+  // blended by the sphere Reynolds number: the weight of the Stokes fit for each end
+  const double re_lo = ib_options_.reynolds + ib_options_.reynolds_per_diameter * 2.0 * r_min,
+               re_hi = ib_options_.reynolds + ib_options_.reynolds_per_diameter * 2.0 * r_max;
+  if (!(re_hi > 0.0))
+    return fmt::format("{}: {:.3f} to {:.3f} dx)", fit, ib_options_.retraction_of(r_max),
+                       ib_options_.retraction_of(r_min));
+  return fmt::format("{}), blended towards {} dx by the sphere Reynolds number ({} {:.4g} to "
+                     "{:.4g}: weight {:.3f} to {:.3f}): {:.3f} to {:.3f} dx",
+                     fit, WETLB::IB::kInertialRetraction,
+                     reynolds_ >= 0.0 ? "reynolds keyword" : "of umax", re_lo, re_hi,
+                     WETLB::IB::stokes_weight(re_lo), WETLB::IB::stokes_weight(re_hi),
                      ib_options_.retraction_of(r_max), ib_options_.retraction_of(r_min));
 }

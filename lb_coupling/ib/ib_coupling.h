@@ -13,6 +13,7 @@
 #include "fluid_grid.h"
 #include "halo_exchange.h"
 #include "markers.h"
+#include "retraction.h"
 
 #include <cstdint>
 #include <map>
@@ -45,9 +46,17 @@ namespace IB {
     // retraction (slope 0) or the calibrated one (retraction.h)
     double retraction = 0.3;
     double retraction_slope = 0.0;
+    // the calibrated retraction blended towards 0.3 dx by the sphere Reynolds number
+    // reynolds + reynolds_per_diameter * d (retraction.h, blended_retraction): one Re for every
+    // sphere, or one velocity scale; both 0: as measured in Stokes flow
+    double reynolds = 0.0;
+    double reynolds_per_diameter = 0.0;
     double retraction_of(double radius) const
     {
-      return retraction + retraction_slope / (2.0 * radius);
+      const double stokes = retraction + retraction_slope / (2.0 * radius);
+      const double re = reynolds + reynolds_per_diameter * 2.0 * radius;
+      if (!(re > 0.0)) return stokes;
+      return blended_retraction(stokes, re);
     }
     ImpulseFlow impulse_flow = ImpulseFlow::Potential;
     double impulse_reach = 3.0;    // the potential flow is set out to this many radii

@@ -37,15 +37,39 @@ namespace IB {
 
   // the measured range: diameters, and the fits' taus (above)
   inline constexpr double kCalibratedMinDiameter = 7.9, kCalibratedMaxDiameter = 15.9;
-  // the fits are Stokes flow's. Settling from rest to the terminal velocity
-  // (bench/speed_vs_error.py, materials; doc/speed_vs_error.md) they hold to Re 92 (Teflon: d = 8
-  // against 10 dx +0.65 %, U / U_Abraham 0.984 at d = 10 dx, the PVC sphere's box hindrance 4 %
-  // at Re 31), not at Re 311-331 (steel and brass, tau 0.503-0.505): U / U_Abraham 0.94 / 1.06 /
-  // 1.08-1.09 at d = 6 / 8 / 10 dx (steel 1.074 at 12 dx), against 0.973 / 1.014 / 1.005 with
-  // 0.3 dx at 8 / 12 / 16 dx (converged: bench/results/steel_d16.json); the boundary layer
-  // (d / sqrt(Re) = 0.5 dx at d = 10 dx) is not resolved there. Above this sphere Reynolds number
-  // of umax, a warning.
-  inline constexpr double kCalibratedMaxReynolds = 100.0;
+  // the fits are Stokes flow's: above Re 92 they are blended towards 0.3 dx (below)
+
+  // Above Stokes flow the calibrated retraction takes out more than the interface adds. Settling
+  // from rest in the same periodic box (bench/speed_vs_error.py --part materials, regularized,
+  // tau 0.503-0.512; doc/speed_vs_error.md), U against the converged run of the same sphere:
+  //   Re 92 (Teflon)  the Stokes fit +0.65 % at d = 8 dx against 10 dx (converged), 0.3 dx -8.4 %;
+  //   Re 200 (probe)  0.3 dx converged (d = 12 / 16 dx within 0.1 %), -2.8 % at d = 8; the Stokes
+  //                   fit +6.7 / +7.3 / +5.8 % at d = 8 / 10 / 12;
+  //   Re 311 (steel)  0.3 dx 0.973 / 1.014 / 1.005 of Abraham's law at d = 8 / 12 / 16; the Stokes
+  //                   fit 1.060 / 1.084 / 1.074 at d = 8 / 10 / 12.
+  // So the fit holds to Re 92 and 0.3 dx (Breugem 2012) from Re 200; between them the retraction
+  // goes from one to the other linearly in log Re: r_d = 0.3 + w (r_cal - 0.3), w = 1 at
+  // Re <= kStokesReynolds, 0 at Re >= kInertialReynolds. Re = U d / nu of the sphere: fix lb/ibm's
+  // reynolds keyword (the terminal Re), else that of umax.
+  inline constexpr double kInertialRetraction = 0.3;
+  inline constexpr double kStokesReynolds = 92.0;
+  inline constexpr double kInertialReynolds = 200.0;
+
+  // w of the blend at the sphere Reynolds number re (1: the Stokes calibration, 0: 0.3 dx)
+  inline double stokes_weight(double re)
+  {
+    if (!(re > kStokesReynolds)) return 1.0;    // a NaN or no umax: the calibration as measured
+    if (re >= kInertialReynolds) return 0.0;
+    return std::log(kInertialReynolds / re) / std::log(kInertialReynolds / kStokesReynolds);
+  }
+
+  // the blended retraction of a sphere whose calibrated retraction is r_cal (dx) at Reynolds re
+  inline double blended_retraction(double r_cal, double re)
+  {
+    const double w = stokes_weight(re);
+    if (w == 1.0) return r_cal;    // the Stokes fit's bits where it holds
+    return kInertialRetraction + w * (r_cal - kInertialRetraction);
+  }
 
   struct CalibratedRetraction {
     bool available;    // the operator has a calibration

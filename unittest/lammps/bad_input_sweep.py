@@ -109,6 +109,7 @@ LB_NUMBERS = [
     (["vtk", "100", "flow"], 1, set()),
     (["iterations", "2"], 1, set()),
     (["retraction", "0.3"], 1, {"zero"}),
+    (["retraction", "calibrated", "reynolds", "100"], 3, {"zero"}),    # 0: the Stokes fit
     (["virtual_mass", "2"], 1, {"zero"}),
     (["impulse_reach", "3"], 1, set()),
     (["impulse_shell", "1"], 1, {"zero"}),

@@ -2,6 +2,8 @@
 
 #include "retraction.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 using namespace WETLB;
@@ -67,5 +69,29 @@ TEST(CalibratedRetraction, TheSphereLooksLargerNearHalfAndOnCoarseLattices)
       EXPECT_LE(at8, previous_at_8 + 1e-12) << "tau " << tau;
       previous_at_8 = at8;
     }
+  }
+}
+
+TEST(CalibratedRetraction, ReynoldsBlendFromTheStokesFitToTheInertialRetraction)
+{
+  // the Stokes fit as measured up to kStokesReynolds (and when no Reynolds number is known)
+  EXPECT_EQ(stokes_weight(0.0), 1.0);
+  EXPECT_EQ(stokes_weight(kStokesReynolds), 1.0);
+  EXPECT_EQ(stokes_weight(std::nan("")), 1.0);
+  EXPECT_EQ(blended_retraction(0.7, 1.0), 0.7);
+  // 0.3 dx from kInertialReynolds on
+  EXPECT_EQ(stokes_weight(kInertialReynolds), 0.0);
+  EXPECT_EQ(stokes_weight(1e6), 0.0);
+  EXPECT_EQ(blended_retraction(0.7, 1e6), kInertialRetraction);
+  // linear in log Re between, continuous at both ends, monotone
+  const double mid = std::sqrt(kStokesReynolds * kInertialReynolds);
+  EXPECT_NEAR(stokes_weight(mid), 0.5, 1e-12);
+  EXPECT_NEAR(blended_retraction(0.7, mid), 0.5 * (0.7 + kInertialRetraction), 1e-12);
+  EXPECT_NEAR(stokes_weight(kStokesReynolds * (1.0 + 1e-9)), 1.0, 1e-8);
+  EXPECT_NEAR(stokes_weight(kInertialReynolds * (1.0 - 1e-9)), 0.0, 1e-8);
+  double previous = 1.0;
+  for (double re = kStokesReynolds; re <= kInertialReynolds; re *= 1.05) {
+    EXPECT_LE(stokes_weight(re), previous);
+    previous = stokes_weight(re);
   }
 }
