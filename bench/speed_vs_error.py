@@ -752,7 +752,7 @@ def materials_section(results, plt):
         for c, e, name in p:
             worst[name] = max(worst.get(name, 0.0), e)
     if worst:
-        out += ["", "Largest |U / U_ref - 1| over the spheres, per setting: "
+        out += ["", "Largest |U / U_ref - 1| over the spheres, per setting (the portable build's runs): "
                 + ", ".join(f"{n} {100 * e:.2f} %" for n, e in worst.items()) + "."]
     if pts:
         fronts, path = front_plot(plt, "materials", pts, f"wall time per simulated second (s, "
