@@ -47,6 +47,33 @@ KE_FRACTION_MAX = 1e-6      # fluid kinetic energy at the end / its peak
 MASS_DRIFT_MAX = 1e-9
 
 
+def layer_gaps(dump, res=6):
+    """the spheres of the final dump in layers (centres within 0.25 d of each other in height),
+    per layer its mean height and, of each sphere's smallest surface gap to the floor or to a
+    sphere of a lower layer, the smallest and the largest, in dx (the collision law's detection
+    gap is 1 dx: a sphere whose gap is above it rests on no contact below)"""
+    with open(dump) as fp:
+        lines = fp.read().splitlines()
+    start = lines.index(next(l for l in lines if l.startswith("ITEM: ATOMS"))) + 1
+    xyz = sorted((tuple(float(v) for v in l.split()[1:4]) for l in lines[start:] if l.strip()),
+                 key=lambda p: p[2])
+    layers = []
+    for p in xyz:
+        if layers and p[2] - layers[-1][-1][2] < 0.25 * D:
+            layers[-1].append(p)
+        else:
+            layers.append([p])
+    dx = D / res
+    out = []
+    for k, layer in enumerate(layers):
+        below = [q for lower in layers[:k] for q in lower]
+        gaps = [min(p[2] - D / 2, min((math.dist(p, q) - D for q in below), default=math.inf))
+                for p in layer]
+        out.append((sum(p[2] for p in layer) / len(layer) / D, len(layer), min(gaps) / dx,
+                    max(gaps) / dx))
+    return out
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -72,6 +99,8 @@ def main():
                                                    ("nevery", args.nevery)) if v is not None),
                                                  []),
                                              timeout=3600)
+        dump = os.path.join(work, "final.dump")
+        layers = layer_gaps(dump) if os.path.exists(dump) else []
     wall = time.time() - start
     errors = [l for l in screen.splitlines() if l.startswith("ERROR")]
     if rc != 0 or errors:
@@ -125,6 +154,11 @@ def main():
           f"{result['drift_speed_end']:.3g} m/s, largest surface speed of spin R |omega| "
           f"{result['spin_surface_speed_3_4']:.3g} m/s at 3/4, "
           f"{result['spin_surface_speed_end']:.3g} at the end")
+    for k, (z, n, lo, hi) in enumerate(layers):
+        print(f"  layer {k + 1}: {n} spheres at z = {z:.3f} d, gap to the floor or a lower layer "
+              f"{lo:.4f} to {hi:.4f} dx (each sphere's smallest; detection gap 1 dx)")
+    result["layers"] = [{"z_over_d": z, "spheres": n, "gap_below_min_dx": lo,
+                         "gap_below_max_dx": hi} for z, n, lo, hi in layers]
     print(f"  bed from z = {result['zmin']:.5f} to {result['zmax']:.5f} m (centres)")
     if args.json:
         json.dump(result, open(args.json, "w"), indent=1)
