@@ -90,15 +90,12 @@ def main():
                         "MD step is the lattice step / nevery, --steps counts MD steps)")
     args = parser.parse_args()
     start = time.time()
+    variables = ["-var", "nsteps", str(args.steps)]
+    for name in ("friction", "spacing", "nevery"):    # the input's defaults unless given
+        if getattr(args, name) is not None:
+            variables += ["-var", name, str(getattr(args, name))]
     with tempfile.TemporaryDirectory(prefix="wetlb-bed64f-") as work:
-        rc, log, screen = regress.run_lammps(args.lmp, INPUT, 1, work,
-                                             ["-var", "nsteps", str(args.steps)] + sum(
-                                                 (["-var", k, str(v)] for k, v in
-                                                  (("friction", args.friction),
-                                                   ("spacing", args.spacing),
-                                                   ("nevery", args.nevery)) if v is not None),
-                                                 []),
-                                             timeout=3600)
+        rc, log, screen = regress.run_lammps(args.lmp, INPUT, 1, work, variables, timeout=3600)
         dump = os.path.join(work, "final.dump")
         layers = layer_gaps(dump) if os.path.exists(dump) else []
     wall = time.time() - start
