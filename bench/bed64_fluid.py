@@ -16,7 +16,7 @@ wet collision law), on one rank. Prints and (with --json) writes what the run me
   (doc/fix_lb_ibm.rst, "Many contacts", for what they showed).
 
   bed64_fluid.py [--lmp build/lmp] [--steps 100000] [--check] [--json FILE] [--friction F]
-                 [--spacing S] [--nevery N]
+                 [--spacing S] [--nevery N] [--res 6] [--np 1]
 
 --check applies the bounds of issue 12 (overlap < 1e-3 R*, no creep over the last quarter beyond
 1e-6 d, the fluid's kinetic energy at the end below 1e-6 of its peak, the mass drift below 1e-9);
@@ -88,16 +88,23 @@ def main():
                         help="centre distance within a layer, d (input: 1, touching)")
     parser.add_argument("--nevery", type=int, help="MD steps per lattice step (input: 8; the "
                         "MD step is the lattice step / nevery, --steps counts MD steps)")
+    parser.add_argument("--res", type=int, default=6,
+                        help="d / dx (input: 6; the detection gap is one dx, the pores and gaps of "
+                        "the bed are resolved by more nodes at a finer lattice)")
+    parser.add_argument("--np", type=int, default=1, help="ranks (default 1)")
     args = parser.parse_args()
     start = time.time()
     variables = ["-var", "nsteps", str(args.steps)]
+    if args.res != 6:
+        variables += ["-var", "res", str(args.res)]
     for name in ("friction", "spacing", "nevery"):    # the input's defaults unless given
         if getattr(args, name) is not None:
             variables += ["-var", name, str(getattr(args, name))]
     with tempfile.TemporaryDirectory(prefix="wetlb-bed64f-") as work:
-        rc, log, screen = regress.run_lammps(args.lmp, INPUT, 1, work, variables, timeout=3600)
+        rc, log, screen = regress.run_lammps(args.lmp, INPUT, args.np, work, variables,
+                                              timeout=4 * 3600)
         dump = os.path.join(work, "final.dump")
-        layers = layer_gaps(dump) if os.path.exists(dump) else []
+        layers = layer_gaps(dump, args.res) if os.path.exists(dump) else []
     wall = time.time() - start
     errors = [l for l in screen.splitlines() if l.startswith("ERROR")]
     if rc != 0 or errors:
@@ -120,7 +127,7 @@ def main():
     creep_34, creep_end = quarter[col2["c_creep"]], rows2[-1][col2["c_creep"]]
     overlap = rows2[-1][col2["c_wet[10]"]]
     result = {
-        "steps": args.steps, "dt": dt_phys, "simulated_s": t_end, "wall_s": wall,
+        "steps": args.steps, "res": args.res, "np": args.np, "dt": dt_phys, "simulated_s": t_end, "wall_s": wall,
         "largest_overlap_over_rstar": overlap,
         "impacts": rows2[-1][col2["c_wet[2]"]],
         "fluid_ke_peak": peak, "fluid_ke_peak_step": steps[ke.index(peak)],
@@ -138,7 +145,7 @@ def main():
         "ke_history": [[s, k] for s, k in zip(steps, ke)],
     }
     print(f"bed64_fluid: {args.steps} steps (dt {dt_phys:.4g} s, {t_end:.3f} s simulated) in "
-          f"{wall:.0f} s on one rank; {result['impacts']:.0f} impacts")
+          f"{wall:.0f} s on {args.np} rank(s), d = {args.res} dx; {result['impacts']:.0f} impacts")
     print(f"  largest overlap {overlap:.3g} of R* (bound {OVERLAP_MAX})")
     print(f"  fluid KE: peak {peak:.3g} J at step {result['fluid_ke_peak_step']:.0f}, at the half "
           f"{ke_half:.3g}, at the end {ke_end:.3g} ({ke_end / peak:.3g} of the peak; e-folding "

@@ -264,10 +264,27 @@ def scene64(lmp, res, np_, sim_time):
             "coupling_per_sphere_step": coupling / (steps * 64)}
 
 
+def machine_probe(lmp):
+    """the machine's speed now: build/ib_kernel_bench beside lmp (the 64 spheres of d = 12 dx in a
+    periodic 96^3 block on one core, best of 3 x 20 steps), its fluid step and coupling in ms per
+    lattice step; None without the binary. scripts/plan-scene --probe scales the scene costs by
+    the ratio of a probe run beside it to the one stored with them (the machine's speed varies
+    by 2x between days here)"""
+    bench = os.path.join(os.path.dirname(os.path.abspath(lmp)), "ib_kernel_bench")
+    if not os.path.exists(bench):
+        return None
+    text = subprocess.run([bench, "12", "20", "3"], capture_output=True, text=True).stdout
+    f = re.search(r"fluid step\s+([0-9.]+) ms", text)
+    c = re.search(r"coupling\s+([0-9.]+) ms", text)
+    return {"fluid_ms": float(f.group(1)), "coupling_ms": float(c.group(1))} if f and c else None
+
+
 def measure_scene(args, results):
     """the scene observable: the 64-sphere cluster's mean height at t = 0.2 s against the finest
-    run, with its costs (what scripts/plan-scene's cost model uses)"""
+    run, with its costs (what scripts/plan-scene's cost model uses), and the machine probe before
+    and after them (machine_probe)"""
     resolutions = {"quick": [6, 8], "standard": [6, 8, 10], "full": [6, 8, 10, 12]}[args.mode]
+    probes = [machine_probe(args.lmp)]
     out = {}
     for res in resolutions:
         start = time.time()
@@ -276,7 +293,15 @@ def measure_scene(args, results):
         print(f"scene64 d{res:<3d} " + (f"mean height {100 * r['zmean']:.3f} cm at 0.2 s, "
                                          f"{r['loop']:.0f} s" if "zmean" in r else "ERROR")
               + f"  [{time.time() - start:.0f} s]", flush=True)
+    probes.append(machine_probe(args.lmp))
     results["scene64"] = out
+    if all(probes):
+        results["scene64_probe"] = {k: [p[k] for p in probes] for k in probes[0]}
+        print("machine probe (ib_kernel_bench) before / after: fluid step "
+              + " / ".join(f"{p['fluid_ms']:.2f}" for p in probes) + " ms, coupling "
+              + " / ".join(f"{p['coupling_ms']:.2f}" for p in probes) + " ms", flush=True)
+    else:
+        results.pop("scene64_probe", None)
     return results
 
 
@@ -568,6 +593,14 @@ def report(results):
                          + ("(reference)" if res == finest else f"{100 * err:+.2f}")
                          + f" | {r['loop']:.0f} | {1e9 * r['fluid_per_update']:.2f} | "
                          f"{1e6 * r['sphere_per_step']:.0f} | {1e6 * r['coupling_per_sphere_step']:.0f} |")
+        pr = results.get("scene64_probe")
+        if pr:
+            lines += ["", "The machine's speed with these runs (`build/ib_kernel_bench 12 20 3`, one "
+                      "core, before and after them): fluid step " + " / ".join(
+                          f"{v:.2f}" for v in pr["fluid_ms"]) + " ms, coupling " + " / ".join(
+                          f"{v:.2f}" for v in pr["coupling_ms"]) + " ms per lattice step. "
+                      "`scripts/plan-scene --probe build/ib_kernel_bench` runs it again and scales "
+                      "the costs to the machine's speed of the moment."]
     lines += (reach_section(results, plt) + wall_section(results, plt)
               + materials_section(results, plt))
     lines += ["", "## What it shows", ""] + findings(rows, ref)
