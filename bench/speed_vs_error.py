@@ -78,6 +78,8 @@ PROBES = {"re150": 3240.6, "re200": 4421.6}
 # the sphere Reynolds number from which retraction calibrated is 0.3 dx (kInertialReynolds of
 # lb_coupling/ib/retraction.h)
 INERTIAL_REYNOLDS = 200.0
+# and the diameter (dx) from which it is 0.3 dx (kInertialResolvedDiameter; larger below)
+INERTIAL_RESOLVED_D = 12
 CONVERGED = 0.01    # the two finest calibrated runs within 1 %: the finest is the reference
 MATERIAL_RUN = {"pvc": (1.2, 24, 0.04), "teflon": (0.8, 24, 0.04), "steel": (0.55, 48, 0.05),
                 "brass": (0.55, 48, 0.05)}
@@ -264,6 +266,19 @@ def scene64(lmp, res, np_, sim_time):
             "coupling_per_sphere_step": coupling / (steps * 64)}
 
 
+def build_kind(lmp):
+    """"native" when lmp's build directory was configured with WETLB_NATIVE=ON (-march=native:
+    about 3 times faster fluid here; its costs are not the portable build's), else "portable"
+    """
+    cache = os.path.join(os.path.dirname(os.path.abspath(lmp)), "CMakeCache.txt")
+    try:
+        text = open(cache).read()
+    except OSError:
+        return "portable"
+    m = re.search(r"^WETLB_NATIVE:BOOL=(\w+)", text, re.M)
+    return "native" if m and m.group(1).upper() in ("ON", "TRUE", "1", "YES") else "portable"
+
+
 def machine_probe(lmp):
     """the machine's speed now: build/ib_kernel_bench beside lmp (the 64 spheres of d = 12 dx in a
     periodic 96^3 block on one core, best of 3 x 20 steps), its fluid step and coupling in ms per
@@ -340,6 +355,8 @@ def measure_materials(args, results):
             r = settling(args.lmp, s, args.np, MATERIAL_RUN[material][0], material)
             r.update(settings=s, rho_p=SPHERES[material][0], U_A=abraham(material),
                      Re_A=SPHERES[material][1])
+            if build_kind(args.lmp) == "native":
+                r["build"] = "native"
             out[material][name] = r
             save(results)
             print(f"{material:7s} {name:9s} " + (
@@ -729,25 +746,27 @@ def materials_section(results, plt):
            f"within {100 * CONVERGED:g} % and settle below U_A (periodic images only hinder); "
            "otherwise the error is against Abraham's law U_A (the box's hindrance is then left in "
            "it). Retraction: 0.3 dx; *calibrated* (cal_dN), the Stokes-flow fit blended towards "
-           "0.3 dx by the sphere's terminal Reynolds number (fix lb/ibm reynolds Re_A: the fit at "
-           f"Re <= 92, 0.3 dx at Re >= {INERTIAL_REYNOLDS:g}, so there the 0.3 dx runs are the "
-           "calibrated family); *stokes* (stokes_dN), the Stokes-flow fit at every Re (reynolds "
+           "the inertial retraction by the sphere's terminal Reynolds number (fix lb/ibm reynolds "
+           f"Re_A: the fit at Re <= 92, the inertial retraction at Re >= {INERTIAL_REYNOLDS:g}: "
+           f"0.3 dx from d = {INERTIAL_RESOLVED_D} dx, so there the 0.3 dx runs are the "
+           "calibrated family, 0.3 + 0.25 (12 dx / d - 1) dx below); *stokes* (stokes_dN), the Stokes-flow fit at every Re (reynolds "
            "0: what retraction calibrated was before the blend). re150 and re200 are probe "
            "spheres between Table 1's Reynolds numbers (densities 3241 and 4422 kg/m^3, the "
            "steel run). (native): lmp built with -march=native, about 3 times faster fluid; "
            "its costs are left off the front.", "",
            "| sphere | run | d/dx | retraction | tau | U (m/s) | error vs ref | U / U_A | drift | "
            "s / sim. s | MB / rank |", "|---|---|---|---|---|---|---|---|---|---|---|"]
-    pts, notes = {}, []
+    pts, notes, worst = {}, [], {}
     for material, runs in mt.items():
         ok = {n: r for n, r in runs.items() if "U_mean" in r}
         if not ok:
             continue
-        # the calibrated family: the calibrated runs, and at Re >= 200, where the calibrated
-        # retraction is 0.3 dx (lb_coupling/ib/retraction.h), the 0.3 dx runs
+        # the calibrated family: the calibrated runs, and at Re >= 200 and d >= 12 dx, where the
+        # calibrated retraction is 0.3 dx (lb_coupling/ib/retraction.h), the 0.3 dx runs
         inertial = SPHERES[material][1] >= INERTIAL_REYNOLDS
         cal = sorted((n for n in ok if n.startswith("cal_") or
-                      (inertial and ok[n]["settings"].get("rd") == "0.3")),
+                      (inertial and ok[n]["settings"].get("rd") == "0.3" and
+                       ok[n]["settings"]["d"] >= INERTIAL_RESOLVED_D)),
                      key=lambda n: ok[n]["settings"]["d"])
         ua = abraham(material)
         # a box of periodic images only hinders (hindered settling): a reference above U_A is not
@@ -779,14 +798,13 @@ def materials_section(results, plt):
             # costs of a -march=native build (about 3 times faster fluid here) stay off the front
             if name != finest and r.get("build") != "native":
                 pts.setdefault(material, []).append((r["wall_per_s"], max(abs(err), 1e-5), name))
+            if name != finest:    # the error does not depend on the build
+                worst.setdefault(name, {})[material] = abs(err)
     out += ["", "References: " + "; ".join(notes) + "."]
-    worst = {}
-    for material, p in pts.items():
-        for c, e, name in p:
-            worst[name] = max(worst.get(name, 0.0), e)
     if worst:
-        out += ["", "Largest |U / U_ref - 1| over the spheres, per setting (the portable build's runs): "
-                + ", ".join(f"{n} {100 * e:.2f} %" for n, e in worst.items()) + "."]
+        out += ["", "Largest |U / U_ref - 1| over the spheres, per setting (the spheres that have "
+                "it): " + ", ".join(f"{n} {100 * max(e.values()):.2f} % ({len(e)})"
+                                   for n, e in worst.items()) + "."]
     if pts:
         fronts, path = front_plot(plt, "materials", pts, f"wall time per simulated second (s, "
                                   f"{results['np']} ranks)", "|U / U_ref - 1| (terminal velocity)")

@@ -46,7 +46,7 @@ namespace IB {
     // retraction (slope 0) or the calibrated one (retraction.h)
     double retraction = 0.3;
     double retraction_slope = 0.0;
-    // the calibrated retraction blended towards 0.3 dx by the sphere Reynolds number
+    // the calibrated retraction blended towards the inertial one by the sphere Reynolds number
     // reynolds + reynolds_per_diameter * d (retraction.h, blended_retraction): one Re for every
     // sphere, or one velocity scale; both 0: as measured in Stokes flow
     double reynolds = 0.0;
@@ -56,7 +56,7 @@ namespace IB {
       const double stokes = retraction + retraction_slope / (2.0 * radius);
       const double re = reynolds + reynolds_per_diameter * 2.0 * radius;
       if (!(re > 0.0)) return stokes;
-      return blended_retraction(stokes, re);
+      return blended_retraction(stokes, re, 2.0 * radius);
     }
     ImpulseFlow impulse_flow = ImpulseFlow::Potential;
     double impulse_reach = 3.0;    // the potential flow is set out to this many radii

@@ -37,7 +37,8 @@ namespace IB {
 
   // the measured range: diameters, and the fits' taus (above)
   inline constexpr double kCalibratedMinDiameter = 7.9, kCalibratedMaxDiameter = 15.9;
-  // the fits are Stokes flow's: above Re 92 they are blended towards 0.3 dx (below)
+  // the fits are Stokes flow's: above Re 92 they are blended towards the inertial retraction
+  // (below)
 
   // Above Stokes flow the calibrated retraction takes out more than the interface adds. Settling
   // from rest in the same periodic box (bench/speed_vs_error.py --part materials, regularized,
@@ -47,13 +48,29 @@ namespace IB {
   //                   fit +6.7 / +7.3 / +5.8 % at d = 8 / 10 / 12;
   //   Re 311 (steel)  0.3 dx 0.973 / 1.014 / 1.005 of Abraham's law at d = 8 / 12 / 16; the Stokes
   //                   fit 1.060 / 1.084 / 1.074 at d = 8 / 10 / 12.
-  // So the fit holds to Re 92 and 0.3 dx (Breugem 2012) from Re 200; between them the retraction
-  // goes from one to the other linearly in log Re: r_d = 0.3 + w (r_cal - 0.3), w = 1 at
-  // Re <= kStokesReynolds, 0 at Re >= kInertialReynolds. Re = U d / nu of the sphere: fix lb/ibm's
-  // reynolds keyword (the terminal Re), else that of umax.
-  inline constexpr double kInertialRetraction = 0.3;
+  // So the fit holds to Re 92 and the inertial retraction r_in (below) from Re 200; between them
+  // the retraction goes from one to the other linearly in log Re: r_d = r_in + w (r_cal - r_in),
+  // w = 1 at Re <= kStokesReynolds, 0 at Re >= kInertialReynolds. Re = U d / nu of the sphere: fix
+  // lb/ibm's reynolds keyword (the terminal Re), else that of umax.
   inline constexpr double kStokesReynolds = 92.0;
   inline constexpr double kInertialReynolds = 200.0;
+
+  // The inertial retraction r_in(d): 0.3 dx (Breugem 2012) from d = 12 dx on, where the Re 200
+  // runs with it are converged (d = 12 / 16 dx within 0.1 %); below, where the boundary layer
+  // (about d / sqrt(Re) thick: 0.6 dx at d = 8 dx, Re 200) is thinner than the kernel, the
+  // interface adds more drag and 0.3 dx leaves d = 8 dx 2.5-2.8 % slow (Re 200, steel, brass).
+  //   r_in = 0.3 + kInertialRetractionSlope (12 dx / d - 1) dx   for d < 12 dx,
+  // the slope fitted on the Re 200 probe at d = 8 dx alone (0.42 dx there: U -0.14 % from the
+  // d = 16 dx run; 0.3 dx: -2.8 %); checked on steel, brass and Re 200 at d = 6 and 10 dx
+  // (doc/speed_vs_error.md, materials).
+  inline constexpr double kInertialRetraction = 0.3;
+  inline constexpr double kInertialResolvedDiameter = 12.0;
+  inline constexpr double kInertialRetractionSlope = 0.25;
+  inline double inertial_retraction(double d)
+  {
+    if (!(d < kInertialResolvedDiameter)) return kInertialRetraction;
+    return kInertialRetraction + kInertialRetractionSlope * (kInertialResolvedDiameter / d - 1.0);
+  }
 
   // w of the blend at the sphere Reynolds number re (1: the Stokes calibration, 0: 0.3 dx)
   inline double stokes_weight(double re)
@@ -63,12 +80,14 @@ namespace IB {
     return std::log(kInertialReynolds / re) / std::log(kInertialReynolds / kStokesReynolds);
   }
 
-  // the blended retraction of a sphere whose calibrated retraction is r_cal (dx) at Reynolds re
-  inline double blended_retraction(double r_cal, double re)
+  // the blended retraction of a sphere of diameter d (dx) whose calibrated retraction is r_cal
+  // (dx) at Reynolds re
+  inline double blended_retraction(double r_cal, double re, double d)
   {
     const double w = stokes_weight(re);
     if (w == 1.0) return r_cal;    // the Stokes fit's bits where it holds
-    return kInertialRetraction + w * (r_cal - kInertialRetraction);
+    const double r_in = inertial_retraction(d);
+    return r_in + w * (r_cal - r_in);
   }
 
   struct CalibratedRetraction {

@@ -78,15 +78,17 @@ TEST(CalibratedRetraction, ReynoldsBlendFromTheStokesFitToTheInertialRetraction)
   EXPECT_EQ(stokes_weight(0.0), 1.0);
   EXPECT_EQ(stokes_weight(kStokesReynolds), 1.0);
   EXPECT_EQ(stokes_weight(std::nan("")), 1.0);
-  EXPECT_EQ(blended_retraction(0.7, 1.0), 0.7);
+  EXPECT_EQ(blended_retraction(0.7, 1.0, 8.0), 0.7);
   // 0.3 dx from kInertialReynolds on
   EXPECT_EQ(stokes_weight(kInertialReynolds), 0.0);
   EXPECT_EQ(stokes_weight(1e6), 0.0);
-  EXPECT_EQ(blended_retraction(0.7, 1e6), kInertialRetraction);
+  EXPECT_EQ(blended_retraction(0.7, 1e6, 12.0), kInertialRetraction);
+  EXPECT_EQ(blended_retraction(0.7, 1e6, 8.0), inertial_retraction(8.0));
   // linear in log Re between, continuous at both ends, monotone
   const double mid = std::sqrt(kStokesReynolds * kInertialReynolds);
   EXPECT_NEAR(stokes_weight(mid), 0.5, 1e-12);
-  EXPECT_NEAR(blended_retraction(0.7, mid), 0.5 * (0.7 + kInertialRetraction), 1e-12);
+  EXPECT_NEAR(blended_retraction(0.7, mid, 16.0), 0.5 * (0.7 + kInertialRetraction), 1e-12);
+  EXPECT_NEAR(blended_retraction(0.7, mid, 8.0), 0.5 * (0.7 + inertial_retraction(8.0)), 1e-12);
   EXPECT_NEAR(stokes_weight(kStokesReynolds * (1.0 + 1e-9)), 1.0, 1e-8);
   EXPECT_NEAR(stokes_weight(kInertialReynolds * (1.0 - 1e-9)), 0.0, 1e-8);
   double previous = 1.0;
@@ -94,4 +96,22 @@ TEST(CalibratedRetraction, ReynoldsBlendFromTheStokesFitToTheInertialRetraction)
     EXPECT_LE(stokes_weight(re), previous);
     previous = stokes_weight(re);
   }
+}
+
+TEST(CalibratedRetraction, InertialRetractionIsBreugemsFromTwelveDxAndLargerBelow)
+{
+  // 0.3 dx where the Re 200 runs converge (d >= 12 dx), exactly
+  for (double d : {12.0, 16.0, 24.0, 1e6}) EXPECT_EQ(inertial_retraction(d), kInertialRetraction);
+  // the fit at d = 8 dx: 0.425 dx (0.42 dx measured -0.14 % from the d = 16 dx run, Re 200)
+  EXPECT_NEAR(inertial_retraction(8.0), 0.425, 1e-15);
+  // continuous at 12 dx and decreasing with d below
+  EXPECT_NEAR(inertial_retraction(12.0 * (1.0 - 1e-9)), kInertialRetraction, 1e-9);
+  double previous = 1e9;
+  for (double d = 4.0; d <= 12.0; d += 0.5) {
+    EXPECT_LT(inertial_retraction(d), previous) << "d " << d;
+    EXPECT_LT(inertial_retraction(d), 0.5 * d);    // inside the sphere
+    previous = inertial_retraction(d);
+  }
+  // NaN: the resolved value, not NaN
+  EXPECT_EQ(inertial_retraction(std::nan("")), kInertialRetraction);
 }
