@@ -112,6 +112,10 @@ add_test(NAME examples.wet_rebound
                  --lmp $<TARGET_FILE:lmp> --set test --no-plot
                  --out ${CMAKE_CURRENT_BINARY_DIR}/wet_rebound)
 set_tests_properties(examples.wet_rebound PROPERTIES PROCESSORS 2 TIMEOUT 900)
+# the planner's predicted wall time for the 64-sphere scene, and its scaling by the machine probe
+add_test(NAME tools.plan_scene
+         COMMAND ${WETLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_plan_scene.py)
+set_tests_properties(tools.plan_scene PROPERTIES TIMEOUT 60)
 # every argument and keyword value of every style spoilt (negative, zero, nan, inf, 1e999, missing,
 # extra): an ERROR, never a crash, a hang or silent acceptance (bad_input_sweep.py, the table there)
 add_test(NAME error.bad_input_sweep
