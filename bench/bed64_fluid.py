@@ -16,7 +16,7 @@ wet collision law), on one rank. Prints and (with --json) writes what the run me
   (doc/fix_lb_ibm.rst, "Many contacts", for what they showed).
 
   bed64_fluid.py [--lmp build/lmp] [--steps 100000] [--check] [--json FILE] [--friction F]
-                 [--spacing S] [--nevery N] [--res 6] [--np 1]
+                 [--spacing S] [--nevery N] [--res 6] [--np 1] [--umax U]
 
 --check applies the bounds of issue 12 (overlap < 1e-3 R*, no creep over the last quarter beyond
 1e-6 d, the fluid's kinetic energy at the end below 1e-6 of its peak, the mass drift below 1e-9);
@@ -92,12 +92,17 @@ def main():
                         help="d / dx (input: 6; the detection gap is one dx, the pores and gaps of "
                         "the bed are resolved by more nodes at a finer lattice)")
     parser.add_argument("--np", type=int, default=1, help="ranks (default 1)")
+    parser.add_argument("--umax", type=float,
+                        help="the largest fluid speed the time step is set for (m/s; input: 0.3, "
+                        "Mach 0.09 there). The jets through the throats of a touching raft reach "
+                        "0.92 m/s at d = 6 dx (lattice Mach 0.28) and stop a d = 12 dx run with "
+                        "the input's 0.3 (Mach above 0.3 at step 1584)")
     args = parser.parse_args()
     start = time.time()
     variables = ["-var", "nsteps", str(args.steps)]
     if args.res != 6:
         variables += ["-var", "res", str(args.res)]
-    for name in ("friction", "spacing", "nevery"):    # the input's defaults unless given
+    for name in ("friction", "spacing", "nevery", "umax"):    # the input's defaults unless given
         if getattr(args, name) is not None:
             variables += ["-var", name, str(getattr(args, name))]
     with tempfile.TemporaryDirectory(prefix="wetlb-bed64f-") as work:
