@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """64 steel spheres settling into a bed inside the fluid of fix lb/ibm
 (unittest/lammps/inputs/in.bed64_fluid: d = 6 dx, closed box 4.5 d x 4.5 d x 5 d, glycerine, the
-wet collision law), on one rank. Prints and (with --json) writes what the run measured:
+wet collision law), on one rank (--np, --res to change). Prints and (with --json) writes what the run measured:
 
   overlap   the largest overlap ever seen, as a fraction of the reduced radius (c_wet[10])
   fluid KE  the fluid's kinetic energy (f_fluid[5], J): its peak, its value at the half and at the
@@ -132,7 +132,8 @@ def main():
     creep_34, creep_end = quarter[col2["c_creep"]], rows2[-1][col2["c_creep"]]
     overlap = rows2[-1][col2["c_wet[10]"]]
     result = {
-        "steps": args.steps, "res": args.res, "np": args.np, "dt": dt_phys, "simulated_s": t_end, "wall_s": wall,
+        "steps": args.steps, "res": args.res, "np": args.np, "dt": dt_phys, "simulated_s": t_end,
+        "wall_s": wall,
         "largest_overlap_over_rstar": overlap,
         "impacts": rows2[-1][col2["c_wet[2]"]],
         "fluid_ke_peak": peak, "fluid_ke_peak_step": steps[ke.index(peak)],

@@ -286,8 +286,12 @@ def machine_probe(lmp):
     the ratio of a probe run beside it to the one stored with them (the machine's speed varies
     by 2x between days here)"""
     bench = os.path.join(os.path.dirname(os.path.abspath(lmp)), "ib_kernel_bench")
-    if not os.path.exists(bench):
-        return None
+    return run_probe(bench) if os.path.exists(bench) else None
+
+
+def run_probe(bench):
+    """the probe with the binary bench (ib_kernel_bench 12 20 3): {"fluid_ms", "coupling_ms"}, or
+    None when it printed no such timings"""
     text = subprocess.run([bench, "12", "20", "3"], capture_output=True, text=True).stdout
     f = re.search(r"fluid step\s+([0-9.]+) ms", text)
     c = re.search(r"coupling\s+([0-9.]+) ms", text)
@@ -749,8 +753,9 @@ def materials_section(results, plt):
            "the inertial retraction by the sphere's terminal Reynolds number (fix lb/ibm reynolds "
            f"Re_A: the fit at Re <= 92, the inertial retraction at Re >= {INERTIAL_REYNOLDS:g}: "
            f"0.3 dx from d = {INERTIAL_RESOLVED_D} dx, so there the 0.3 dx runs are the "
-           "calibrated family, 0.3 + 0.25 (12 dx / d - 1) dx below); *stokes* (stokes_dN), the Stokes-flow fit at every Re (reynolds "
-           "0: what retraction calibrated was before the blend). re150 and re200 are probe "
+           f"calibrated family, 0.3 + 0.25 ({INERTIAL_RESOLVED_D} dx / d - 1) dx below); *stokes* "
+           "(stokes_dN), the Stokes-flow fit at every Re (reynolds 0: what retraction calibrated "
+           "was before the blend). re150 and re200 are probe "
            "spheres between Table 1's Reynolds numbers (densities 3241 and 4422 kg/m^3, the "
            "steel run). (native): lmp built with -march=native, about 3 times faster fluid; "
            "its costs are left off the front.", "",

@@ -403,9 +403,9 @@ void FixLbIbm::calibrate_retraction(double d_min, double d_max)
   ib_options_.retraction = fit.r_inf;
   ib_options_.retraction_slope = fit.c;
   // the sphere Reynolds number: above Stokes flow the calibrated retraction is blended towards
-  // the inertial retraction (ib/retraction.h). The reynolds keyword's (one for every sphere), else that of umax
-  // (the set-up report's largest expected speed) for each sphere's diameter; with neither, the
-  // Stokes fit as measured
+  // the inertial retraction (ib/retraction.h). The reynolds keyword's (one for every sphere),
+  // else that of umax (the set-up report's largest expected speed) for each sphere's diameter;
+  // with neither, the Stokes fit as measured
   ib_options_.reynolds = reynolds_ >= 0.0 ? reynolds_ : 0.0;
   ib_options_.reynolds_per_diameter =
       reynolds_ < 0.0 && umax_ > 0.0 ? umax_ * dx_ * rho_f_ / mu_ : 0.0;
@@ -444,11 +444,12 @@ std::string FixLbIbm::retraction_note(double r_min, double r_max) const
   if (!(re_hi > 0.0))
     return fmt::format("{}: {:.3f} to {:.3f} dx)", fit, ib_options_.retraction_of(r_max),
                        ib_options_.retraction_of(r_min));
-  return fmt::format("{}), blended towards {:.3f} to {:.3f} dx (the inertial retraction, 0.3 dx "
-                     "from d = 12 dx) by the sphere Reynolds number ({} {:.4g} to {:.4g}: weight "
+  return fmt::format("{}), blended towards {:.3f} to {:.3f} dx (the inertial retraction, {} dx "
+                     "from d = {} dx) by the sphere Reynolds number ({} {:.4g} to {:.4g}: weight "
                      "{:.3f} to {:.3f}): {:.3f} to {:.3f} dx",
                      fit, WETLB::IB::inertial_retraction(2.0 * r_max),
-                     WETLB::IB::inertial_retraction(2.0 * r_min),
+                     WETLB::IB::inertial_retraction(2.0 * r_min), WETLB::IB::kInertialRetraction,
+                     WETLB::IB::kInertialResolvedDiameter,
                      reynolds_ >= 0.0 ? "reynolds keyword" : "of umax", re_lo, re_hi,
                      WETLB::IB::stokes_weight(re_lo), WETLB::IB::stokes_weight(re_hi),
                      ib_options_.retraction_of(r_max), ib_options_.retraction_of(r_min));

@@ -61,8 +61,9 @@ namespace IB {
   // interface adds more drag and 0.3 dx leaves d = 8 dx 2.5-2.8 % slow (Re 200, steel, brass).
   //   r_in = 0.3 + kInertialRetractionSlope (12 dx / d - 1) dx   for d < 12 dx,
   // the slope fitted on the Re 200 probe at d = 8 dx alone (0.42 dx there: U -0.14 % from the
-  // d = 16 dx run; 0.3 dx: -2.8 %); checked on steel, brass and Re 200 at d = 6 and 10 dx
-  // (doc/speed_vs_error.md, materials).
+  // d = 16 dx run; 0.3 dx: -2.8 %). Not fitted: steel / brass 0.999 / 1.001 of Abraham's law at
+  // d = 8, Re 200 +0.62 % at d = 10; at d = 6 dx, below the calibrated range, it does not hold
+  // (Re 200 -7.0 %; doc/speed_vs_error.md, materials).
   inline constexpr double kInertialRetraction = 0.3;
   inline constexpr double kInertialResolvedDiameter = 12.0;
   inline constexpr double kInertialRetractionSlope = 0.25;
@@ -72,7 +73,8 @@ namespace IB {
     return kInertialRetraction + kInertialRetractionSlope * (kInertialResolvedDiameter / d - 1.0);
   }
 
-  // w of the blend at the sphere Reynolds number re (1: the Stokes calibration, 0: 0.3 dx)
+  // w of the blend at the sphere Reynolds number re (1: the Stokes calibration, 0: the inertial
+  // retraction)
   inline double stokes_weight(double re)
   {
     if (!(re > kStokesReynolds)) return 1.0;    // a NaN or no umax: the calibration as measured
