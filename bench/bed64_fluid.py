@@ -22,9 +22,10 @@ wet collision law), on one rank (--np, --res to change). Prints and (with --json
 1e-6 d, the fluid's kinetic energy at the end below 1e-6 of its peak, the mass drift below 1e-9);
 with --short (the ctest case lammps.bed64_fluid, 20000 steps = 0.92 s) the fluid's energy must only
 fall over the second half. The bounds are printed with the measured values. Measured, 20000 steps
-(bench/results/bed64_fluid_20000.txt): overlap 8.7e-15 R*, fluid KE 1.5e-7 of its peak and falling
-with an e-folding time of 0.09 s, creep 8.7e-10 d over the last quarter, mass drift 1.5e-13; 1e5
-steps (bench/results/bed64_fluid.txt): fluid KE 3.4e-8 of its peak, all bounds met.
+(bench/results/bed64_fluid_20000.txt): overlap 6.6e-15 R*, fluid KE 3.2e-8 of its peak and falling
+with an e-folding time of 0.10 s, creep 5.5e-9 d over the last quarter, mass drift 1.7e-13; 1e5
+steps (bench/results/bed64_fluid.txt): fluid KE 8.8e-11 of its peak and falling with an e-folding
+time of 0.69 s (the spheres neither move nor spin), all bounds met.
 """
 import argparse
 import json

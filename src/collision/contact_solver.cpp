@@ -121,6 +121,16 @@ namespace Collision {
       return found;
     }
 
+    // The shock-propagation pass counts a contact as approaching above this fraction of the
+    // solver's velocity tolerance (kRestingVelocityTolerance of the fastest surface speed): 100
+    // times inside the tolerance the contacts are counted unresolved with, far above the
+    // round-off of the impulses. With 0, the round-off its own plastic impacts leave (1e-24 m/s
+    // seen in bench/bed64_fluid.py) counted as approaching, and a level it had moved as one body
+    // and the bodies around it could go on approaching round after round of the collision fix
+    // (lammps.bed64: contacts left approaching after 50 rounds from step 64046 on). A resting
+    // sphere's drift velocity is left below it (unittest/lammps/inputs/in.resting_output).
+    constexpr double kShockTolerance = 1e-2;
+
     // contacts whose normal is closer to horizontal than this (|n . up| below it) join the bodies they
     // touch into one level of the shock-propagation pass: side-by-side neighbours are resolved together
     constexpr double kLateralContact = 0.5;
@@ -240,7 +250,15 @@ namespace Collision {
         // 2. still approaching: the level moves as one body (its momentum-weighted mean velocity, so
         // that no contact inside it approaches), projected onto the velocities at which no contact with
         // the walls or the levels below approaches. The normal approach velocity depends on the
-        // translational velocities alone, since ((R1 w1 + R2 w2) x n) . n = 0; spins are kept.
+        // translational velocities alone, since ((R1 w1 + R2 w2) x n) . n = 0. Moving as one
+        // body, the level does not spin: the spins are set to 0 (rotational energy is only taken
+        // out). Kept, the spins that the resting solve's friction had given its bodies, working
+        // against the relative motion that the common velocity takes away, were put back every
+        // step: a raft of touching spheres held so (bench/bed64_fluid.py, the third layer) spun at
+        // R |omega| 1.2e-4 m/s against the fluid's torque, which kept the fluid moving (test
+        // ContactSolver.ARowMovedAsOneBodyComesToRestWithoutSpin). The common velocity itself
+        // is rigid: a level of touching spheres can hang on the one that rests on the level
+        // below, or wedge between walls, where friction could not hold it.
         double mass = 0.0;
         Vec3 momentum = Vec3::Zero();
         double energy_before = 0.0;
@@ -277,6 +295,7 @@ namespace Collision {
         double energy_after = 0.0;
         for (int b : level_bodies[level]) {
           bodies[b].v = projected;
+          bodies[b].omega = Vec3::Zero();
           energy_after += bodies[b].kinetic_energy();
         }
         result.energy_dissipated += energy_before - energy_after;
@@ -492,10 +511,12 @@ namespace Collision {
       return result;
     }
     if (shock && count_active() > 0) {
+      const double shock_tolerance = kShockTolerance * tolerance;
       resting_contacts(bodies, contacts, dt, tolerance, result);
-      // what the passes left approaching, however slowly (they end at 1e-5 of the approach), goes
-      // to shock propagation, whose plastic impacts leave a column or a sphere on a wall exactly
-      // at rest. Only for bodies that rest on a wall through the network of contacts (a wall
+      // what the passes left approaching faster than kShockTolerance of the tolerance (they end
+      // at 1e-5 of the approach) goes to shock propagation, whose plastic impacts leave a column
+      // or a sphere on a wall at rest. Only for bodies that rest on a wall through the network
+      // of contacts (a wall
       // contact within the detection gap or with a resting impulse): the pass holds the levels
       // below as immovable, which for spheres pressed together in free fall (drafting, kissing)
       // would not conserve their momentum. Elsewhere what is left is counted as unresolved.
@@ -514,9 +535,9 @@ namespace Collision {
         if (!supported[c.body1]) continue;
         const Body &b2 = c.body2 >= 0 ? bodies[c.body2] : c.wall;
         left = left || needs_correction(c.gap, approach(c, bodies[c.body1], b2), dt,
-                                        c.model.gap_threshold, 0.0);
+                                        c.model.gap_threshold, shock_tolerance);
       }
-      if (left) shock_propagation(bodies, contacts, options, 0.0, result, &supported);
+      if (left) shock_propagation(bodies, contacts, options, shock_tolerance, result, &supported);
       result.unresolved = count_active();
     }
     return result;

@@ -101,7 +101,7 @@ namespace Collision {
     const std::vector<double> *heights = nullptr;    // heights[b] = x_b . up
     Vec3 up = Vec3::UnitZ();                         // against the load (gravity)
     double resting_velocity = 0.0;
-    int shock_sweeps = 4;    // plastic passes per level before projecting
+    int shock_sweeps = 4;    // plastic passes per level before it moves as one body
   };
 
   // Resolve all contacts by repeated impacts in the given (deterministic) order, Gauss-Seidel style:
@@ -120,8 +120,9 @@ namespace Collision {
   // (infinite mass) and so stay resolved, with plastic impacts (e = 0). Bodies side by side (joined by
   // contacts within 30 degrees of horizontal) form one level; a level still approaching after
   // shock_sweeps passes moves as one body, its velocity projected onto the set where no contact
-  // approaches (the frictionless plastic limit). It ends with no approaching contact, at the price of
-  // momentum given to the walls instead of the lower bodies for the slow approaches it resolves.
+  // approaches (the frictionless plastic limit), and its spins set to 0. It ends with no contact
+  // approaching faster than 1e-2 of the velocity tolerance, at the price of momentum given to the
+  // walls instead of the lower bodies for the slow approaches it resolves.
   SolveResult resolve_contacts(std::vector<Body> &bodies,
                                const std::vector<SolverContact> &contacts,
                                const SolverOptions &options);

@@ -318,6 +318,87 @@ TEST(ContactSolver, RestingPyramidInABoxDoesNotSpin)
   }
 }
 
+TEST(ContactSolver, ARowMovedAsOneBodyComesToRestWithoutSpin)
+{
+  // the third layer of bench/bed64_fluid.py in one row: four touching spheres along x between a
+  // wall (x = 0) and nothing, each over a heavy sphere of the layer below; the last one sits off
+  // centre in its hollow (contact normal 30 degrees from the vertical) within the detection gap,
+  // the others 1.05 detection gaps above theirs. Stepped under gravity with warm starts, the
+  // resting solve leaves the row approaching and the shock-propagation pass moves it as one body
+  // (the frictionless plastic limit). The friction of the resting solve had worked against the
+  // relative fall that the common velocity takes away; its spins were kept: R |omega| 0.28 g dt
+  // (f 0.1) and 0.67 g dt (f 0.3 and 1) in every step of the last 200, for ever (no contact took
+  // it back, and in the bed the fluid's torque balanced it at 1.2e-4 m/s: the fluid never came to
+  // rest), the row creeping by 5e-5 and 9e-5 R in its first 100 steps at f 0.3 and 1. Expected:
+  // over the last 200 of 1000 steps no spin (below 1e-9 g dt) and no motion (1e-9 R), no overlap.
+  // (Moved as one body, the row hangs on its one tilted support, the others 1.05 gaps above
+  // theirs, although statics let friction hold them only from f = 0.58 on: the common velocity
+  // is rigid.)
+  const double r = 0.5, g = 9.81, dt = 1e-3, threshold = 0.1;
+  const int n = 4, steps = 1000;
+  ImpactModel wet;
+  wet.law = RestitutionLaw::linear(10.0);
+  wet.mu = 1.0;
+  wet.gap_threshold = threshold;
+  for (double f : {0.1, 0.3, 1.0}) {
+    std::vector<Vec3> x;
+    for (int i = 0; i < n; i++) x.emplace_back(r + 2 * r * i, 0, 2.0);
+    const double tilt = M_PI / 6;
+    for (int i = 0; i < n; i++) {
+      const Vec3 normal = i == n - 1 ? Vec3(-std::sin(tilt), 0, std::cos(tilt)) : Vec3::UnitZ();
+      const double gap = i == n - 1 ? 0.5 * threshold : 1.05 * threshold;
+      x.push_back(x[i] - (2 * r + gap) * normal);
+    }
+    std::vector<Body> bodies;
+    for (int i = 0; i < 2 * n; i++)
+      bodies.push_back(Body::sphere(Vec3::Zero(), Vec3::Zero(), i < n ? 1.0 : 1e15, r));
+    std::vector<Vec3> warm, x_late;
+    double spin = 0.0, moved = 0.0, lowest = INFINITY;
+    int projections = 0;
+    for (int step = 0; step < steps; step++) {
+      for (int i = 0; i < n; i++) bodies[i].v.z() -= g * dt;
+      for (int i = n; i < 2 * n; i++) bodies[i] = Body::sphere(Vec3::Zero(), Vec3::Zero(), 1e15, r);
+      std::vector<double> heights;
+      for (const Vec3 &p : x) heights.push_back(p.z());
+      std::vector<SolverContact> contacts;
+      SolverContact wall;
+      wall.body1 = 0;
+      wall.body2 = -1;
+      wall.wall = Body::wall();
+      wall.contact = Contact{Vec3(-1, 0, 0), r, 0.9, f};
+      wall.gap = x[0].x() - r;
+      wall.model = wet;
+      contacts.push_back(wall);
+      for (int i = 0; i < 2 * n; i++)
+        for (int j = i + 1; j < 2 * n; j++)
+          if ((x[j] - x[i]).norm() < 2 * r + 2 * threshold)
+            contacts.push_back(pair_contact(i, j, x[i], x[j], r, r, 0.9, f, wet));
+      if (warm.size() == contacts.size())
+        for (std::size_t k = 0; k < contacts.size(); k++) contacts[k].warm_impulse = warm[k];
+      SolverOptions options;
+      options.dt = dt;
+      options.heights = &heights;
+      options.resting_velocity = 4 * g * dt;
+      const SolveResult res = resolve_contacts(bodies, contacts, options);
+      ASSERT_TRUE(res.converged()) << "f " << f << " step " << step;
+      warm = res.resting_impulse;
+      if (step < 100) projections += res.projections;
+      for (int i = 0; i < n; i++) x[i] += dt * bodies[i].v;
+      if (step == steps - 200) x_late = x;
+      if (step > steps - 200)
+        for (int i = 0; i < n; i++) {
+          spin = std::max(spin, r * bodies[i].omega.norm());
+          moved = std::max(moved, (x[i] - x_late[i]).norm());
+        }
+      for (int i = 0; i < n; i++) lowest = std::min(lowest, (x[i] - x[n + i]).norm() - 2 * r);
+    }
+    EXPECT_GT(projections, 0) << "f " << f << ": the case must take the pass's projection";
+    EXPECT_GE(lowest, 0.0) << "f " << f;
+    EXPECT_LT(spin, 1e-9 * g * dt) << "f " << f;
+    EXPECT_LT(moved, 1e-9 * r) << "f " << f;
+  }
+}
+
 TEST(ContactSolver, FastImpactsAreNotLeftToShockPropagation)
 {
   // a cradle at speed 1 with resting speed 1e-3: every impact is resolved by Gauss-Seidel passes with

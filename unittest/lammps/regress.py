@@ -77,6 +77,9 @@ def parse_thermo(text):
             rows = []
             i += 1
             while i < len(lines):
+                if lines[i].startswith("WARNING:"):
+                    i += 1    # LAMMPS prints warnings between the rows of a run: not its end
+                    continue
                 fields = lines[i].split()
                 if len(fields) != len(header):
                     break
