@@ -25,7 +25,9 @@ fall over the second half. The bounds are printed with the measured values. Meas
 (bench/results/bed64_fluid_20000.txt): overlap 6.6e-15 R*, fluid KE 3.2e-8 of its peak and falling
 with an e-folding time of 0.10 s, creep 5.5e-9 d over the last quarter, mass drift 1.7e-13; 1e5
 steps (bench/results/bed64_fluid.txt): fluid KE 8.8e-11 of its peak and falling with an e-folding
-time of 0.69 s (the spheres neither move nor spin), all bounds met.
+time of 0.69 s (the spheres neither move nor spin), all bounds met; 3e5 steps
+(bench/results/bed64_fluid_300000.txt): a sphere slides from some 1.5e5 steps on, creep and fluid
+energy fail their bounds (doc/fix_lb_ibm.rst, "Many contacts").
 """
 import argparse
 import json

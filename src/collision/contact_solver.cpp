@@ -125,10 +125,11 @@ namespace Collision {
     // solver's velocity tolerance (kRestingVelocityTolerance of the fastest surface speed): 100
     // times inside the tolerance the contacts are counted unresolved with, far above the
     // round-off of the impulses. With 0, the round-off its own plastic impacts leave (1e-24 m/s
-    // seen in bench/bed64_fluid.py) counted as approaching, and a level it had moved as one body
-    // and the bodies around it could go on approaching round after round of the collision fix
-    // (lammps.bed64: contacts left approaching after 50 rounds from step 64046 on). A resting
-    // sphere's drift velocity is left below it (unittest/lammps/inputs/in.resting_output).
+    // seen in bench/bed64_fluid.py) counted as approaching, and lammps.bed64 left contacts
+    // approaching after the collision fix's 50 rounds: 76 from step 64046 on while the spins of a
+    // level moved as one body were kept, 3 in the first 5000 steps with them set to 0; none in
+    // 1e5 steps with this. A resting sphere's drift velocity is left below it (2.3e-13 m/s in
+    // unittest/lammps/inputs/in.resting_output, beside a sphere landing at 0.5 m/s).
     constexpr double kShockTolerance = 1e-2;
 
     // contacts whose normal is closer to horizontal than this (|n . up| below it) join the bodies they
@@ -258,7 +259,9 @@ namespace Collision {
         // R |omega| 1.2e-4 m/s against the fluid's torque, which kept the fluid moving (test
         // ContactSolver.ARowMovedAsOneBodyComesToRestWithoutSpin). The common velocity itself
         // is rigid: a level of touching spheres can hang on the one that rests on the level
-        // below, or wedge between walls, where friction could not hold it.
+        // below, or wedge between walls, where friction could not hold it; and without the spins
+        // its contacts' friction holds it with, a level moved so in every step can slide (a
+        // sphere of bench/bed64_fluid.py at 5.9e-9 m/s after 1.5e5 steps; doc/fix_lb_ibm.rst).
         double mass = 0.0;
         Vec3 momentum = Vec3::Zero();
         double energy_before = 0.0;
@@ -516,10 +519,10 @@ namespace Collision {
       // what the passes left approaching faster than kShockTolerance of the tolerance (they end
       // at 1e-5 of the approach) goes to shock propagation, whose plastic impacts leave a column
       // or a sphere on a wall at rest. Only for bodies that rest on a wall through the network
-      // of contacts (a wall
-      // contact within the detection gap or with a resting impulse): the pass holds the levels
-      // below as immovable, which for spheres pressed together in free fall (drafting, kissing)
-      // would not conserve their momentum. Elsewhere what is left is counted as unresolved.
+      // of contacts (a wall contact within the detection gap or with a resting impulse): the pass
+      // holds the levels below as immovable, which for spheres pressed together in free fall
+      // (drafting, kissing) would not conserve their momentum. Elsewhere what is left is counted
+      // as unresolved.
       const int nbodies = static_cast<int>(bodies.size());
       std::vector<int> parent =
           join_bodies(nbodies, contacts, [](const SolverContact &) { return true; });
