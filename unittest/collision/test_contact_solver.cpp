@@ -331,9 +331,10 @@ TEST(ContactSolver, ARowMovedAsOneBodyComesToRestWithoutSpin)
   // it back, and in the bed the fluid's torque balanced it at 1.2e-4 m/s: the fluid never came to
   // rest), the row creeping by 5e-5 and 9e-5 R in its first 100 steps at f 0.3 and 1. Expected:
   // over the last 200 of 1000 steps no spin (below 1e-9 g dt) and no motion (1e-9 R), no overlap.
-  // (Moved as one body, the row hangs on its one tilted support, the others 1.05 gaps above
-  // theirs, although statics let friction hold them only from f = 0.58 on: the common velocity
-  // is rigid.)
+  // (Moved as one body, the row hangs on its one tilted support for 170-210 steps, the others
+  // 1.05 gaps above theirs, although statics let friction hold them only from f = 0.58 on: the
+  // common velocity is rigid. Then it comes down onto its supports at f 0.1 and 0.3 and jams
+  // 1.025 gaps above them at f 1.)
   const double r = 0.5, g = 9.81, dt = 1e-3, threshold = 0.1;
   const int n = 4, steps = 1000;
   ImpactModel wet;
