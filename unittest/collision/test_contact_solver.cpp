@@ -31,17 +31,24 @@ SolverContact pair_contact(int i, int j, const Vec3 &xi, const Vec3 &xj, double 
   return c;
 }
 
-SolverContact floor_contact(int i, const Vec3 &xi, double ri, double e_dry, double f,
-                            const ImpactModel &model)
+// sphere i and a wall at rest; normal from the sphere to the wall
+SolverContact wall_contact(int i, const Vec3 &normal, double gap, double ri, double e_dry,
+                           double f, const ImpactModel &model)
 {
   SolverContact c;
   c.body1 = i;
   c.body2 = -1;
   c.wall = Body::wall();
-  c.contact = Contact{Vec3(0, 0, -1), ri, e_dry, f};
-  c.gap = xi.z() - ri;
+  c.contact = Contact{normal, ri, e_dry, f};
+  c.gap = gap;
   c.model = model;
   return c;
+}
+
+SolverContact floor_contact(int i, const Vec3 &xi, double ri, double e_dry, double f,
+                            const ImpactModel &model)
+{
+  return wall_contact(i, Vec3(0, 0, -1), xi.z() - ri, ri, e_dry, f, model);
 }
 
 }    // namespace
@@ -259,15 +266,8 @@ TEST(ContactSolver, RestingPyramidInABoxDoesNotSpin)
   for (double f : {0.1, 0.3, 1.0}) {
     std::vector<Vec3> x = x0;
     std::vector<Body> bodies(5, Body::sphere(Vec3::Zero(), Vec3::Zero(), 1.0, r));
-    auto wall_contact = [&](int i, const Vec3 &normal, double gap) {
-      SolverContact c;
-      c.body1 = i;
-      c.body2 = -1;
-      c.wall = Body::wall();
-      c.contact = Contact{normal, r, 0.9, f};
-      c.gap = gap;
-      c.model = wet;
-      return c;
+    auto wall = [&](int i, const Vec3 &normal, double gap) {
+      return wall_contact(i, normal, gap, r, 0.9, f, wet);
     };
     double spin = 0.0, speed = 0.0, moved = 0.0;
     int most_sweeps = 0;
@@ -280,11 +280,11 @@ TEST(ContactSolver, RestingPyramidInABoxDoesNotSpin)
       for (int i = 0; i < 5; i++) {
         heights.push_back(x[i].z());
         if (i < 4) {
-          contacts.push_back(wall_contact(i, Vec3(0, 0, -1), x[i].z() - r));
-          contacts.push_back(x[i].x() < 2 * r ? wall_contact(i, Vec3(-1, 0, 0), x[i].x() - r)
-                                              : wall_contact(i, Vec3(1, 0, 0), 4 * r - r - x[i].x()));
-          contacts.push_back(x[i].y() < 2 * r ? wall_contact(i, Vec3(0, -1, 0), x[i].y() - r)
-                                              : wall_contact(i, Vec3(0, 1, 0), 4 * r - r - x[i].y()));
+          contacts.push_back(wall(i, Vec3(0, 0, -1), x[i].z() - r));
+          contacts.push_back(x[i].x() < 2 * r ? wall(i, Vec3(-1, 0, 0), x[i].x() - r)
+                                              : wall(i, Vec3(1, 0, 0), 4 * r - r - x[i].x()));
+          contacts.push_back(x[i].y() < 2 * r ? wall(i, Vec3(0, -1, 0), x[i].y() - r)
+                                              : wall(i, Vec3(0, 1, 0), 4 * r - r - x[i].y()));
         }
         for (int j = i + 1; j < 5; j++)
           if ((x[j] - x[i]).norm() < 2 * r * 1.01)
@@ -329,7 +329,7 @@ TEST(ContactSolver, ARowMovedAsOneBodyComesToRestWithoutSpin)
   // relative fall that the common velocity takes away; its spins were kept: R |omega| 0.28 g dt
   // (f 0.1) and 0.67 g dt (f 0.3 and 1) in every step of the last 200, for ever (no contact took
   // it back, and in the bed the fluid's torque balanced it at 1.2e-4 m/s: the fluid never came to
-  // rest), the row creeping by 5e-5 and 9e-5 R in its first 100 steps at f 0.3 and 1. Expected:
+  // rest), the row creeping by 1.0e-4 and 1.7e-4 R in its first 100 steps at f 0.3 and 1. Expected:
   // over the last 200 of 1000 steps no spin (below 1e-9 g dt) and no motion (1e-9 R), no overlap.
   // (Moved as one body, the row hangs on its one tilted support for 170-210 steps, the others
   // 1.05 gaps above theirs, although statics let friction hold them only from f = 0.58 on: the
@@ -361,15 +361,8 @@ TEST(ContactSolver, ARowMovedAsOneBodyComesToRestWithoutSpin)
       for (int i = n; i < 2 * n; i++) bodies[i] = Body::sphere(Vec3::Zero(), Vec3::Zero(), 1e15, r);
       std::vector<double> heights;
       for (const Vec3 &p : x) heights.push_back(p.z());
-      std::vector<SolverContact> contacts;
-      SolverContact wall;
-      wall.body1 = 0;
-      wall.body2 = -1;
-      wall.wall = Body::wall();
-      wall.contact = Contact{Vec3(-1, 0, 0), r, 0.9, f};
-      wall.gap = x[0].x() - r;
-      wall.model = wet;
-      contacts.push_back(wall);
+      std::vector<SolverContact> contacts = {
+          wall_contact(0, Vec3(-1, 0, 0), x[0].x() - r, r, 0.9, f, wet)};
       for (int i = 0; i < 2 * n; i++)
         for (int j = i + 1; j < 2 * n; j++)
           if ((x[j] - x[i]).norm() < 2 * r + 2 * threshold)
