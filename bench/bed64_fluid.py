@@ -21,13 +21,14 @@ wet collision law), on one rank (--np, --res to change). Prints and (with --json
 --check applies the bounds of issue 12 (overlap < 1e-3 R*, no creep over the last quarter beyond
 1e-6 d, the fluid's kinetic energy at the end below 1e-6 of its peak, the mass drift below 1e-9);
 with --short (the ctest case lammps.bed64_fluid, 20000 steps = 0.92 s) the fluid's energy must only
-fall over the second half. The bounds are printed with the measured values. Measured, 20000 steps
-(bench/results/bed64_fluid_20000.txt): overlap 6.6e-15 R*, fluid KE 3.2e-8 of its peak and falling
-with an e-folding time of 0.10 s, creep 5.5e-9 d over the last quarter, mass drift 1.7e-13; 1e5
-steps (bench/results/bed64_fluid.txt): fluid KE 8.8e-11 of its peak and falling with an e-folding
-time of 0.69 s (the spheres neither move nor spin), all bounds met; 3e5 steps
-(bench/results/bed64_fluid_300000.txt): a sphere slides from some 1.5e5 steps on, creep and fluid
-energy fail their bounds (doc/fix_lb_ibm.rst, "Many contacts").
+fall over the second half. The bounds are printed with the measured values. Measured (22 Dec,
+native build), 20000 steps (bench/results/bed64_fluid_20000.txt): overlap 4.4e-15 R*, fluid KE
+1.3e-7 of its peak and falling with an e-folding time of 0.10 s, creep 9e-10 d over the last
+quarter, mass drift 1.4e-13; 1e5 steps (bench/results/bed64_fluid.txt): fluid KE 6.8e-11 of its
+peak, e-folding 0.59 s, creep 1.3e-10 d; 3e5 steps (bench/results/bed64_fluid_300000.txt): creep
+7.4e-13 d, fluid KE 2.8e-19 J at the end (round-off), all bounds met. (The peak is the largest of
+the sampled rows: every steps/100.) Before the shock-propagation pass projected each sphere's own
+velocity a sphere slid from some 1.5e5 steps on (doc/fix_lb_ibm.rst, "Many contacts").
 """
 import argparse
 import json

@@ -158,6 +158,118 @@ namespace Collision {
       return parent;
     }
 
+    // The exact frictionless plastic projection of a level (shock_propagation, step 2): the
+    // velocities of its bodies closest to the given ones in the metric of the masses (the least
+    // kinetic energy of the change) at which no constraint a . (v_i - v_j) <= b is violated (j < 0:
+    // a wall or a body of a lower level, held fixed: its velocity is in b). Primal active-set
+    // method (Nocedal & Wright 2006, Sec. 16.5) in y_b = sqrt(m_b) v_b, started from a feasible
+    // point (the level moved as one body): each step solves the equality problem of the working
+    // set and moves towards it until a constraint blocks (which joins the set: it is independent
+    // of the set, since the step keeps the set's rows), and a constraint of the set whose
+    // multiplier is negative leaves it. Ends at the projection (every multiplier >= 0); returns
+    // false when it does not within kLevelSteps steps or the equations become singular (the
+    // caller keeps the feasible start).
+    struct LevelRow {
+      int i, j;      // indices into the level's bodies (j < 0: none)
+      Vec3 a;
+      double b;
+    };
+    constexpr int kLevelSteps = 400;
+    constexpr std::size_t kLevelBodies = 64;    // larger levels are moved as one body
+
+    bool project_level(const std::vector<double> &mass, const std::vector<Vec3> &target,
+                       const std::vector<LevelRow> &rows, std::vector<Vec3> &v)
+    {
+      const int n = static_cast<int>(mass.size()), m = static_cast<int>(rows.size());
+      std::vector<double> root(n);
+      for (int b = 0; b < n; b++) root[b] = std::sqrt(mass[b]);
+      // in y: x the point, p the target; a row's coefficients on its bodies a / sqrt(m)
+      std::vector<Vec3> x(n), p(n);
+      double scale = 0.0;
+      for (int b = 0; b < n; b++) {
+        x[b] = root[b] * v[b];
+        p[b] = root[b] * target[b];
+        scale = std::max(scale, std::max(x[b].norm(), p[b].norm()));
+      }
+      auto coefficient = [&](const LevelRow &r, int side) {
+        return side == 0 ? Vec3(r.a / root[r.i]) : Vec3(-r.a / root[r.j]);
+      };
+      auto row_dot = [&](const LevelRow &r, const std::vector<Vec3> &y) {
+        double d = coefficient(r, 0).dot(y[r.i]);
+        if (r.j >= 0) d += coefficient(r, 1).dot(y[r.j]);
+        return d;
+      };
+      const double eps = 1e-13 * (scale + 1e-300);
+      std::vector<int> set;
+      std::vector<char> in_set(m, 0);
+      std::vector<Vec3> goal(n), d(n);
+      for (int step = 0; step < kLevelSteps; step++) {
+        // the equality problem: goal = p - A_W^T lambda, A_W goal = b_W
+        const int w = static_cast<int>(set.size());
+        Eigen::VectorXd lambda(w);
+        if (w > 0) {
+          Eigen::MatrixXd g = Eigen::MatrixXd::Zero(w, w);
+          Eigen::VectorXd rhs(w);
+          for (int k = 0; k < w; k++) {
+            const LevelRow &rk = rows[set[k]];
+            rhs[k] = row_dot(rk, p) - rk.b;
+            for (int l = 0; l <= k; l++) {
+              const LevelRow &rl = rows[set[l]];
+              double value = 0.0;
+              const int bk[2] = {rk.i, rk.j}, bl[2] = {rl.i, rl.j};
+              for (int sk = 0; sk < 2; sk++)
+                for (int sl = 0; sl < 2; sl++)
+                  if (bk[sk] >= 0 && bk[sk] == bl[sl])
+                    value += coefficient(rk, sk).dot(coefficient(rl, sl));
+              g(k, l) = g(l, k) = value;
+            }
+          }
+          Eigen::LDLT<Eigen::MatrixXd> ldlt(g);
+          if (ldlt.info() != Eigen::Success) return false;
+          lambda = ldlt.solve(rhs);
+          if (!lambda.allFinite() || !(ldlt.rcond() > 1e-12)) return false;
+        }
+        goal = p;
+        for (int k = 0; k < w; k++) {
+          const LevelRow &r = rows[set[k]];
+          goal[r.i] -= lambda[k] * coefficient(r, 0);
+          if (r.j >= 0) goal[r.j] -= lambda[k] * coefficient(r, 1);
+        }
+        double size = 0.0;
+        for (int b = 0; b < n; b++) {
+          d[b] = goal[b] - x[b];
+          size = std::max(size, d[b].norm());
+        }
+        if (size <= eps) {
+          int worst = -1;
+          for (int k = 0; k < w; k++)
+            if (lambda[k] < 0.0 && (worst < 0 || lambda[k] < lambda[worst])) worst = k;
+          if (worst < 0) {
+            for (int b = 0; b < n; b++) v[b] = x[b] / root[b];
+            return true;
+          }
+          in_set[set[worst]] = 0;
+          set.erase(set.begin() + worst);
+          continue;
+        }
+        double alpha = 1.0;
+        int blocking = -1;
+        for (int k = 0; k < m; k++) {
+          if (in_set[k]) continue;
+          const double ad = row_dot(rows[k], d);
+          if (!(ad > 1e-14 * size)) continue;
+          const double t = std::max(0.0, (rows[k].b - row_dot(rows[k], x)) / ad);
+          if (t < alpha) alpha = t, blocking = k;
+        }
+        for (int b = 0; b < n; b++) x[b] += alpha * d[b];
+        if (blocking >= 0) {
+          set.push_back(blocking);
+          in_set[blocking] = 1;
+        }
+      }
+      return false;
+    }
+
     // supported (optional): per body, whether the pass may treat it (levels of other bodies are
     // left as they are)
     void shock_propagation(std::vector<Body> &bodies, const std::vector<SolverContact> &contacts,
@@ -248,20 +360,21 @@ namespace Collision {
         }
         if (!any) continue;
 
-        // 2. still approaching: the level moves as one body (its momentum-weighted mean velocity, so
-        // that no contact inside it approaches), projected onto the velocities at which no contact with
-        // the walls or the levels below approaches. The normal approach velocity depends on the
-        // translational velocities alone, since ((R1 w1 + R2 w2) x n) . n = 0. Moving as one
-        // body, the level does not spin: the spins are set to 0 (rotational energy is only taken
-        // out). Kept, the spins that the resting solve's friction had given its bodies, working
-        // against the relative motion that the common velocity takes away, were put back every
-        // step: a raft of touching spheres held so (bench/bed64_fluid.py, the third layer) spun at
-        // R |omega| 1.2e-4 m/s against the fluid's torque, which kept the fluid moving (test
-        // ContactSolver.ARowMovedAsOneBodyComesToRestWithoutSpin). The common velocity itself
-        // is rigid: a level of touching spheres can hang on the one that rests on the level
-        // below, or wedge between walls, where friction could not hold it; and without the spins
-        // its contacts' friction holds it with, a level moved so in every step can slide (a
-        // sphere of bench/bed64_fluid.py at 5.9e-9 m/s after 1.5e5 steps; doc/fix_lb_ibm.rst).
+        // 2. still approaching: the exact frictionless plastic projection of the level
+        // (project_level), the levels below held fixed. Its feasible start: the level moved as one
+        // body (its momentum-weighted mean velocity, so that no contact inside it approaches),
+        // projected onto the velocities at which no contact with the walls or the levels below
+        // approaches (the normal approach velocity depends on the translational velocities alone,
+        // since ((R1 w1 + R2 w2) x n) . n = 0). From there each body gets its own velocity, the
+        // nearest to the one it came with, and keeps its spin. The common velocity alone (what
+        // the pass did until then) is rigid: the spheres beside one that rests on the level
+        // below hung on it (bench/bed64_fluid.py: up to 0.8 dx above their detection gap), and the
+        // spins the resting solve's friction had given against the relative motion that the
+        // common velocity took away were put back every step (a raft of touching spheres spun at
+        // R |omega| 1.2e-4 m/s against the fluid's torque; test
+        // ContactSolver.ARowTheShockPassTakesComesToRestWithoutSpinOrHanging). A level of more
+        // than kLevelBodies bodies, or one whose projection fails, still moves as one body, its
+        // spins set to 0 (rotational energy is only taken out).
         double mass = 0.0;
         Vec3 momentum = Vec3::Zero();
         double energy_before = 0.0;
@@ -295,10 +408,49 @@ namespace Collision {
           for (double &b : bounds) b += 0.5 * tolerance;
           if (!project_onto_polyhedron(mean, normals, bounds, projected)) continue;
         }
+        // then each body of the level its own velocity: the exact frictionless projection from
+        // the common one, which lets the bodies beside a resting one fall onto their own supports
+        // and keeps the motion the resting solve's friction left wherever no contact needs a change
+        const std::vector<int> &members = level_bodies[level];
+        std::vector<int> local(nbodies, -1);
+        std::vector<double> masses;
+        std::vector<Vec3> given, relaxed;
+        for (int b : members) {
+          local[b] = static_cast<int>(masses.size());
+          masses.push_back(1.0 / bodies[b].inv_mass);
+          given.push_back(bodies[b].v);
+          relaxed.push_back(projected);
+        }
+        std::vector<LevelRow> level_rows;
+        for (int k : level_contacts[level]) {
+          const SolverContact &c = contacts[k];
+          const double bound = c.gap >= c.model.gap_threshold ? std::max(0.0, c.gap / dt) : 0.0;
+          if (movable(c.body1) && movable(c.body2)) {
+            // inside the level: n . (v1 - v2) <= bound, half a tolerance inside where the common
+            // velocity (0 here) allows (at gap / dt exactly round-off would leave an approach)
+            level_rows.push_back({local[c.body1], local[c.body2], c.contact.normal,
+                                  std::max(0.0, bound - 0.5 * tolerance)});
+            continue;
+          }
+          const int moving = movable(c.body1) ? c.body1 : c.body2;
+          const double sign = moving == c.body1 ? 1.0 : -1.0;
+          const Vec3 a = sign * c.contact.normal;
+          const Vec3 other = c.body2 < 0 ? c.wall.v
+                                         : bodies[moving == c.body1 ? c.body2 : c.body1].v;
+          level_rows.push_back({local[moving], -1, a,
+                                std::max(bound + a.dot(other) - 0.5 * tolerance,
+                                         a.dot(projected))});
+        }
+        const bool exact = members.size() <= kLevelBodies &&
+            project_level(masses, given, level_rows, relaxed);
         double energy_after = 0.0;
-        for (int b : level_bodies[level]) {
-          bodies[b].v = projected;
-          bodies[b].omega = Vec3::Zero();
+        for (int b : members) {
+          if (exact) {
+            bodies[b].v = relaxed[local[b]];
+          } else {
+            bodies[b].v = projected;
+            bodies[b].omega = Vec3::Zero();
+          }
           energy_after += bodies[b].kinetic_energy();
         }
         result.energy_dissipated += energy_before - energy_after;

@@ -119,8 +119,10 @@ namespace Collision {
   // up; each level is resolved against the walls and the levels below it, which are held fixed
   // (infinite mass) and so stay resolved, with plastic impacts (e = 0). Bodies side by side (joined by
   // contacts within 30 degrees of horizontal) form one level; a level still approaching after
-  // shock_sweeps passes moves as one body, its velocity projected onto the set where no contact
-  // approaches (the frictionless plastic limit), and its spins set to 0. It ends with no contact
+  // shock_sweeps passes gets the velocities nearest to its own (in the metric of the masses) at
+  // which no contact approaches, by an exact active-set projection started from the level moved
+  // as one body (the frictionless plastic limit; spins kept). A level of more than 64 bodies, or
+  // one whose projection fails, moves as one body with its spins set to 0. It ends with no contact
   // approaching faster than 1e-2 of the velocity tolerance, at the price of momentum given to the
   // walls instead of the lower bodies for the slow approaches it resolves.
   SolveResult resolve_contacts(std::vector<Body> &bodies,

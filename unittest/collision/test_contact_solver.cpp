@@ -318,23 +318,25 @@ TEST(ContactSolver, RestingPyramidInABoxDoesNotSpin)
   }
 }
 
-TEST(ContactSolver, ARowMovedAsOneBodyComesToRestWithoutSpin)
+TEST(ContactSolver, ARowTheShockPassTakesComesToRestWithoutSpinOrHanging)
 {
   // the third layer of bench/bed64_fluid.py in one row: four touching spheres along x between a
   // wall (x = 0) and nothing, each over a heavy sphere of the layer below; the last one sits off
   // centre in its hollow (contact normal 30 degrees from the vertical) within the detection gap,
   // the others 1.05 detection gaps above theirs. Stepped under gravity with warm starts, the
-  // resting solve leaves the row approaching and the shock-propagation pass moves it as one body
-  // (the frictionless plastic limit). The friction of the resting solve had worked against the
-  // relative fall that the common velocity takes away; its spins were kept: R |omega| 0.28 g dt
-  // (f 0.1) and 0.67 g dt (f 0.3 and 1) in every step of the last 200, for ever (no contact took
-  // it back, and in the bed the fluid's torque balanced it at 1.2e-4 m/s: the fluid never came to
-  // rest), the row creeping by 1.0e-4 and 1.7e-4 R in its first 100 steps at f 0.3 and 1. Expected:
-  // over the last 200 of 1000 steps no spin (below 1e-9 g dt) and no motion (1e-9 R), no overlap.
-  // (Moved as one body, the row hangs on its one tilted support for 170-210 steps, the others
-  // 1.05 gaps above theirs, although statics let friction hold them only from f = 0.58 on: the
-  // common velocity is rigid. Then it comes down onto its supports at f 0.1 and 0.3 and jams
-  // 1.025 gaps above them at f 1.)
+  // resting solve leaves the row approaching and the shock-propagation pass takes it. When it
+  // moved the row as one body (the frictionless plastic limit of a rigid row) and kept the spins
+  // the resting solve's friction had given against the relative fall that the common velocity
+  // took away: R |omega| 0.28 g dt (f 0.1) and 0.67 g dt (f 0.3 and 1) in every step of the last
+  // 200, for ever (in the bed the fluid's torque balanced it at 1.2e-4 m/s: the fluid never came to
+  // rest); with the spins set to 0, the row hung on its one tilted support for 170-210 steps, the
+  // others 1.05 gaps above theirs, although statics let friction hold them only from f = 0.58 on
+  // (the support presses the row against the wall with about 0.87 of a weight; the two spheres
+  // between neighbours need 2 f N above their weight). The pass now projects each body's own
+  // velocity (the exact frictionless projection of the level, from the common velocity): the row
+  // comes down onto its supports within 100 steps at f 0.1 and 0.3 (every sphere within the
+  // detection gap of its support) and stays 1.02 gaps up at f 1, held by friction. Expected: over
+  // the last 200 of 1000 steps no spin (below 1e-9 g dt) and no motion (1e-9 R), no overlap.
   const double r = 0.5, g = 9.81, dt = 1e-3, threshold = 0.1;
   const int n = 4, steps = 1000;
   ImpactModel wet;
@@ -387,6 +389,11 @@ TEST(ContactSolver, ARowMovedAsOneBodyComesToRestWithoutSpin)
       for (int i = 0; i < n; i++) lowest = std::min(lowest, (x[i] - x[n + i]).norm() - 2 * r);
     }
     EXPECT_GT(projections, 0) << "f " << f << ": the case must take the pass's projection";
+    if (f < 0.5) {
+      double highest = 0.0;
+      for (int i = 0; i < n; i++) highest = std::max(highest, (x[i] - x[n + i]).norm() - 2 * r);
+      EXPECT_LT(highest, threshold) << "f " << f << ": a sphere hangs above its support";
+    }
     EXPECT_GE(lowest, 0.0) << "f " << f;
     EXPECT_LT(spin, 1e-9 * g * dt) << "f " << f;
     EXPECT_LT(moved, 1e-9 * r) << "f " << f;
