@@ -335,8 +335,9 @@ TEST(ContactSolver, ARowTheShockPassTakesComesToRestWithoutSpinOrHanging)
   // between neighbours need 2 f N above their weight). The pass now projects each body's own
   // velocity (the exact frictionless projection of the level, from the common velocity): the row
   // comes down onto its supports within 100 steps at f 0.1 and 0.3 (every sphere within the
-  // detection gap of its support) and stays 1.02 gaps up at f 1, held by friction. Expected: over
-  // the last 200 of 1000 steps no spin (below 1e-9 g dt) and no motion (1e-9 R), no overlap.
+  // detection gap of its support; expected within 150) and stays 1.02 gaps up at f 1, held by
+  // friction. Expected: over the last 200 of 1000 steps no spin (below 1e-9 g dt) and no motion
+  // (1e-9 R), no overlap.
   const double r = 0.5, g = 9.81, dt = 1e-3, threshold = 0.1;
   const int n = 4, steps = 1000;
   ImpactModel wet;
@@ -357,7 +358,7 @@ TEST(ContactSolver, ARowTheShockPassTakesComesToRestWithoutSpinOrHanging)
       bodies.push_back(Body::sphere(Vec3::Zero(), Vec3::Zero(), i < n ? 1.0 : 1e15, r));
     std::vector<Vec3> warm, x_late;
     double spin = 0.0, moved = 0.0, lowest = INFINITY;
-    int projections = 0;
+    int projections = 0, landed = -1;    // the first step with every sphere on its support
     for (int step = 0; step < steps; step++) {
       for (int i = 0; i < n; i++) bodies[i].v.z() -= g * dt;
       for (int i = n; i < 2 * n; i++) bodies[i] = Body::sphere(Vec3::Zero(), Vec3::Zero(), 1e15, r);
@@ -386,13 +387,17 @@ TEST(ContactSolver, ARowTheShockPassTakesComesToRestWithoutSpinOrHanging)
           spin = std::max(spin, r * bodies[i].omega.norm());
           moved = std::max(moved, (x[i] - x_late[i]).norm());
         }
-      for (int i = 0; i < n; i++) lowest = std::min(lowest, (x[i] - x[n + i]).norm() - 2 * r);
+      double highest = 0.0;
+      for (int i = 0; i < n; i++) {
+        lowest = std::min(lowest, (x[i] - x[n + i]).norm() - 2 * r);
+        highest = std::max(highest, (x[i] - x[n + i]).norm() - 2 * r);
+      }
+      if (landed < 0 && highest < threshold) landed = step;
     }
     EXPECT_GT(projections, 0) << "f " << f << ": the case must take the pass's projection";
     if (f < 0.5) {
-      double highest = 0.0;
-      for (int i = 0; i < n; i++) highest = std::max(highest, (x[i] - x[n + i]).norm() - 2 * r);
-      EXPECT_LT(highest, threshold) << "f " << f << ": a sphere hangs above its support";
+      EXPECT_GE(landed, 0) << "f " << f << ": a sphere hangs above its support";
+      EXPECT_LE(landed, 150) << "f " << f << ": a sphere hung above its support";
     }
     EXPECT_GE(lowest, 0.0) << "f " << f;
     EXPECT_LT(spin, 1e-9 * g * dt) << "f " << f;
