@@ -384,21 +384,42 @@ namespace Collision {
           energy_before += bodies[b].kinetic_energy();
         }
         const Vec3 mean = momentum / mass;
+        // the level's bodies numbered for project_level
+        const std::vector<int> &members = level_bodies[level];
+        std::vector<int> local(nbodies, -1);
+        std::vector<double> masses;
+        std::vector<Vec3> given;
+        for (int b : members) {
+          local[b] = static_cast<int>(masses.size());
+          masses.push_back(1.0 / bodies[b].inv_mass);
+          given.push_back(bodies[b].v);
+        }
+        // the contacts' constraints: with the walls and the levels below for the common velocity
+        // (normals, bounds), and all of them for each body's own (level_rows)
         std::vector<Vec3> normals;
         std::vector<double> bounds;
+        std::vector<LevelRow> level_rows;
         for (int k : level_contacts[level]) {
           const SolverContact &c = contacts[k];
-          if (movable(c.body1) && movable(c.body2)) continue;    // inside the level: moves with it
+          const double bound = c.gap >= c.model.gap_threshold ? std::max(0.0, c.gap / dt) : 0.0;
+          if (movable(c.body1) && movable(c.body2)) {
+            // inside the level, n . (v1 - v2) <= bound: the common velocity meets it (0 here);
+            // half a tolerance inside where that allows (at gap / dt exactly round-off would
+            // leave an approach)
+            level_rows.push_back({local[c.body1], local[c.body2], c.contact.normal,
+                                  std::max(0.0, bound - 0.5 * tolerance)});
+            continue;
+          }
           const int moving = movable(c.body1) ? c.body1 : c.body2;
           // C0 = n . (v1 - v2) <= bound, as a . v_level <= b
           const double sign = moving == c.body1 ? 1.0 : -1.0;
           const Vec3 a = sign * c.contact.normal;
           const Vec3 other = c.body2 < 0 ? c.wall.v
                                          : bodies[moving == c.body1 ? c.body2 : c.body1].v;
-          const double bound = c.gap >= c.model.gap_threshold ? std::max(0.0, c.gap / dt) : 0.0;
           normals.push_back(a);
           // half a tolerance inside, so that round-off cannot leave the contact approaching
           bounds.push_back(bound + a.dot(other) - 0.5 * tolerance);
+          level_rows.push_back({local[moving], -1, a, bounds.back()});
         }
         Vec3 projected = Vec3::Zero();
         if (!project_onto_polyhedron(mean, normals, bounds, projected)) {
@@ -411,36 +432,10 @@ namespace Collision {
         // then each body of the level its own velocity: the exact frictionless projection from
         // the common one, which lets the bodies beside a resting one fall onto their own supports
         // and keeps the motion the resting solve's friction left wherever no contact needs a change
-        const std::vector<int> &members = level_bodies[level];
-        std::vector<int> local(nbodies, -1);
-        std::vector<double> masses;
-        std::vector<Vec3> given, relaxed;
-        for (int b : members) {
-          local[b] = static_cast<int>(masses.size());
-          masses.push_back(1.0 / bodies[b].inv_mass);
-          given.push_back(bodies[b].v);
-          relaxed.push_back(projected);
-        }
-        std::vector<LevelRow> level_rows;
-        for (int k : level_contacts[level]) {
-          const SolverContact &c = contacts[k];
-          const double bound = c.gap >= c.model.gap_threshold ? std::max(0.0, c.gap / dt) : 0.0;
-          if (movable(c.body1) && movable(c.body2)) {
-            // inside the level: n . (v1 - v2) <= bound, half a tolerance inside where the common
-            // velocity (0 here) allows (at gap / dt exactly round-off would leave an approach)
-            level_rows.push_back({local[c.body1], local[c.body2], c.contact.normal,
-                                  std::max(0.0, bound - 0.5 * tolerance)});
-            continue;
-          }
-          const int moving = movable(c.body1) ? c.body1 : c.body2;
-          const double sign = moving == c.body1 ? 1.0 : -1.0;
-          const Vec3 a = sign * c.contact.normal;
-          const Vec3 other = c.body2 < 0 ? c.wall.v
-                                         : bodies[moving == c.body1 ? c.body2 : c.body1].v;
-          level_rows.push_back({local[moving], -1, a,
-                                std::max(bound + a.dot(other) - 0.5 * tolerance,
-                                         a.dot(projected))});
-        }
+        // (a bound the common velocity met only without its margin is taken as it met it)
+        for (LevelRow &r : level_rows)
+          if (r.j < 0) r.b = std::max(r.b, r.a.dot(projected));
+        std::vector<Vec3> relaxed(members.size(), projected);
         const bool exact = members.size() <= kLevelBodies &&
             project_level(masses, given, level_rows, relaxed);
         double energy_after = 0.0;

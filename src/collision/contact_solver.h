@@ -79,7 +79,7 @@ namespace Collision {
     // per contact, the impulse on body 2 of the resting-contact solve (warm_impulse of the next
     // step); empty when it was not needed
     std::vector<Vec3> resting_impulse;
-    int projections = 0;                    // bodies whose velocity the pass projected (see below)
+    int projections = 0;                    // levels whose velocities the pass projected (see below)
     int unresolved = 0;                     // contacts still needing correction at the end
     double energy_dissipated = 0.0;
     bool converged() const { return unresolved == 0; }
