@@ -15,7 +15,9 @@ option(WETLB_SANITIZE "Instrument every target with AddressSanitizer and Undefin
 (any report aborts: -fno-sanitize-recover); for the tests, not for production" OFF)
 # -O1 (over the build type's and the kernels' -O3): instrumented -O3 of the Eigen-heavy kernels
 # compiles several times slower for no more findings
-set(WETLB_OPT -O3)
+# -fno-math-errno: std::sqrt need not set errno (no argument of the kernels is negative), so that
+# loops of square roots vectorize (IEEE square roots in every lane: the same bits)
+set(WETLB_OPT -O3 -fno-math-errno)
 if(WETLB_SANITIZE)
   set(WETLB_OPT -O1)
   add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all

@@ -21,6 +21,7 @@ namespace IB {
     // the inner-fluid sums take the nodes within R + kHalfDiagonal + kInnerMargin of the centre:
     // every node with alpha > 0, whatever the rounding of the local centre (a ball's rows hold them)
     constexpr double kInnerMargin = 1e-6;
+    typedef double Lanes4 __attribute__((vector_size(4 * sizeof(double))));
 
     void cross(const double a[3], const double b[3], double out[3])
     {
@@ -30,22 +31,38 @@ namespace IB {
     }
   }    // namespace
 
+  // Solid fraction of the cells of n nodes of a row, at offsets (dx[i], dy, dz) from the centre:
+  // the level-set estimate of Kempe & Froehlich (2012), sum_corners -phi H(-phi) / sum_corners
+  // |phi| with phi = |corner - centre| - R; 1 (0) for a node farther than half the cell diagonal
+  // inside (outside) the surface. Without branches, so that the compiler takes several nodes per
+  // instruction.
+  void solid_fractions(int n, const double *dx, double dy, double dz, double radius, double *alpha)
+  {
+    const double lo = radius - kHalfDiagonal, hi = radius + kHalfDiagonal;
+    for (int i = 0; i < n; i++) {
+      const double d[3] = {dx[i], dy, dz};
+      const double dist = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      double inside = 0.0, total = 0.0;
+      for (int c = 0; c < 8; c++) {
+        const double x = -d[0] + ((c & 1) ? 0.5 : -0.5);
+        const double y = -d[1] + ((c & 2) ? 0.5 : -0.5);
+        const double z = -d[2] + ((c & 4) ? 0.5 : -0.5);
+        const double phi = std::sqrt(x * x + y * y + z * z) - radius;
+        inside -= phi < 0.0 ? phi : 0.0;    // x - 0 = x: as adding only the negative ones
+        total += std::fabs(phi);
+      }
+      const double a = total > 0.0 ? inside / (total > 0.0 ? total : 1.0) : 0.5;
+      alpha[i] = dist <= lo ? 1.0 : dist >= hi ? 0.0 : a;
+    }
+  }
+
+  // one node: the row form, so that every caller gets the same bits (the compiler may contract
+  // the products of a loop it vectorizes differently from those of a scalar function)
   double solid_fraction(const double d[3], double radius)
   {
-    const double dist = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    if (dist <= radius - kHalfDiagonal) return 1.0;
-    if (dist >= radius + kHalfDiagonal) return 0.0;
-    double inside = 0.0, total = 0.0;
-    for (int c = 0; c < 8; c++) {
-      // corner relative to the centre: node - centre + (+-1/2, +-1/2, +-1/2)
-      const double x = -d[0] + ((c & 1) ? 0.5 : -0.5);
-      const double y = -d[1] + ((c & 2) ? 0.5 : -0.5);
-      const double z = -d[2] + ((c & 4) ? 0.5 : -0.5);
-      const double phi = std::sqrt(x * x + y * y + z * z) - radius;
-      if (phi < 0.0) inside -= phi;
-      total += std::fabs(phi);
-    }
-    return total > 0.0 ? inside / total : 0.5;
+    double alpha;
+    solid_fractions(1, d, d[1], d[2], radius, &alpha);
+    return alpha;
   }
 
   Coupler::Coupler(const int global_n[3], const bool periodic[3], const int lo[3], const int n[3],
@@ -108,6 +125,7 @@ namespace IB {
                             {ranges[0][x].first, ranges[1][y].first, ranges[2][z].first},
                             {ranges[0][x].second, ranges[1][y].second, ranges[2][z].second},
                             {shifts[0][x], shifts[1][y], shifts[2][z]},
+                            0.0,
                             0.0});
   }
 
@@ -124,6 +142,30 @@ namespace IB {
       i0 = std::max(i0, static_cast<int>(std::floor(b.centre[0] - half - 0.5)));
       i1 = std::min(i1, static_cast<int>(std::ceil(b.centre[0] + half - 0.5)) + 1);
     }
+    return i0 < i1;
+  }
+
+  // The nodes of box b's row (j, k) that begin loads: those within the kernel's half-width s
+  // along every axis of a point of the ball of radius b.reach (a marker's stencil reaches no
+  // farther), and those within b.inner of the centre (the cells the sphere touches, for the
+  // inner-fluid sums). All of the row if the box has no centre.
+  bool Coupler::load_range(const Box &b, double support, int j, int k, int &i0, int &i1)
+  {
+    i0 = b.lo[0], i1 = b.hi[0];
+    const bool whole = !(std::isfinite(b.centre[0]) && std::isfinite(b.centre[1]) &&
+                         std::isfinite(b.centre[2]));
+    if (whole) return i0 < i1;
+    const double dy = j + 0.5 - b.centre[1], dz = k + 0.5 - b.centre[2];
+    double half = -1.0;
+    const double left = b.inner * b.inner - dy * dy - dz * dz;
+    if (left >= 0.0) half = std::sqrt(left);
+    const double ey = std::max(std::fabs(dy) - support, 0.0);
+    const double ez = std::max(std::fabs(dz) - support, 0.0);
+    const double stencil = b.reach * b.reach - ey * ey - ez * ez;
+    if (stencil >= 0.0) half = std::max(half, support + std::sqrt(stencil));
+    if (half < 0.0) return false;
+    i0 = std::max(i0, static_cast<int>(std::floor(b.centre[0] - half - 0.5)));
+    i1 = std::min(i1, static_cast<int>(std::ceil(b.centre[0] + half - 0.5)) + 1);
     return i0 < i1;
   }
 
@@ -162,29 +204,47 @@ namespace IB {
         face_needed_[d][side] = needed;
       }
 
-    // the rows of the balls: the nodes that any kernel of a box's markers reaches
-    // (R - r_d + w sqrt(3)) or any cell inside the sphere touches
+    // the rows of the balls: the nodes that any kernel of a box's markers reaches (within the
+    // half-width w along each axis of the marker sphere R - r_d) or any cell inside the sphere
+    // touches (load_range)
     rows_.clear();
+    const double support = kernel_support(options_.kernel);
     for (std::size_t bi = 0; bi < boxes_.size(); bi++) {
       Box &b = boxes_[bi];
       const Sphere &sp = spheres[b.sphere];
-      b.ball = std::max(sp.radius - options_.retraction_of(sp.radius) +
-                            kernel_support(options_.kernel) * std::sqrt(3.0),
-                        sp.radius + kHalfDiagonal + kInnerMargin) +
-          1e-9;
+      b.reach = sp.radius - options_.retraction_of(sp.radius) + 1e-9;
+      b.inner = sp.radius + kHalfDiagonal + kInnerMargin + 1e-9;
       for (int k = b.lo[2]; k < b.hi[2]; k++)
         for (int j = b.lo[1]; j < b.hi[1]; j++) {
           int i0, i1;
-          if (ball_range(b, b.ball, j, k, i0, i1))
+          if (load_range(b, support, j, k, i0, i1))
             rows_.push_back({static_cast<int>(bi), j, k, i0, i1});
         }
     }
     // in memory order (planes, then rows, then along the row): the 19 population streams, the
     // window and the force field are then read and written forwards, as the hardware prefetchers
-    // follow them (every use of rows_ below is independent of their order)
-    std::sort(rows_.begin(), rows_.end(), [](const Row &a, const Row &b) {
-      return a.k != b.k ? a.k < b.k : a.j != b.j ? a.j < b.j : a.i0 < b.i0;
-    });
+    // follow them (every use of rows_ below is independent of their order). A counting sort by
+    // (k, j): the rows of one (j, k) stay in the order of their boxes.
+    {
+      const std::size_t ny = n_[1], keys = ny * n_[2];
+      row_start_.assign(keys + 1, 0);
+      for (const Row &r : rows_) row_start_[r.j + ny * r.k + 1]++;
+      for (std::size_t key = 0; key < keys; key++) row_start_[key + 1] += row_start_[key];
+      sorted_rows_.resize(rows_.size());
+      for (const Row &r : rows_) sorted_rows_[row_start_[r.j + ny * r.k]++] = r;
+      rows_.swap(sorted_rows_);
+    }
+    // the rows of each sphere (in memory order), for store_sphere
+    first_row_.assign(spheres.size() + 1, 0);
+    for (const Row &r : rows_) first_row_[boxes_[r.box].sphere + 1]++;
+    for (std::size_t sp = 0; sp < spheres.size(); sp++) first_row_[sp + 1] += first_row_[sp];
+    sphere_rows_.resize(rows_.size());
+    {
+      std::vector<std::size_t> next(first_row_.begin(), first_row_.end() - 1);
+      for (std::size_t n = 0; n < rows_.size(); n++)
+        sphere_rows_[next[boxes_[rows_[n].box].sphere]++] = n;
+    }
+    stored_.assign(spheres.size(), 0);
     // u* from the streamed populations at the nodes of the rows (a row that meets a ball can get
     // a force, and the kernel reads the field there), the force lanes of the records cleared for
     // the spreading; the populations and records of the rows ahead prefetched (short rows of 19
@@ -196,6 +256,8 @@ namespace IB {
     const std::uint32_t stamp = stamp_ << kClaimBits;
     // more spheres than a claim can name: none counts as isolated
     if (spheres.size() > kClaimMask) std::fill(isolated_.begin(), isolated_.end(), 0);
+    // lanes 0 .. 2: F_ext / 2 (exact), lane 3: the 1 / 2 of 1 / (2 rho)
+    const Lanes4 half_force = {0.5 * force_ext[0], 0.5 * force_ext[1], 0.5 * force_ext[2], 0.5};
     constexpr std::size_t kAhead = 2;    // rows prefetched ahead
     for (std::size_t r = 0; r < std::min(kAhead, rows_.size()); r++)
       grid.prefetch_incoming_span(rows_[r].i0, rows_[r].i1, rows_[r].j, rows_[r].k);
@@ -211,23 +273,31 @@ namespace IB {
       const Row &row = rows_[r];
       const int i0 = row.i0, i1 = row.i1, j = row.j, k = row.k, sphere = boxes_[row.box].sphere;
       const std::uint32_t mine = stamp | (static_cast<std::uint32_t>(sphere) & kClaimMask);
-      span_rho_.resize(i1 - i0);
-      span_mom_.resize(3 * (i1 - i0));
+      const int count = i1 - i0;
+      span_rho_.resize(count);
+      // one spare value: the last node's momentum is read as four lanes (the fourth replaced)
+      span_mom_.resize(3 * count + 1);
       grid.incoming_moments_span(i0, i1, j, k, span_rho_.data(), span_mom_.data());
       const std::size_t w0 = windex(i0, j, k);
-      double *record = &window_[kRecord * w0];
       std::uint32_t *claim = &claim_[w0];
-      for (int i = i0; i < i1; i++, record += kRecord, claim++) {
-        if ((*claim & ~kClaimMask) == stamp && *claim != mine)
-          isolated_[sphere] = isolated_[*claim & kClaimMask] = 0;
-        *claim = mine;
-        const double rho = span_rho_[i - i0];
-        for (int d = 0; d < 3; d++) {
-          record[kU + d] = (span_mom_[3 * (i - i0) + d] + 0.5 * force_ext[d]) / rho;
-          record[kF + d] = 0.0;
-        }
-        record[kHalfInvRho] = 0.5 / rho;
-        record[kRho] = rho;
+      for (int i = 0; i < count; i++) {
+        if ((claim[i] & ~kClaimMask) == stamp && claim[i] != mine)
+          isolated_[sphere] = isolated_[claim[i] & kClaimMask] = 0;
+        claim[i] = mine;
+      }
+      // the record of a node as two 4-lane vectors: {(m + F_ext / 2) / rho, 1 / (2 rho)} by one
+      // division of lanes (each lane the division of the scalar form, so the same bits), and
+      // {0, 0, 0, rho} (Lane)
+      double *record = &window_[kRecord * w0];
+      for (int i = 0; i < count; i++, record += kRecord) {
+        const double rho = span_rho_[i];
+        Lanes4 m;
+        std::memcpy(&m, &span_mom_[3 * i], sizeof m);
+        m[3] = 0.0;
+        const Lanes4 top = (m + half_force) / rho;
+        const Lanes4 bottom = {0.0, 0.0, 0.0, rho};
+        std::memcpy(record + kU, &top, sizeof top);
+        std::memcpy(record + kF, &bottom, sizeof bottom);
       }
     }
 
@@ -270,26 +340,49 @@ namespace IB {
       if (found == directions_.end())
         found = directions_.emplace(count, unit_sphere_markers(count)).first;
       const std::vector<Point> &dirs = found->second;
+      // the markers' positions, first stencil points, and the kernel weights of all their
+      // stencils at once (phi_lanes, several per instruction)
+      stencil_x_.resize(3 * count);
+      stencil_first_.resize(3 * count);
+      stencil_r_.resize(3 * P * count);
+      stencil_w_.resize(3 * P * count);
+      // (the offsets from the centre first, then the positions, as two loops: the sum not
+      // contracted with the product into one rounding, as the markers' r are stored)
+      for (int m = 0; m < count; m++)
+        for (int d = 0; d < 3; d++) stencil_x_[3 * m + d] = rm * dirs[m][d];
+      for (int m = 0; m < count; m++)
+        for (int d = 0; d < 3; d++) {
+          const double x = sp.x[d] + stencil_x_[3 * m + d];
+          const long g0 = options_.kernel == DeltaKernel::Roma3
+              ? round_half_away(x - 0.5) - 1
+              : static_cast<long>(std::floor(x - 0.5)) - 1;
+          stencil_x_[3 * m + d] = x;
+          stencil_first_[3 * m + d] = g0;
+          for (int p = 0; p < P; p++) stencil_r_[P * (3 * m + d) + p] = x - ((g0 + p) + 0.5);
+        }
+      phi_lanes(options_.kernel, 3 * P * count, stencil_r_.data(), stencil_w_.data());
       for (int m = 0; m < count; m++) {
         if (markers_.size() == markers_.capacity()) markers_.reserve(2 * markers_.size() + 64);
         markers_.emplace_back();
         Marker &mk = markers_.back();
-        bool touches = true, home = true;
-        double x[3];
-        for (int d = 0; d < 3; d++) {
-          mk.r[d] = rm * dirs[m][d];
-          x[d] = sp.x[d] + mk.r[d];
-        }
+        bool touches = true, home = true, full = true;
+        const double *x = &stencil_x_[3 * m];
+        for (int d = 0; d < 3; d++) mk.r[d] = rm * dirs[m][d];
         for (int d = 0; d < 3 && touches; d++) {
-          const long g0 = options_.kernel == DeltaKernel::Roma3
-              ? round_half_away(x[d] - 0.5) - 1
-              : static_cast<long>(std::floor(x[d] - 0.5)) - 1;
+          const long g0 = stencil_first_[3 * m + d];
           bool any = false;
           unsigned wmask = 0, omask = 0;
+          // the stencil inside the lattice and, unshifted by a period, inside the window: the
+          // indices of window_index and own_index without their periodic reductions
+          const long l0 = g0 - lo_[d];
+          const bool plain = g0 >= 0 && g0 + P <= global_[d] && l0 >= -halo_ &&
+              l0 + P <= n_[d] + halo_;
           for (int p = 0; p < P; p++) {
             const long g = g0 + p;
-            const double w = phi(options_.kernel, x[d] - (g + 0.5));
-            const int wi = window_index(d, g), oi = own_index(d, g);
+            const double w = stencil_w_[P * (3 * m + d) + p];
+            const int l = static_cast<int>(l0) + p;
+            const int wi = plain ? l + halo_ : window_index(d, g);
+            const int oi = plain ? (l >= 0 && l < n_[d] ? l : -1) : own_index(d, g);
             mk.weight[d][p] = w;
             mk.window[d][p] = wi >= 0 ? wi * stride[d] : 0;
             mk.own[d][p] = oi >= 0 ? (oi + halo_) * stride[d] : 0;
@@ -307,6 +400,7 @@ namespace IB {
           for (int p = 0; p < P; p++) contained &= mk.window[d][p] == mk.own[d][p];
           touches = any;
           home &= own_index(d, static_cast<long>(std::floor(x[d]))) >= 0;
+          full &= wmask == kFull && omask == kFull;
         }
         if (!touches) {
           markers_.pop_back();
@@ -315,6 +409,7 @@ namespace IB {
         mk.sphere = static_cast<int>(s);
         mk.dv = dv;
         mk.home = home;
+        mk.full = full;
         double wr[3];
         cross(sp.omega, mk.r, wr);
         for (int d = 0; d < 3; d++) {
@@ -500,8 +595,28 @@ namespace IB {
     auto has = [](unsigned char mask, int p) { return (mask >> p & 1u) != 0; };
     // interpolate the velocity of the last pass to a marker
     const double *window = window_.data();
+    // A marker whose stencil has a node at every point (the common case: no wall within reach)
+    // takes a path without the tests, as straight-line code that the core overlaps with the next
+    // marker's: the same terms in the same order, so the same bits.
     auto interpolate = [&](Marker &mk) {
       Lanes U = {0.0, 0.0, 0.0, 0.0};
+      if (mk.full) {
+#pragma GCC unroll 4
+        for (int c = 0; c < P; c++) {
+          const double *plane = window + mk.window[2][c];
+#pragma GCC unroll 4
+          for (int b = 0; b < P; b++) {
+            const double wbc = mk.weight[2][c] * mk.weight[1][b];
+            const double *row = plane + mk.window[1][b];
+#pragma GCC unroll 4
+            for (int a = 0; a < P; a++) {
+              Lanes u;
+              std::memcpy(&u, row + mk.window[0][a], kLanes);
+              U += (wbc * mk.weight[0][a]) * u;
+            }
+          }
+        }
+      } else
       for (int c = 0; c < P; c++) {
         if (!has(mk.wmask[2], c)) continue;
         const double *plane = window + mk.window[2][c];
@@ -532,6 +647,31 @@ namespace IB {
       Lanes df;    // the fourth lane zero
       std::memcpy(&df, mk.dforce, kLanes);
       const double dv = mk.dv;
+      if (mk.full) {
+#pragma GCC unroll 4
+        for (int c = 0; c < P; c++) {
+          double *plane = records + mk.own[2][c];
+#pragma GCC unroll 4
+          for (int b = 0; b < P; b++) {
+            const double wbc = mk.weight[2][c] * mk.weight[1][b] * dv;
+            double *row = plane + mk.own[1][b];
+#pragma GCC unroll 4
+            for (int a = 0; a < P; a++) {
+              double *record = row + mk.own[0][a];
+              const Lanes g = (wbc * mk.weight[0][a]) * df;
+              const double hr = record[kHalfInvRho];
+              Lanes u, f;
+              std::memcpy(&u, record + kU, kLanes);
+              std::memcpy(&f, record + kF, kLanes);
+              u += g * hr;
+              f += g;
+              std::memcpy(record + kU, &u, kLanes);
+              std::memcpy(record + kF, &f, kLanes);
+            }
+          }
+        }
+        return;
+      }
       for (int c = 0; c < P; c++) {
         if (!has(mk.omask[2], c)) continue;
         double *plane = records + mk.own[2][c];
@@ -572,12 +712,14 @@ namespace IB {
     if (pass_ == 0) {
       for (std::size_t s = 0; s < ns; s++) {
         if (!contained_[s]) continue;
+        prefetch_sphere(s);
         for (int it = 0; it < options_.iterations; it++) {
           slip_max = 0.0;
           interpolate_sphere(s);
           spread_sphere(s);
           slip_contained_ = std::max(slip_contained_, slip_max);
         }
+        store_sphere(s);
       }
       slip_max = 0.0;
     }
@@ -586,13 +728,17 @@ namespace IB {
       // more calls than passes: from here the contained spheres take theirs with the others
       std::fill(contained_.begin(), contained_.end(), 0);
       slip_contained_ = 0.0;
+      unstore_spheres();
     }
+    const bool last = pass_ == options_.iterations;
     for (std::size_t s = 0; s < ns; s++)
       if (!isolated_[s]) interpolate_sphere(s);
     for (std::size_t s = 0; s < ns; s++) {
       if (contained_[s]) continue;
+      if (last && isolated_[s]) prefetch_sphere(s);
       if (isolated_[s]) interpolate_sphere(s);
       spread_sphere(s);
+      if (last && isolated_[s]) store_sphere(s);
     }
     slip_ = std::max(slip_max, slip_contained_);
   }
@@ -618,13 +764,21 @@ namespace IB {
     const double deep = sp.radius - kHalfDiagonal;
     const double deep2 = deep > 0.0 ? deep * deep * (1.0 - 1e-12) : -1.0;
     const double dyz2 = dyz[0] * dyz[0] + dyz[1] * dyz[1];
+    const int count = i1 - i0;
+    span_dx_.resize(count);
+    span_alpha_.resize(count);
+    for (int i = 0; i < count; i++) {
+      double dx = sp.x[0] - ((lo_[0] + i0 + i) + 0.5);
+      if (periodic_[0]) dx -= global_[0] * std::round(dx / global_[0]);
+      span_dx_[i] = dx;
+    }
+    solid_fractions(count, span_dx_.data(), dyz[0], dyz[1], sp.radius, span_alpha_.data());
     long inside = 0;
     const double *record = row + kRecord * (i0 - r.i0);
-    for (int i = i0; i < i1; i++, record += kRecord) {
-      double d[3] = {sp.x[0] - ((lo_[0] + i) + 0.5), dyz[0], dyz[1]};
-      if (periodic_[0]) d[0] -= global_[0] * std::round(d[0] / global_[0]);
+    for (int i = 0; i < count; i++, record += kRecord) {
+      const double d[3] = {span_dx_[i], dyz[0], dyz[1]};
       const bool whole = d[0] * d[0] + dyz2 <= deep2;
-      const double alpha = whole ? 1.0 : solid_fraction(d, sp.radius);
+      const double alpha = whole ? 1.0 : span_alpha_[i];
       if (alpha == 0.0) continue;
       const double rho = record[kRho];
       const double mom[3] = {rho * record[kU], rho * record[kU + 1], rho * record[kU + 2]};
@@ -641,6 +795,55 @@ namespace IB {
         s[kInnerVolume].add(alpha);
     }
     if (inside > 0) s[kInnerVolume].add(static_cast<double>(inside));
+  }
+
+  // A row's force density into the block's force field, and its inner-fluid sums
+  void Coupler::store_row(const Row &r, double *const field[3])
+  {
+    const std::size_t f = findex(0, r.j, r.k);
+    const double *row = &window_[kRecord * windex(r.i0, r.j, r.k)];
+    const double *record = row;
+    for (int i = r.i0; i < r.i1; i++, record += kRecord)
+      for (int c = 0; c < 3; c++) field[c][f + i] = record[kF + c];
+    inner_sums(r, row);
+  }
+
+  // The rows of an isolated sphere after its last pass, while its ball is in cache: no other
+  // sphere writes its nodes, so its force and velocity there are final. Not when accumulate is to
+  // clear the whole field first.
+  void Coupler::store_sphere(std::size_t s)
+  {
+    if (!field_cleared_ || grid_ == nullptr) return;
+    double *field[3] = {grid_->force_field(0), grid_->force_field(1), grid_->force_field(2)};
+    for (std::size_t n = first_row_[s]; n < first_row_[s + 1]; n++)
+      store_row(rows_[sphere_rows_[n]], field);
+    stored_[s] = 1;
+  }
+
+  // the lines of the force field that store_sphere(s) writes, requested before the passes that
+  // precede it (they take far longer than the requests)
+  void Coupler::prefetch_sphere(std::size_t s) const
+  {
+    if (!field_cleared_ || grid_ == nullptr) return;
+    for (std::size_t n = first_row_[s]; n < first_row_[s + 1]; n++) {
+      const Row &r = rows_[sphere_rows_[n]];
+      const std::size_t f = findex(r.i0, r.j, r.k);
+      for (int c = 0; c < 3; c++) {
+        const double *first = grid_->force_field(c) + f;
+        __builtin_prefetch(first, 1);
+        __builtin_prefetch(first + (r.i1 - r.i0) - 1, 1);
+      }
+    }
+  }
+
+  // a pass after the last regular one changes what store_sphere stored: accumulate stores it again
+  void Coupler::unstore_spheres()
+  {
+    for (std::size_t s = 0; s < stored_.size(); s++) {
+      if (!stored_[s]) continue;
+      for (int e = kInnerMomentum; e <= kInnerVolume; e++) sums_[kSums * s + e] = ExactSum();
+      stored_[s] = 0;
+    }
   }
 
   // The force density spread this step into the block's force field at the nodes of the balls,
@@ -660,24 +863,24 @@ namespace IB {
       previous_rows_.clear();
     }
     for (const Row &r : previous_rows_) flags[r.j + ny * r.k] = 0;
+    for (const Row &r : rows_) flags[r.j + ny * r.k] = 1;
+    // the rows of the spheres whose passes did not store them (store_sphere)
+    std::size_t ahead = 0;    // next row to prefetch
     constexpr std::size_t kAhead = 2;    // rows prefetched ahead
+    auto pending = [&](std::size_t n) { return !stored_[boxes_[rows_[n].box].sphere]; };
     for (std::size_t n = 0; n < rows_.size(); n++) {
-      const Row &r = rows_[n];
-      if (n + kAhead < rows_.size()) {
-        const Row &next = rows_[n + kAhead];
+      if (!pending(n)) continue;
+      for (std::size_t seen = 0; ahead < rows_.size() && seen < kAhead; ahead++) {
+        if (ahead <= n || !pending(ahead)) continue;
+        const Row &next = rows_[ahead];
         const std::size_t f = findex(next.i0, next.j, next.k);
         for (int c = 0; c < 3; c++) {
           __builtin_prefetch(field[c] + f, 1);
           __builtin_prefetch(field[c] + f + (next.i1 - next.i0) - 1, 1);
         }
+        seen++;
       }
-      flags[r.j + ny * r.k] = 1;
-      const std::size_t f = findex(0, r.j, r.k);
-      const double *row = &window_[kRecord * windex(r.i0, r.j, r.k)];
-      const double *record = row;
-      for (int i = r.i0; i < r.i1; i++, record += kRecord)
-        for (int c = 0; c < 3; c++) field[c][f + i] = record[kF + c];
-      inner_sums(r, row);
+      store_row(rows_[n], field);
     }
     const std::uint32_t stamp = stamp_ << kClaimBits;
     for (const Row &r : previous_rows_) {
@@ -737,11 +940,17 @@ namespace IB {
 
   std::size_t Coupler::memory_bytes() const
   {
-    return (window_.capacity() + span_rho_.capacity() + span_mom_.capacity()) *
+    return (window_.capacity() + span_rho_.capacity() + span_mom_.capacity() +
+            span_dx_.capacity() + span_alpha_.capacity() + stencil_x_.capacity() +
+            stencil_r_.capacity() + stencil_w_.capacity()) *
         sizeof(double) +
+        stencil_first_.capacity() * sizeof(long) +
         markers_.capacity() * sizeof(Marker) +
         boxes_.capacity() * sizeof(Box) +
-        (rows_.capacity() + previous_rows_.capacity()) * sizeof(Row) +
+        (rows_.capacity() + previous_rows_.capacity() + sorted_rows_.capacity()) * sizeof(Row) +
+        (row_start_.capacity() + first_row_.capacity() + sphere_rows_.capacity()) *
+        sizeof(std::size_t) +
+        stored_.capacity() + isolated_.capacity() + contained_.capacity() +
         claim_.capacity() * sizeof(std::uint32_t) + first_marker_.capacity() * sizeof(std::size_t) +
         spheres_.capacity() * sizeof(Sphere) + sums_.capacity() * sizeof(ExactSum);
   }

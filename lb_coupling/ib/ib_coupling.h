@@ -180,7 +180,9 @@ namespace IB {
       int sphere;
       int lo[3], hi[3];    // local own nodes, hi exclusive
       double centre[3];    // the sphere's centre in local node coordinates (this image)
-      double ball;         // radius of the nodes begin loads into the window (and spreading reaches)
+      // begin loads the nodes within the kernel's half-width (per axis) of the ball of radius
+      // reach (R - r_d: the markers) and within inner of the centre (load_range)
+      double reach, inner;
     };
     // A marker as the passes read it: the kernel weights per dimension, and per dimension the
     // node offsets (in window records, stride of the dimension included) of the points it
@@ -196,6 +198,7 @@ namespace IB {
       int own[3][4];                   // record offset of the own node per dimension
       unsigned char wmask[3], omask[3];
       bool home;
+      bool full;                       // every mask full: a node at every point of both stencils
       int sphere;
       double dv;                       // volume of the marker, 4 pi (R - r_d)^2 / N_m
       double r[3];                     // offset from the centre
@@ -213,10 +216,16 @@ namespace IB {
     std::vector<Box> boxes_;
     // the balls' rows of this step, and those whose force the field holds (the last step's)
     std::vector<Row> rows_, previous_rows_;
+    std::vector<Row> sorted_rows_;              // begin's scratch for the counting sort
+    std::vector<std::size_t> row_start_;        // of rows_ by (j, k)
     std::vector<Marker> markers_;
     std::vector<Sphere> spheres_;
     std::vector<ExactSum> sums_;
-    std::vector<double> span_rho_, span_mom_;
+    std::vector<double> span_rho_, span_mom_, span_dx_, span_alpha_;
+    // make_markers' scratch: per marker and dimension the position and first stencil point, per
+    // stencil point the offset and the kernel weight
+    std::vector<double> stencil_x_, stencil_r_, stencil_w_;
+    std::vector<long> stencil_first_;
     std::map<int, std::vector<Point>> directions_;    // unit markers by count
     std::map<long, std::vector<double>> previous_;
     double slip_ = 0.0;
@@ -230,6 +239,10 @@ namespace IB {
     // halo read, no periodic image): no other sphere and no halo exchange changes what its passes
     // read, so the first call of iterate runs all its passes in a row while its ball is in cache
     std::vector<char> contained_;
+    // per sphere: its rows rows_[sphere_rows_[first_row_[s]]] .. (first_row_[s + 1] excluded),
+    // and whether its passes stored them already (store_sphere)
+    std::vector<std::size_t> first_row_, sphere_rows_;
+    std::vector<char> stored_;
     int pass_ = 0;                     // calls of iterate since begin
     double slip_contained_ = 0.0;      // slip of the contained spheres' last pass
     // per window node: (step stamp << kClaimBits) | sphere of the last ball that loaded it in
@@ -281,7 +294,12 @@ namespace IB {
     template <int P> void make_markers(const std::vector<char> &relevant);
     // the nodes of box b's row (j, k) within its ball (all of the row if it has no centre)
     static bool ball_range(const Box &b, double ball, int j, int k, int &i0, int &i1);
+    static bool load_range(const Box &b, double support, int j, int k, int &i0, int &i1);
     void store_force(LB::FluidBlock &grid);
+    void store_row(const Row &r, double *const field[3]);
+    void store_sphere(std::size_t s);
+    void prefetch_sphere(std::size_t s) const;
+    void unstore_spheres();
     void inner_sums(const Row &r, const double *row);
     void add_boxes(int sphere, const Sphere &s);
     void offset(const Sphere &s, const long g[3], double d[3]) const;
@@ -316,6 +334,8 @@ namespace IB {
   // whose centre is at displacement d from the node: the level-set estimate of Kempe & Froehlich
   // (2012), sum_corners -phi H(-phi) / sum_corners |phi| with phi = |corner - centre| - R.
   double solid_fraction(const double d[3], double radius);
+  // the same for n nodes of a row: offsets (dx[i], dy, dz); the same bits as one by one
+  void solid_fractions(int n, const double *dx, double dy, double dz, double radius, double *alpha);
 
 }    // namespace IB
 }    // namespace WETLB
