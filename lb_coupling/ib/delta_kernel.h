@@ -44,21 +44,23 @@ namespace IB {
   // bits, with the compiler taking several arguments per instruction
   inline void phi_lanes(DeltaKernel k, int n, const double *r, double *w)
   {
+    // max(v, 0) as one instruction (std::fmax is a library call for its NaN rules)
+    auto clamp0 = [](double v) { return v > 0.0 ? v : 0.0; };
     if (k == DeltaKernel::Roma3)
       for (int i = 0; i < n; i++) {
         const double a = std::fabs(r[i]);
-        const double inner = (1.0 + std::sqrt(std::fmax(1.0 - 3.0 * a * a, 0.0))) / 3.0;
+        const double inner = (1.0 + std::sqrt(clamp0(1.0 - 3.0 * a * a))) / 3.0;
         const double outer =
-            (5.0 - 3.0 * a - std::sqrt(std::fmax(1.0 - 3.0 * (1.0 - a) * (1.0 - a), 0.0))) / 6.0;
+            (5.0 - 3.0 * a - std::sqrt(clamp0(1.0 - 3.0 * (1.0 - a) * (1.0 - a)))) / 6.0;
         w[i] = a <= 0.5 ? inner : a <= 1.5 ? outer : 0.0;
       }
     else
       for (int i = 0; i < n; i++) {
         const double a = std::fabs(r[i]);
         const double inner =
-            (3.0 - 2.0 * a + std::sqrt(std::fmax(1.0 + 4.0 * a - 4.0 * a * a, 0.0))) / 8.0;
+            (3.0 - 2.0 * a + std::sqrt(clamp0(1.0 + 4.0 * a - 4.0 * a * a))) / 8.0;
         const double outer =
-            (5.0 - 2.0 * a - std::sqrt(std::fmax(-7.0 + 12.0 * a - 4.0 * a * a, 0.0))) / 8.0;
+            (5.0 - 2.0 * a - std::sqrt(clamp0(-7.0 + 12.0 * a - 4.0 * a * a))) / 8.0;
         w[i] = a <= 1.0 ? inner : a <= 2.0 ? outer : 0.0;
       }
   }

@@ -31,40 +31,6 @@ namespace IB {
     }
   }    // namespace
 
-  // Solid fraction of the cells of n nodes of a row, at offsets (dx[i], dy, dz) from the centre:
-  // the level-set estimate of Kempe & Froehlich (2012), sum_corners -phi H(-phi) / sum_corners
-  // |phi| with phi = |corner - centre| - R; 1 (0) for a node farther than half the cell diagonal
-  // inside (outside) the surface. Without branches, so that the compiler takes several nodes per
-  // instruction.
-  void solid_fractions(int n, const double *dx, double dy, double dz, double radius, double *alpha)
-  {
-    const double lo = radius - kHalfDiagonal, hi = radius + kHalfDiagonal;
-    for (int i = 0; i < n; i++) {
-      const double d[3] = {dx[i], dy, dz};
-      const double dist = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      double inside = 0.0, total = 0.0;
-      for (int c = 0; c < 8; c++) {
-        const double x = -d[0] + ((c & 1) ? 0.5 : -0.5);
-        const double y = -d[1] + ((c & 2) ? 0.5 : -0.5);
-        const double z = -d[2] + ((c & 4) ? 0.5 : -0.5);
-        const double phi = std::sqrt(x * x + y * y + z * z) - radius;
-        inside -= phi < 0.0 ? phi : 0.0;    // x - 0 = x: as adding only the negative ones
-        total += std::fabs(phi);
-      }
-      const double a = total > 0.0 ? inside / (total > 0.0 ? total : 1.0) : 0.5;
-      alpha[i] = dist <= lo ? 1.0 : dist >= hi ? 0.0 : a;
-    }
-  }
-
-  // one node: the row form, so that every caller gets the same bits (the compiler may contract
-  // the products of a loop it vectorizes differently from those of a scalar function)
-  double solid_fraction(const double d[3], double radius)
-  {
-    double alpha;
-    solid_fractions(1, d, d[1], d[2], radius, &alpha);
-    return alpha;
-  }
-
   Coupler::Coupler(const int global_n[3], const bool periodic[3], const int lo[3], const int n[3],
                    const CouplingOptions &options) :
       options_(options)
@@ -598,6 +564,15 @@ namespace IB {
     // A marker whose stencil has a node at every point (the common case: no wall within reach)
     // takes a path without the tests, as straight-line code that the core overlaps with the next
     // marker's: the same terms in the same order, so the same bits.
+    auto finish = [&](Marker &mk, const Lanes &U) {
+      double slip = 0.0;
+      for (int d = 0; d < 3; d++) {
+        mk.dforce[d] = 2.0 * (mk.ub[d] - U[d]);
+        mk.force[d] += mk.dforce[d];
+        slip += (mk.ub[d] - U[d]) * (mk.ub[d] - U[d]);
+      }
+      slip_max = std::max(slip_max, slip);    // squared: the root of the largest at the end
+    };
     auto interpolate = [&](Marker &mk) {
       Lanes U = {0.0, 0.0, 0.0, 0.0};
       if (mk.full) {
@@ -632,13 +607,7 @@ namespace IB {
           }
         }
       }
-      double slip = 0.0;
-      for (int d = 0; d < 3; d++) {
-        mk.dforce[d] = 2.0 * (mk.ub[d] - U[d]);
-        mk.force[d] += mk.dforce[d];
-        slip += (mk.ub[d] - U[d]) * (mk.ub[d] - U[d]);
-      }
-      slip_max = std::max(slip_max, std::sqrt(slip));
+      finish(mk, U);
     };
     // spread a marker's force of this pass to the local nodes (lanes kF), and correct their
     // velocity
@@ -740,7 +709,9 @@ namespace IB {
       spread_sphere(s);
       if (last && isolated_[s]) store_sphere(s);
     }
-    slip_ = std::max(slip_max, slip_contained_);
+    // (the square root is monotone and correctly rounded: the root of the largest square is the
+    // largest root)
+    slip_ = std::sqrt(std::max(slip_max, slip_contained_));
   }
 
   // The inner-fluid sums of the row's sphere over the nodes of the row with alpha > 0 (records from
@@ -767,18 +738,41 @@ namespace IB {
     const int count = i1 - i0;
     span_dx_.resize(count);
     span_alpha_.resize(count);
+    // (x - N round(x / N) is x itself where |x| < N / 2: round gives 0; the test leaves a margin
+    // for the rounding of the quotient)
+    const double half_period = 0.49 * global_[0];
+    // the nodes with alpha = 1 (whole): one run first_whole .. end_whole - 1 but where a row
+    // that spans the period sees the sphere across its ends
+    span_whole_.resize(count);
+    int first_whole = count, end_whole = 0, wholes = 0;
     for (int i = 0; i < count; i++) {
       double dx = sp.x[0] - ((lo_[0] + i0 + i) + 0.5);
-      if (periodic_[0]) dx -= global_[0] * std::round(dx / global_[0]);
+      if (periodic_[0] && !(std::fabs(dx) < half_period))
+        dx -= global_[0] * std::round(dx / global_[0]);
       span_dx_[i] = dx;
+      const bool whole = dx * dx + dyz2 <= deep2;
+      span_whole_[i] = whole;
+      if (whole) first_whole = std::min(first_whole, i), end_whole = i + 1, wholes++;
     }
-    solid_fractions(count, span_dx_.data(), dyz[0], dyz[1], sp.radius, span_alpha_.data());
+    if (wholes == 0 || wholes != end_whole - first_whole)
+      // no run: the fractions of all nodes
+      solid_fractions(count, span_dx_.data(), dyz[0], dyz[1], sp.radius, span_alpha_.data());
+    else {
+      // the fractions of the nodes on either side of the run
+      solid_fractions(first_whole, span_dx_.data(), dyz[0], dyz[1], sp.radius, span_alpha_.data());
+      solid_fractions(count - end_whole, span_dx_.data() + end_whole, dyz[0], dyz[1], sp.radius,
+                      span_alpha_.data() + end_whole);
+    }
+    for (int i = 0; i < count; i++)
+      if (span_whole_[i]) span_alpha_[i] = 1.0;
+    // the sums in locals (kept in registers), added to the sphere's at the end: integer sums
+    ExactSum acc[7];
     long inside = 0;
     const double *record = row + kRecord * (i0 - r.i0);
     for (int i = 0; i < count; i++, record += kRecord) {
       const double d[3] = {span_dx_[i], dyz[0], dyz[1]};
-      const bool whole = d[0] * d[0] + dyz2 <= deep2;
-      const double alpha = whole ? 1.0 : span_alpha_[i];
+      const bool whole = span_whole_[i] != 0;
+      const double alpha = span_alpha_[i];
       if (alpha == 0.0) continue;
       const double rho = record[kRho];
       const double mom[3] = {rho * record[kU], rho * record[kU + 1], rho * record[kU + 2]};
@@ -786,15 +780,16 @@ namespace IB {
       double l[3];
       cross(rr, mom, l);
       for (int e = 0; e < 3; e++) {
-        s[kInnerMomentum + e].add(alpha * mom[e]);
-        s[kInnerAngular + e].add(alpha * l[e]);
+        acc[e].add(alpha * mom[e]);
+        acc[3 + e].add(alpha * l[e]);
       }
       if (whole)
         inside++;
       else
-        s[kInnerVolume].add(alpha);
+        acc[6].add(alpha);
     }
-    if (inside > 0) s[kInnerVolume].add(static_cast<double>(inside));
+    if (inside > 0) acc[6].add(static_cast<double>(inside));
+    for (int e = 0; e < 7; e++) s[kInnerMomentum + e] += acc[e];
   }
 
   // A row's force density into the block's force field, and its inner-fluid sums
@@ -950,7 +945,7 @@ namespace IB {
         (rows_.capacity() + previous_rows_.capacity() + sorted_rows_.capacity()) * sizeof(Row) +
         (row_start_.capacity() + first_row_.capacity() + sphere_rows_.capacity()) *
         sizeof(std::size_t) +
-        stored_.capacity() + isolated_.capacity() + contained_.capacity() +
+        stored_.capacity() + isolated_.capacity() + contained_.capacity() + span_whole_.capacity() +
         claim_.capacity() * sizeof(std::uint32_t) + first_marker_.capacity() * sizeof(std::size_t) +
         spheres_.capacity() * sizeof(Sphere) + sums_.capacity() * sizeof(ExactSum);
   }

@@ -222,6 +222,7 @@ namespace IB {
     std::vector<Sphere> spheres_;
     std::vector<ExactSum> sums_;
     std::vector<double> span_rho_, span_mom_, span_dx_, span_alpha_;
+    std::vector<char> span_whole_;    // inner_sums' scratch: the nodes with alpha = 1
     // make_markers' scratch: per marker and dimension the position and first stencil point, per
     // stencil point the offset and the kernel weight
     std::vector<double> stencil_x_, stencil_r_, stencil_w_;
@@ -244,7 +245,7 @@ namespace IB {
     std::vector<std::size_t> first_row_, sphere_rows_;
     std::vector<char> stored_;
     int pass_ = 0;                     // calls of iterate since begin
-    double slip_contained_ = 0.0;      // slip of the contained spheres' last pass
+    double slip_contained_ = 0.0;      // squared slip of the contained spheres' last pass
     // per window node: (step stamp << kClaimBits) | sphere of the last ball that loaded it in
     // the step of the stamp (8 bits, counted modulo 256: a stale claim can only make two spheres
     // share, which is always safe)

@@ -251,6 +251,31 @@ TEST(SolidFraction, VolumeOfTheCellsIsTheSphereVolume)
   }
 }
 
+// A node's fraction has the same bits wherever it falls in the row it is computed with (the rows of
+// a block depend on the decomposition, and a vectorized loop must not give its remainder other
+// bits than its body): every node of a row of 29 as one of each sub-row, and as a single node.
+TEST(SolidFraction, TheSameBitsAtAnyPlaceInARow)
+{
+  const double R = 6.1, dy = 0.37, dz = -5.21;
+  const int n = 29;
+  std::vector<double> dx(n), whole(n), part(n);
+  for (int i = 0; i < n; i++) dx[i] = 0.113 - (i - 14 + 0.5);
+  solid_fractions(n, dx.data(), dy, dz, R, whole.data());
+  int cut = 0;
+  for (int i = 0; i < n; i++) cut += whole[i] > 0.0 && whole[i] < 1.0;
+  ASSERT_GT(cut, 4);    // the row crosses the surface
+  for (int first = 0; first < n; first++)
+    for (int count = 1; first + count <= n; count++) {
+      solid_fractions(count, dx.data() + first, dy, dz, R, part.data());
+      for (int i = 0; i < count; i++)
+        ASSERT_EQ(part[i], whole[first + i]) << "node " << first + i << " of " << first << " + " << count;
+    }
+  for (int i = 0; i < n; i++) {
+    const double d[3] = {dx[i], dy, dz};
+    EXPECT_EQ(solid_fraction(d, R), whole[i]) << "node " << i;
+  }
+}
+
 // The force the markers put into the fluid is exactly the opposite of what the sphere gets from them
 // (partition of unity of the kernel), and each direct-forcing pass reduces the slip between the
 // interpolated velocity and the rigid-body velocity of the surface.
