@@ -714,93 +714,132 @@ namespace IB {
     slip_ = std::sqrt(std::max(slip_max, slip_contained_));
   }
 
-  // The inner-fluid sums of the row's sphere over the nodes of the row with alpha > 0 (records from
-  // the row's first node on): integer sums, the same bits in any order of the rows.
-  void Coupler::inner_sums(const Row &r, const double *row)
+  // The inner-fluid sums of rows rows_[list[0]] .. rows_[list[n - 1]], each of its own sphere,
+  // over the nodes with alpha > 0: integer sums, the same bits in any order and grouping of the
+  // rows. The nodes off the run of whole ones (alpha = 1) of all the rows get their fractions in
+  // one call, so that it takes several per instruction.
+  void Coupler::inner_sums(const std::size_t *list, std::size_t n)
   {
-    const Box &b = boxes_[r.box];
-    const Sphere &sp = spheres_[b.sphere];
-    int i0, i1;
-    if (!ball_range(b, sp.radius + kHalfDiagonal + kInnerMargin, r.j, r.k, i0, i1)) return;
-    ExactSum *s = &sums_[kSums * b.sphere];
-    // centre - node, nearest image, in y and z for the row
-    double dyz[2];
-    for (int e = 1; e < 3; e++) {
-      dyz[e - 1] = sp.x[e] - ((e == 1 ? lo_[1] + r.j : lo_[2] + r.k) + 0.5);
-      if (periodic_[e]) dyz[e - 1] -= global_[e] * std::round(dyz[e - 1] / global_[e]);
-    }
-    // nodes surely farther than half a cell diagonal inside the surface have alpha = 1 (what
-    // solid_fraction returns for them; the margin covers the rounding of its distance): no corner
-    // distances, and their volume terms counted, then added as one exact integer term
-    const double deep = sp.radius - kHalfDiagonal;
-    const double deep2 = deep > 0.0 ? deep * deep * (1.0 - 1e-12) : -1.0;
-    const double dyz2 = dyz[0] * dyz[0] + dyz[1] * dyz[1];
-    const int count = i1 - i0;
-    span_dx_.resize(count);
-    span_alpha_.resize(count);
-    // (x - N round(x / N) is x itself where |x| < N / 2: round gives 0; the test leaves a margin
-    // for the rounding of the quotient)
-    const double half_period = 0.49 * global_[0];
-    // the nodes with alpha = 1 (whole): one run first_whole .. end_whole - 1 but where a row
-    // that spans the period sees the sphere across its ends
-    span_whole_.resize(count);
-    int first_whole = count, end_whole = 0, wholes = 0;
-    for (int i = 0; i < count; i++) {
-      double dx = sp.x[0] - ((lo_[0] + i0 + i) + 0.5);
-      if (periodic_[0] && !(std::fabs(dx) < half_period))
-        dx -= global_[0] * std::round(dx / global_[0]);
-      span_dx_[i] = dx;
-      const bool whole = dx * dx + dyz2 <= deep2;
-      span_whole_[i] = whole;
-      if (whole) first_whole = std::min(first_whole, i), end_whole = i + 1, wholes++;
-    }
-    if (wholes == 0 || wholes != end_whole - first_whole)
-      // no run: the fractions of all nodes
-      solid_fractions(count, span_dx_.data(), dyz[0], dyz[1], sp.radius, span_alpha_.data());
-    else {
-      // the fractions of the nodes on either side of the run
-      solid_fractions(first_whole, span_dx_.data(), dyz[0], dyz[1], sp.radius, span_alpha_.data());
-      solid_fractions(count - end_whole, span_dx_.data() + end_whole, dyz[0], dyz[1], sp.radius,
-                      span_alpha_.data() + end_whole);
-    }
-    for (int i = 0; i < count; i++)
-      if (span_whole_[i]) span_alpha_[i] = 1.0;
-    // the sums in locals (kept in registers), added to the sphere's at the end: integer sums
-    ExactSum acc[7];
-    long inside = 0;
-    const double *record = row + kRecord * (i0 - r.i0);
-    for (int i = 0; i < count; i++, record += kRecord) {
-      const double d[3] = {span_dx_[i], dyz[0], dyz[1]};
-      const bool whole = span_whole_[i] != 0;
-      const double alpha = span_alpha_[i];
-      if (alpha == 0.0) continue;
-      const double rho = record[kRho];
-      const double mom[3] = {rho * record[kU], rho * record[kU + 1], rho * record[kU + 2]};
-      const double rr[3] = {-d[0], -d[1], -d[2]};
-      double l[3];
-      cross(rr, mom, l);
-      for (int e = 0; e < 3; e++) {
-        acc[e].add(alpha * mom[e]);
-        acc[3 + e].add(alpha * l[e]);
+    typedef InnerSpan Span;
+    inner_spans_.clear();
+    span_dx_.clear();
+    span_whole_.clear();
+    shell_.clear();    // x, y, z offsets of the nodes off the runs, then their fractions
+    std::size_t shell_nodes = 0;
+    for (std::size_t q = 0; q < n; q++) {
+      const Row &r = rows_[list[q]];
+      const Box &b = boxes_[r.box];
+      const Sphere &sp = spheres_[b.sphere];
+      Span span{0, 0, span_dx_.size(), 0.0, 0.0};
+      int i1;
+      if (!ball_range(b, sp.radius + kHalfDiagonal + kInnerMargin, r.j, r.k, span.i0, i1)) {
+        inner_spans_.push_back(span);
+        continue;
       }
-      if (whole)
-        inside++;
-      else
-        acc[6].add(alpha);
+      span.count = i1 - span.i0;
+      // centre - node, nearest image, in y and z for the row
+      double dyz[2];
+      for (int e = 1; e < 3; e++) {
+        dyz[e - 1] = sp.x[e] - ((e == 1 ? lo_[1] + r.j : lo_[2] + r.k) + 0.5);
+        if (periodic_[e]) dyz[e - 1] -= global_[e] * std::round(dyz[e - 1] / global_[e]);
+      }
+      span.dy = dyz[0], span.dz = dyz[1];
+      // nodes surely farther than half a cell diagonal inside the surface have alpha = 1 (what
+      // solid_fraction returns for them; the margin covers the rounding of its distance): no
+      // corner distances, and their volume terms counted, then added as one exact integer term
+      const double deep = sp.radius - kHalfDiagonal;
+      const double deep2 = deep > 0.0 ? deep * deep * (1.0 - 1e-12) : -1.0;
+      const double dyz2 = dyz[0] * dyz[0] + dyz[1] * dyz[1];
+      // (x - N round(x / N) is x itself where |x| < N / 2: round gives 0; the test leaves a
+      // margin for the rounding of the quotient)
+      const double half_period = 0.49 * global_[0];
+      for (int i = 0; i < span.count; i++) {
+        double dx = sp.x[0] - ((lo_[0] + span.i0 + i) + 0.5);
+        if (periodic_[0] && !(std::fabs(dx) < half_period))
+          dx -= global_[0] * std::round(dx / global_[0]);
+        span_dx_.push_back(dx);
+        const bool whole = dx * dx + dyz2 <= deep2;
+        span_whole_.push_back(whole);
+        if (!whole) {
+          shell_.push_back(dx);
+          shell_nodes++;
+        }
+      }
+      inner_spans_.push_back(span);
     }
-    if (inside > 0) acc[6].add(static_cast<double>(inside));
-    for (int e = 0; e < 7; e++) s[kInnerMomentum + e] += acc[e];
+    // the fractions of the shell nodes: offsets as three arrays, fractions after them
+    const std::size_t m = shell_nodes;
+    shell_.resize(5 * m);
+    {
+      std::size_t k = 0;
+      for (std::size_t q = 0; q < n; q++) {
+        const Span &span = inner_spans_[q];
+        for (int i = 0; i < span.count; i++)
+          if (!span_whole_[span.node + i]) {
+            shell_[m + k] = span.dy;
+            shell_[2 * m + k] = span.dz;
+            k++;
+          }
+      }
+    }
+    // the radii may differ from row to row: one call per run of rows of one sphere
+    {
+      std::size_t k = 0, q = 0;
+      while (q < n) {
+        const int sphere = boxes_[rows_[list[q]].box].sphere;
+        std::size_t k1 = k, q1 = q;
+        for (; q1 < n && boxes_[rows_[list[q1]].box].sphere == sphere; q1++) {
+          const Span &span = inner_spans_[q1];
+          for (int i = 0; i < span.count; i++) k1 += !span_whole_[span.node + i];
+        }
+        solid_fractions(static_cast<int>(k1 - k), shell_.data() + k, shell_.data() + m + k,
+                        shell_.data() + 2 * m + k, spheres_[sphere].radius,
+                        shell_.data() + 3 * m + k);
+        k = k1, q = q1;
+      }
+    }
+    const double *alpha_shell = shell_.data() + 3 * m;
+    for (std::size_t q = 0; q < n; q++) {
+      const Span &span = inner_spans_[q];
+      if (span.count == 0) continue;
+      const Row &r = rows_[list[q]];
+      const int sphere = boxes_[r.box].sphere;
+      // the sums in locals (kept in registers), added to the sphere's at the end
+      ExactSum acc[7];
+      long inside = 0;
+      const double *record = &window_[kRecord * windex(span.i0, r.j, r.k)];
+      for (int i = 0; i < span.count; i++, record += kRecord) {
+        const double d[3] = {span_dx_[span.node + i], span.dy, span.dz};
+        const bool whole = span_whole_[span.node + i] != 0;
+        const double alpha = whole ? 1.0 : *alpha_shell++;
+        if (alpha == 0.0) continue;
+        const double rho = record[kRho];
+        const double mom[3] = {rho * record[kU], rho * record[kU + 1], rho * record[kU + 2]};
+        const double rr[3] = {-d[0], -d[1], -d[2]};
+        double l[3];
+        cross(rr, mom, l);
+        for (int e = 0; e < 3; e++) {
+          acc[e].add(alpha * mom[e]);
+          acc[3 + e].add(alpha * l[e]);
+        }
+        if (whole)
+          inside++;
+        else
+          acc[6].add(alpha);
+      }
+      if (inside > 0) acc[6].add(static_cast<double>(inside));
+      ExactSum *sum = &sums_[kSums * sphere];
+      for (int e = 0; e < 7; e++) sum[kInnerMomentum + e] += acc[e];
+    }
   }
 
-  // A row's force density into the block's force field, and its inner-fluid sums
+  // A row's force density into the block's force field
   void Coupler::store_row(const Row &r, double *const field[3])
   {
     const std::size_t f = findex(0, r.j, r.k);
-    const double *row = &window_[kRecord * windex(r.i0, r.j, r.k)];
-    const double *record = row;
+    const double *record = &window_[kRecord * windex(r.i0, r.j, r.k)];
     for (int i = r.i0; i < r.i1; i++, record += kRecord)
       for (int c = 0; c < 3; c++) field[c][f + i] = record[kF + c];
-    inner_sums(r, row);
   }
 
   // The rows of an isolated sphere after its last pass, while its ball is in cache: no other
@@ -812,6 +851,7 @@ namespace IB {
     double *field[3] = {grid_->force_field(0), grid_->force_field(1), grid_->force_field(2)};
     for (std::size_t n = first_row_[s]; n < first_row_[s + 1]; n++)
       store_row(rows_[sphere_rows_[n]], field);
+    inner_sums(sphere_rows_.data() + first_row_[s], first_row_[s + 1] - first_row_[s]);
     stored_[s] = 1;
   }
 
@@ -863,6 +903,8 @@ namespace IB {
     std::size_t ahead = 0;    // next row to prefetch
     constexpr std::size_t kAhead = 2;    // rows prefetched ahead
     auto pending = [&](std::size_t n) { return !stored_[boxes_[rows_[n].box].sphere]; };
+    constexpr std::size_t kChunk = 32;
+    chunk_.clear();
     for (std::size_t n = 0; n < rows_.size(); n++) {
       if (!pending(n)) continue;
       for (std::size_t seen = 0; ahead < rows_.size() && seen < kAhead; ahead++) {
@@ -876,7 +918,11 @@ namespace IB {
         seen++;
       }
       store_row(rows_[n], field);
+      // their inner sums some rows at a time, while their records are in cache
+      chunk_.push_back(n);
+      if (chunk_.size() == kChunk) inner_sums(chunk_.data(), chunk_.size()), chunk_.clear();
     }
+    if (!chunk_.empty()) inner_sums(chunk_.data(), chunk_.size()), chunk_.clear();
     const std::uint32_t stamp = stamp_ << kClaimBits;
     for (const Row &r : previous_rows_) {
       const std::size_t f = findex(0, r.j, r.k);
@@ -936,14 +982,15 @@ namespace IB {
   std::size_t Coupler::memory_bytes() const
   {
     return (window_.capacity() + span_rho_.capacity() + span_mom_.capacity() +
-            span_dx_.capacity() + span_alpha_.capacity() + stencil_x_.capacity() +
+            span_dx_.capacity() + shell_.capacity() + stencil_x_.capacity() +
             stencil_r_.capacity() + stencil_w_.capacity()) *
         sizeof(double) +
         stencil_first_.capacity() * sizeof(long) +
         markers_.capacity() * sizeof(Marker) +
         boxes_.capacity() * sizeof(Box) +
         (rows_.capacity() + previous_rows_.capacity() + sorted_rows_.capacity()) * sizeof(Row) +
-        (row_start_.capacity() + first_row_.capacity() + sphere_rows_.capacity()) *
+        (row_start_.capacity() + first_row_.capacity() + sphere_rows_.capacity() +
+         chunk_.capacity()) *
         sizeof(std::size_t) +
         stored_.capacity() + isolated_.capacity() + contained_.capacity() + span_whole_.capacity() +
         claim_.capacity() * sizeof(std::uint32_t) + first_marker_.capacity() * sizeof(std::size_t) +

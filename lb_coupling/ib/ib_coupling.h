@@ -221,8 +221,18 @@ namespace IB {
     std::vector<Marker> markers_;
     std::vector<Sphere> spheres_;
     std::vector<ExactSum> sums_;
-    std::vector<double> span_rho_, span_mom_, span_dx_, span_alpha_;
-    std::vector<char> span_whole_;    // inner_sums' scratch: the nodes with alpha = 1
+    std::vector<double> span_rho_, span_mom_;
+    // inner_sums' scratch: per node the x offset and whether alpha = 1, the shell nodes' offsets
+    // and fractions, per row its span; store_force's rows for it
+    std::vector<double> span_dx_, shell_;
+    std::vector<char> span_whole_;
+    struct InnerSpan {
+      int i0, count;       // the row's nodes in the inner ball
+      std::size_t node;    // the first of them in span_dx_ / span_whole_
+      double dy, dz;       // centre - node in y and z
+    };
+    std::vector<InnerSpan> inner_spans_;
+    std::vector<std::size_t> chunk_;
     // make_markers' scratch: per marker and dimension the position and first stencil point, per
     // stencil point the offset and the kernel weight
     std::vector<double> stencil_x_, stencil_r_, stencil_w_;
@@ -301,7 +311,7 @@ namespace IB {
     void store_sphere(std::size_t s);
     void prefetch_sphere(std::size_t s) const;
     void unstore_spheres();
-    void inner_sums(const Row &r, const double *row);
+    void inner_sums(const std::size_t *list, std::size_t n);
     void add_boxes(int sphere, const Sphere &s);
     void offset(const Sphere &s, const long g[3], double d[3]) const;
     void impulse_velocity(const Sphere &s, const double d[3], const double dv[3],
@@ -335,8 +345,9 @@ namespace IB {
   // whose centre is at displacement d from the node: the level-set estimate of Kempe & Froehlich
   // (2012), sum_corners -phi H(-phi) / sum_corners |phi| with phi = |corner - centre| - R.
   double solid_fraction(const double d[3], double radius);
-  // the same for n nodes of a row: offsets (dx[i], dy, dz); the same bits as one by one
-  void solid_fractions(int n, const double *dx, double dy, double dz, double radius, double *alpha);
+  // the same for n nodes at offsets (dx[i], dy[i], dz[i]): the same bits as one by one
+  void solid_fractions(int n, const double *dx, const double *dy, const double *dz, double radius,
+                       double *alpha);
 
 }    // namespace IB
 }    // namespace WETLB

@@ -258,15 +258,15 @@ TEST(SolidFraction, TheSameBitsAtAnyPlaceInARow)
 {
   const double R = 6.1, dy = 0.37, dz = -5.21;
   const int n = 29;
-  std::vector<double> dx(n), whole(n), part(n);
+  std::vector<double> dx(n), ys(n, dy), zs(n, dz), whole(n), part(n);
   for (int i = 0; i < n; i++) dx[i] = 0.113 - (i - 14 + 0.5);
-  solid_fractions(n, dx.data(), dy, dz, R, whole.data());
+  solid_fractions(n, dx.data(), ys.data(), zs.data(), R, whole.data());
   int cut = 0;
   for (int i = 0; i < n; i++) cut += whole[i] > 0.0 && whole[i] < 1.0;
   ASSERT_GT(cut, 4);    // the row crosses the surface
   for (int first = 0; first < n; first++)
     for (int count = 1; first + count <= n; count++) {
-      solid_fractions(count, dx.data() + first, dy, dz, R, part.data());
+      solid_fractions(count, dx.data() + first, ys.data(), zs.data(), R, part.data());
       for (int i = 0; i < count; i++)
         ASSERT_EQ(part[i], whole[first + i]) << "node " << first + i << " of " << first << " + " << count;
     }
