@@ -93,7 +93,9 @@ namespace IB {
   //              cleared, the forced rows flagged); the sums above over the markers homed here
   //              (the nearest node is local) and the local nodes, with the solid volume fraction
   //              alpha of each node's cell from the signed distance at its 8 corners (the
-  //              level-set estimate of Kempe & Froehlich 2012).
+  //              level-set estimate of Kempe & Froehlich 2012). An isolated sphere's rows (no
+  //              other ball shares a node with its ball) are stored, and their inner sums taken,
+  //              by its last pass while they are in cache; accumulate does the others.
   //  loads:      after the reduction, force = -sum F_m dV_m + d/dt sum alpha rho u and torque alike
   //              (the inner-fluid correction: the fluid inside the sphere keeps its own momentum, which
   //              makes density ratios down to 1 stable).
