@@ -26,22 +26,9 @@ namespace IB {
   //   sum_j phi(r0 - j) = 1,   sum_j (r0 - j) phi(r0 - j) = 0,   sum_j phi(r0 - j)^2 = C
   // with C = 1/2 (Roma3) and 3/8 (Peskin4): interpolation and spreading conserve force and torque to
   // first order, and the kernel weight of a marker does not depend on where it sits in a cell.
-  inline double phi(DeltaKernel k, double r)
-  {
-    const double a = std::fabs(r);
-    if (k == DeltaKernel::Roma3) {
-      if (a <= 0.5) return (1.0 + std::sqrt(1.0 - 3.0 * a * a)) / 3.0;
-      if (a <= 1.5) return (5.0 - 3.0 * a - std::sqrt(1.0 - 3.0 * (1.0 - a) * (1.0 - a))) / 6.0;
-      return 0.0;
-    }
-    if (a <= 1.0) return (3.0 - 2.0 * a + std::sqrt(1.0 + 4.0 * a - 4.0 * a * a)) / 8.0;
-    if (a <= 2.0) return (5.0 - 2.0 * a - std::sqrt(-7.0 + 12.0 * a - 4.0 * a * a)) / 8.0;
-    return 0.0;
-  }
-
-  // phi(k, r[i]) for n arguments without branches (both pieces computed, from square roots of
-  // arguments clamped at 0, and one selected): lane by lane the operations of phi, so the same
-  // bits, with the compiler taking several arguments per instruction
+  // phi_lanes: w[i] = phi(r[i]) for n arguments, without branches (both pieces computed, from
+  // square roots of arguments clamped at 0 - the identity where a piece is selected - and one
+  // selected), so that the compiler takes several arguments per instruction.
   inline void phi_lanes(DeltaKernel k, int n, const double *r, double *w)
   {
     // max(v, 0) as one instruction (std::fmax is a library call for its NaN rules)
@@ -63,6 +50,13 @@ namespace IB {
             (5.0 - 2.0 * a - std::sqrt(clamp0(-7.0 + 12.0 * a - 4.0 * a * a))) / 8.0;
         w[i] = a <= 1.0 ? inner : a <= 2.0 ? outer : 0.0;
       }
+  }
+
+  inline double phi(DeltaKernel k, double r)
+  {
+    double w;
+    phi_lanes(k, 1, &r, &w);
+    return w;
   }
 
 }    // namespace IB

@@ -9,14 +9,13 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace WETLB {
 namespace IB {
 
   namespace {
     constexpr double kPi = 3.14159265358979323846;
-    // half the diagonal of a cell: a node farther than this from the surface is fully in or out
-    constexpr double kHalfDiagonal = 0.8660254037844387;
     constexpr std::uint32_t kClaimMask = (1u << 24) - 1;    // the sphere of a claim
     // the inner-fluid sums take the nodes within R + kHalfDiagonal + kInnerMargin of the centre:
     // every node with alpha > 0, whatever the rounding of the local centre (a ball's rows hold them)
@@ -338,17 +337,10 @@ namespace IB {
           const long g0 = stencil_first_[3 * m + d];
           bool any = false;
           unsigned wmask = 0, omask = 0;
-          // the stencil inside the lattice and, unshifted by a period, inside the window: the
-          // indices of window_index and own_index without their periodic reductions
-          const long l0 = g0 - lo_[d];
-          const bool plain = g0 >= 0 && g0 + P <= global_[d] && l0 >= -halo_ &&
-              l0 + P <= n_[d] + halo_;
           for (int p = 0; p < P; p++) {
             const long g = g0 + p;
             const double w = stencil_w_[P * (3 * m + d) + p];
-            const int l = static_cast<int>(l0) + p;
-            const int wi = plain ? l + halo_ : window_index(d, g);
-            const int oi = plain ? (l >= 0 && l < n_[d] ? l : -1) : own_index(d, g);
+            const int wi = window_index(d, g), oi = own_index(d, g);
             mk.weight[d][p] = w;
             mk.window[d][p] = wi >= 0 ? wi * stride[d] : 0;
             mk.own[d][p] = oi >= 0 ? (oi + halo_) * stride[d] : 0;
@@ -557,14 +549,43 @@ namespace IB {
     constexpr std::size_t kLanes = sizeof(Lanes);
     slip_ = 0.0;
     double slip_max = 0.0;
-    // a point of the stencil with a node (the marker's mask)
-    auto has = [](unsigned char mask, int p) { return (mask >> p & 1u) != 0; };
+    // A point of the stencil with a node: by the marker's mask, or always on the path of the
+    // markers whose stencils are full (Full::value: no wall within reach, the common case), where
+    // the tests are compiled out and the loops become straight-line code. Both paths do the same
+    // arithmetic in the same order: the same bits.
+    auto has = [](auto full, unsigned char mask, int p) {
+      return decltype(full)::value || (mask >> p & 1u) != 0;
+    };
     // interpolate the velocity of the last pass to a marker
     const double *window = window_.data();
-    // A marker whose stencil has a node at every point (the common case: no wall within reach)
-    // takes a path without the tests, as straight-line code that the core overlaps with the next
-    // marker's: the same terms in the same order, so the same bits.
-    auto finish = [&](Marker &mk, const Lanes &U) {
+    // (the sum into U, not returned: a vector return is ABI-dependent without AVX)
+    auto gather = [&](const Marker &mk, auto full, Lanes &U) {
+      U = Lanes{0.0, 0.0, 0.0, 0.0};
+#pragma GCC unroll 4
+      for (int c = 0; c < P; c++) {
+        if (!has(full, mk.wmask[2], c)) continue;
+        const double *plane = window + mk.window[2][c];
+#pragma GCC unroll 4
+        for (int b = 0; b < P; b++) {
+          if (!has(full, mk.wmask[1], b)) continue;
+          const double wbc = mk.weight[2][c] * mk.weight[1][b];
+          const double *row = plane + mk.window[1][b];
+#pragma GCC unroll 4
+          for (int a = 0; a < P; a++) {
+            if (!has(full, mk.wmask[0], a)) continue;
+            Lanes u;
+            std::memcpy(&u, row + mk.window[0][a], kLanes);
+            U += (wbc * mk.weight[0][a]) * u;
+          }
+        }
+      }
+    };
+    auto interpolate = [&](Marker &mk) {
+      Lanes U;
+      if (mk.full)
+        gather(mk, std::true_type(), U);
+      else
+        gather(mk, std::false_type(), U);
       double slip = 0.0;
       for (int d = 0; d < 3; d++) {
         mk.dforce[d] = 2.0 * (mk.ub[d] - U[d]);
@@ -573,83 +594,25 @@ namespace IB {
       }
       slip_max = std::max(slip_max, slip);    // squared: the root of the largest at the end
     };
-    auto interpolate = [&](Marker &mk) {
-      Lanes U = {0.0, 0.0, 0.0, 0.0};
-      if (mk.full) {
-#pragma GCC unroll 4
-        for (int c = 0; c < P; c++) {
-          const double *plane = window + mk.window[2][c];
-#pragma GCC unroll 4
-          for (int b = 0; b < P; b++) {
-            const double wbc = mk.weight[2][c] * mk.weight[1][b];
-            const double *row = plane + mk.window[1][b];
-#pragma GCC unroll 4
-            for (int a = 0; a < P; a++) {
-              Lanes u;
-              std::memcpy(&u, row + mk.window[0][a], kLanes);
-              U += (wbc * mk.weight[0][a]) * u;
-            }
-          }
-        }
-      } else
-      for (int c = 0; c < P; c++) {
-        if (!has(mk.wmask[2], c)) continue;
-        const double *plane = window + mk.window[2][c];
-        for (int b = 0; b < P; b++) {
-          if (!has(mk.wmask[1], b)) continue;
-          const double wbc = mk.weight[2][c] * mk.weight[1][b];
-          const double *row = plane + mk.window[1][b];
-          for (int a = 0; a < P; a++) {
-            if (!has(mk.wmask[0], a)) continue;
-            Lanes u;
-            std::memcpy(&u, row + mk.window[0][a], kLanes);
-            U += (wbc * mk.weight[0][a]) * u;
-          }
-        }
-      }
-      finish(mk, U);
-    };
     // spread a marker's force of this pass to the local nodes (lanes kF), and correct their
     // velocity
     double *records = window_.data();
-    auto spread = [&](const Marker &mk) {
+    auto spread_with = [&](const Marker &mk, auto full) {
       Lanes df;    // the fourth lane zero
       std::memcpy(&df, mk.dforce, kLanes);
       const double dv = mk.dv;
-      if (mk.full) {
 #pragma GCC unroll 4
-        for (int c = 0; c < P; c++) {
-          double *plane = records + mk.own[2][c];
-#pragma GCC unroll 4
-          for (int b = 0; b < P; b++) {
-            const double wbc = mk.weight[2][c] * mk.weight[1][b] * dv;
-            double *row = plane + mk.own[1][b];
-#pragma GCC unroll 4
-            for (int a = 0; a < P; a++) {
-              double *record = row + mk.own[0][a];
-              const Lanes g = (wbc * mk.weight[0][a]) * df;
-              const double hr = record[kHalfInvRho];
-              Lanes u, f;
-              std::memcpy(&u, record + kU, kLanes);
-              std::memcpy(&f, record + kF, kLanes);
-              u += g * hr;
-              f += g;
-              std::memcpy(record + kU, &u, kLanes);
-              std::memcpy(record + kF, &f, kLanes);
-            }
-          }
-        }
-        return;
-      }
       for (int c = 0; c < P; c++) {
-        if (!has(mk.omask[2], c)) continue;
+        if (!has(full, mk.omask[2], c)) continue;
         double *plane = records + mk.own[2][c];
+#pragma GCC unroll 4
         for (int b = 0; b < P; b++) {
-          if (!has(mk.omask[1], b)) continue;
+          if (!has(full, mk.omask[1], b)) continue;
           const double wbc = mk.weight[2][c] * mk.weight[1][b] * dv;
           double *row = plane + mk.own[1][b];
+#pragma GCC unroll 4
           for (int a = 0; a < P; a++) {
-            if (!has(mk.omask[0], a)) continue;
+            if (!has(full, mk.omask[0], a)) continue;
             double *record = row + mk.own[0][a];
             const Lanes g = (wbc * mk.weight[0][a]) * df;
             const double hr = record[kHalfInvRho];
@@ -663,6 +626,12 @@ namespace IB {
           }
         }
       }
+    };
+    auto spread = [&](const Marker &mk) {
+      if (mk.full)
+        spread_with(mk, std::true_type());
+      else
+        spread_with(mk, std::false_type());
     };
     auto interpolate_sphere = [&](std::size_t s) {
       for (std::size_t m = first_marker_[s]; m < first_marker_[s + 1]; m++)
@@ -720,87 +689,65 @@ namespace IB {
   // one call, so that it takes several per instruction.
   void Coupler::inner_sums(const std::size_t *list, std::size_t n)
   {
-    typedef InnerSpan Span;
     inner_spans_.clear();
     span_dx_.clear();
     span_whole_.clear();
-    shell_.clear();    // x, y, z offsets of the nodes off the runs, then their fractions
-    std::size_t shell_nodes = 0;
+    for (auto &v : shell_) v.clear();
     for (std::size_t q = 0; q < n; q++) {
       const Row &r = rows_[list[q]];
       const Box &b = boxes_[r.box];
       const Sphere &sp = spheres_[b.sphere];
-      Span span{0, 0, span_dx_.size(), 0.0, 0.0};
+      InnerSpan span{0, 0, span_dx_.size(), 0.0, 0.0};
       int i1;
-      if (!ball_range(b, sp.radius + kHalfDiagonal + kInnerMargin, r.j, r.k, span.i0, i1)) {
-        inner_spans_.push_back(span);
-        continue;
-      }
-      span.count = i1 - span.i0;
-      // centre - node, nearest image, in y and z for the row
-      double dyz[2];
-      for (int e = 1; e < 3; e++) {
-        dyz[e - 1] = sp.x[e] - ((e == 1 ? lo_[1] + r.j : lo_[2] + r.k) + 0.5);
-        if (periodic_[e]) dyz[e - 1] -= global_[e] * std::round(dyz[e - 1] / global_[e]);
-      }
-      span.dy = dyz[0], span.dz = dyz[1];
-      // nodes surely farther than half a cell diagonal inside the surface have alpha = 1 (what
-      // solid_fraction returns for them; the margin covers the rounding of its distance): no
-      // corner distances, and their volume terms counted, then added as one exact integer term
-      const double deep = sp.radius - kHalfDiagonal;
-      const double deep2 = deep > 0.0 ? deep * deep * (1.0 - 1e-12) : -1.0;
-      const double dyz2 = dyz[0] * dyz[0] + dyz[1] * dyz[1];
-      // (x - N round(x / N) is x itself where |x| < N / 2: round gives 0; the test leaves a
-      // margin for the rounding of the quotient)
-      const double half_period = 0.49 * global_[0];
-      for (int i = 0; i < span.count; i++) {
-        double dx = sp.x[0] - ((lo_[0] + span.i0 + i) + 0.5);
-        if (periodic_[0] && !(std::fabs(dx) < half_period))
-          dx -= global_[0] * std::round(dx / global_[0]);
-        span_dx_.push_back(dx);
-        const bool whole = dx * dx + dyz2 <= deep2;
-        span_whole_.push_back(whole);
-        if (!whole) {
-          shell_.push_back(dx);
-          shell_nodes++;
+      if (ball_range(b, sp.radius + kHalfDiagonal + kInnerMargin, r.j, r.k, span.i0, i1)) {
+        span.count = i1 - span.i0;
+        // centre - node, nearest image, in y and z for the row
+        double dyz[2];
+        for (int e = 1; e < 3; e++) {
+          dyz[e - 1] = sp.x[e] - ((e == 1 ? lo_[1] + r.j : lo_[2] + r.k) + 0.5);
+          if (periodic_[e]) dyz[e - 1] -= global_[e] * std::round(dyz[e - 1] / global_[e]);
+        }
+        span.dy = dyz[0], span.dz = dyz[1];
+        // nodes surely farther than half a cell diagonal inside the surface have alpha = 1 (what
+        // solid_fraction returns for them; the margin covers the rounding of its distance): no
+        // corner distances, and their volume terms counted, then added as one exact integer term
+        const double deep = sp.radius - kHalfDiagonal;
+        const double deep2 = deep > 0.0 ? deep * deep * (1.0 - 1e-12) : -1.0;
+        const double dyz2 = dyz[0] * dyz[0] + dyz[1] * dyz[1];
+        // (x - N round(x / N) is x itself where |x| < N / 2: round gives 0; the test leaves a
+        // margin for the rounding of the quotient)
+        const double half_period = 0.49 * global_[0];
+        for (int i = 0; i < span.count; i++) {
+          double dx = sp.x[0] - ((lo_[0] + span.i0 + i) + 0.5);
+          if (periodic_[0] && !(std::fabs(dx) < half_period))
+            dx -= global_[0] * std::round(dx / global_[0]);
+          span_dx_.push_back(dx);
+          const bool whole = dx * dx + dyz2 <= deep2;
+          span_whole_.push_back(whole);
+          if (!whole) {
+            shell_[0].push_back(dx);
+            shell_[1].push_back(dyz[0]);
+            shell_[2].push_back(dyz[1]);
+          }
         }
       }
       inner_spans_.push_back(span);
     }
-    // the fractions of the shell nodes: offsets as three arrays, fractions after them
-    const std::size_t m = shell_nodes;
-    shell_.resize(5 * m);
-    {
-      std::size_t k = 0;
-      for (std::size_t q = 0; q < n; q++) {
-        const Span &span = inner_spans_[q];
-        for (int i = 0; i < span.count; i++)
-          if (!span_whole_[span.node + i]) {
-            shell_[m + k] = span.dy;
-            shell_[2 * m + k] = span.dz;
-            k++;
-          }
+    // the fractions of the shell nodes, one call per run of rows of one sphere (its radius)
+    shell_[3].resize(shell_[0].size());
+    for (std::size_t q = 0, k = 0; q < n;) {
+      const int sphere = boxes_[rows_[list[q]].box].sphere;
+      const std::size_t first = k;
+      for (; q < n && boxes_[rows_[list[q]].box].sphere == sphere; q++) {
+        const InnerSpan &span = inner_spans_[q];
+        for (int i = 0; i < span.count; i++) k += !span_whole_[span.node + i];
       }
+      solid_fractions(static_cast<int>(k - first), &shell_[0][first], &shell_[1][first],
+                      &shell_[2][first], spheres_[sphere].radius, &shell_[3][first]);
     }
-    // the radii may differ from row to row: one call per run of rows of one sphere
-    {
-      std::size_t k = 0, q = 0;
-      while (q < n) {
-        const int sphere = boxes_[rows_[list[q]].box].sphere;
-        std::size_t k1 = k, q1 = q;
-        for (; q1 < n && boxes_[rows_[list[q1]].box].sphere == sphere; q1++) {
-          const Span &span = inner_spans_[q1];
-          for (int i = 0; i < span.count; i++) k1 += !span_whole_[span.node + i];
-        }
-        solid_fractions(static_cast<int>(k1 - k), shell_.data() + k, shell_.data() + m + k,
-                        shell_.data() + 2 * m + k, spheres_[sphere].radius,
-                        shell_.data() + 3 * m + k);
-        k = k1, q = q1;
-      }
-    }
-    const double *alpha_shell = shell_.data() + 3 * m;
+    const double *alpha_shell = shell_[3].data();
     for (std::size_t q = 0; q < n; q++) {
-      const Span &span = inner_spans_[q];
+      const InnerSpan &span = inner_spans_[q];
       if (span.count == 0) continue;
       const Row &r = rows_[list[q]];
       const int sphere = boxes_[r.box].sphere;
@@ -900,22 +847,19 @@ namespace IB {
     for (const Row &r : previous_rows_) flags[r.j + ny * r.k] = 0;
     for (const Row &r : rows_) flags[r.j + ny * r.k] = 1;
     // the rows of the spheres whose passes did not store them (store_sphere)
-    std::size_t ahead = 0;    // next row to prefetch
     constexpr std::size_t kAhead = 2;    // rows prefetched ahead
     auto pending = [&](std::size_t n) { return !stored_[boxes_[rows_[n].box].sphere]; };
     constexpr std::size_t kChunk = 32;
     chunk_.clear();
     for (std::size_t n = 0; n < rows_.size(); n++) {
       if (!pending(n)) continue;
-      for (std::size_t seen = 0; ahead < rows_.size() && seen < kAhead; ahead++) {
-        if (ahead <= n || !pending(ahead)) continue;
-        const Row &next = rows_[ahead];
+      if (n + kAhead < rows_.size() && pending(n + kAhead)) {
+        const Row &next = rows_[n + kAhead];
         const std::size_t f = findex(next.i0, next.j, next.k);
         for (int c = 0; c < 3; c++) {
           __builtin_prefetch(field[c] + f, 1);
           __builtin_prefetch(field[c] + f + (next.i1 - next.i0) - 1, 1);
         }
-        seen++;
       }
       store_row(rows_[n], field);
       // their inner sums some rows at a time, while their records are in cache
@@ -982,7 +926,8 @@ namespace IB {
   std::size_t Coupler::memory_bytes() const
   {
     return (window_.capacity() + span_rho_.capacity() + span_mom_.capacity() +
-            span_dx_.capacity() + shell_.capacity() + stencil_x_.capacity() +
+            span_dx_.capacity() + shell_[0].capacity() + shell_[1].capacity() +
+            shell_[2].capacity() + shell_[3].capacity() + stencil_x_.capacity() +
             stencil_r_.capacity() + stencil_w_.capacity()) *
         sizeof(double) +
         stencil_first_.capacity() * sizeof(long) +

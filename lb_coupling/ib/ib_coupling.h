@@ -224,9 +224,9 @@ namespace IB {
     std::vector<Sphere> spheres_;
     std::vector<ExactSum> sums_;
     std::vector<double> span_rho_, span_mom_;
-    // inner_sums' scratch: per node the x offset and whether alpha = 1, the shell nodes' offsets
-    // and fractions, per row its span; store_force's rows for it
-    std::vector<double> span_dx_, shell_;
+    // inner_sums' scratch: per node the x offset and whether alpha = 1, the shell nodes' x, y, z
+    // offsets and fractions, per row its span; store_force's rows for it
+    std::vector<double> span_dx_, shell_[4];
     std::vector<char> span_whole_;
     struct InnerSpan {
       int i0, count;       // the row's nodes in the inner ball
@@ -342,6 +342,9 @@ namespace IB {
    private:
     Coupler &coupler_;
   };
+
+  // half the diagonal of a cell: a node farther than this from the surface is fully in or out
+  constexpr double kHalfDiagonal = 0.8660254037844387;
 
   // Solid volume fraction of the cell [p - 1/2, p + 1/2]^3 around a node, for a sphere of radius R
   // whose centre is at displacement d from the node: the level-set estimate of Kempe & Froehlich

@@ -13,11 +13,6 @@
 namespace WETLB {
 namespace IB {
 
-  namespace {
-    // half the diagonal of a cell: a node farther than this from the surface is fully in or out
-    constexpr double kHalfDiagonal = 0.8660254037844387;
-  }
-
   // Solid fraction of the cells of n nodes at offsets (dx[i], dy[i], dz[i]) from the centre:
   // the level-set estimate of Kempe & Froehlich (2012), sum_corners -phi H(-phi) / sum_corners
   // |phi| with phi = |corner - centre| - R; 1 (0) for a node farther than half the cell diagonal
