@@ -16,9 +16,9 @@ FixStyle(lb/ibm,FixLbIbm);
 #include "halo_exchange.h"
 #include "ib_coupling.h"
 
-#include <map>
 #include <array>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -70,6 +70,9 @@ class FixLbIbm : public Fix {
   double umax_;                      // expected largest velocity, for the Mach number report
   int check_every_;                  // lattice steps between NaN / Mach checks
   int vtk_every_;
+  bool vtk_double_ = false;                    // vtk_precision: float64 values instead of float32
+  double vtk_time_ = 0.0, vtk_bytes_ = 0.0;    // this run's VTK writing (post_run reports it)
+  bigint vtk_frames_ = 0;
   std::string vtk_prefix_, read_fluid_;
   double shear_wave_;    // initial u_y = U sin(2 pi (x - xlo) / Lx), 0 for a fluid at rest
 
@@ -93,7 +96,8 @@ class FixLbIbm : public Fix {
   bool lattice_step();
   void check_state();
   void coupling_map_note();    // the stability map's verdict on the group's spheres
-  void calibrate_retraction(double d_min, double d_max);    // retraction calibrated, diameters in dx
+  // retraction calibrated, diameters in dx
+  void calibrate_retraction(double d_min, double d_max);
   std::string retraction_note(double r_min, double r_max) const;
   std::string taylor_green_map_note(std::string &msg) const;    // and on the fluid
   void compute_diagnostics();
@@ -107,7 +111,7 @@ class FixLbIbm : public Fix {
   bool buoyancy_;
   bool retraction_calibrated_ = false;    // retraction calibrated (ib/retraction.h)
   double reynolds_ = -1.0;    // reynolds keyword: every sphere's Re for the blend (< 0: umax's)
-  double calibrated_tau_ = 0.0;           // the tau it was calibrated at
+  double calibrated_tau_ = 0.0;    // the tau it was calibrated at
   std::unique_ptr<WETLB::IB::Coupler> coupler_;
   std::vector<WETLB::IB::Sphere> spheres_;
   // held by atom ID until the next lattice step: hydrodynamic force and torque, then the force and
@@ -121,7 +125,7 @@ class FixLbIbm : public Fix {
   std::vector<int> sphere_mask_;
   double virtual_mass_;    // C_v of Schwarz, Kempe & Froehlich (2015); < 0: by density ratio
   double ratio_min_ = 0.0, ratio_max_ = 0.0;    // density ratios of the group at the set-up
-  double impulse_min_ = -1.0;    // keyword impulse_min (velocity units), < 0: from umax
+  double impulse_min_ = -1.0;                // keyword impulse_min (velocity units), < 0: from umax
   WETLB::LB::HaloBuffers window_buffers_;    // of the velocity window exchange
   std::vector<std::int64_t> limbs_, limbs_sum_;
   std::vector<class Fix *> gravity_;

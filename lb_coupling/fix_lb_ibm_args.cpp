@@ -113,6 +113,16 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
       vtk_prefix_ = arg[iarg + 2];
       if (vtk_every_ < 1) error->all(FLERR, "{}: vtk N must be >= 1 (got {})", kStyle, vtk_every_);
       iarg += 3;
+    } else if (strcmp(key, "vtk_precision") == 0) {
+      need(1);
+      if (strcmp(arg[iarg + 1], "float") == 0)
+        vtk_double_ = false;
+      else if (strcmp(arg[iarg + 1], "double") == 0)
+        vtk_double_ = true;
+      else
+        error->all(FLERR, "{}: vtk_precision must be float or double (got {})", kStyle,
+                   arg[iarg + 1]);
+      iarg += 2;
     } else if (strcmp(key, "initial") == 0) {
       need(2);
       if (strcmp(arg[iarg + 1], "shear_wave") != 0)
@@ -150,15 +160,15 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
       if (!retraction_calibrated_)
         ib_options_.retraction = WetlbInput::finite_numeric(FLERR, arg[iarg + 1], lmp);
       ib_options_.retraction_slope = 0.0;
-      if (!retraction_calibrated_ &&
-          (ib_options_.retraction < 0.0 || ib_options_.retraction > 2.0))
+      if (!retraction_calibrated_ && (ib_options_.retraction < 0.0 || ib_options_.retraction > 2.0))
         error->all(FLERR, "{}: retraction must be calibrated or in [0, 2] dx (got {})", kStyle,
                    ib_options_.retraction);
       iarg += 2;
     } else if (strcmp(key, "reynolds") == 0) {
       need(1);
       reynolds_ = WetlbInput::finite_numeric(FLERR, arg[iarg + 1], lmp);
-      if (reynolds_ < 0.0) error->all(FLERR, "{}: reynolds must be >= 0 (got {})", kStyle, reynolds_);
+      if (reynolds_ < 0.0)
+        error->all(FLERR, "{}: reynolds must be >= 0 (got {})", kStyle, reynolds_);
       iarg += 2;
     } else if (strcmp(key, "impulse_flow") == 0) {
       need(1);
@@ -177,8 +187,8 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
       need(1);
       ib_options_.impulse_reach = WetlbInput::finite_numeric(FLERR, arg[iarg + 1], lmp);
       if (ib_options_.impulse_reach < 1.0 || ib_options_.impulse_reach > 10.0)
-        error->all(FLERR, "{}: impulse_reach (in sphere radii) must be in [1, 10] (got {})",
-                   kStyle, ib_options_.impulse_reach);
+        error->all(FLERR, "{}: impulse_reach (in sphere radii) must be in [1, 10] (got {})", kStyle,
+                   ib_options_.impulse_reach);
       iarg += 2;
     } else if (strcmp(key, "impulse_min") == 0) {
       need(1);
@@ -232,8 +242,10 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
     }
   }
   if (reynolds_ >= 0.0 && !retraction_calibrated_)
-    error->all(FLERR, "{}: reynolds chooses the blend of retraction calibrated; it needs "
-               "retraction calibrated", kStyle);
+    error->all(FLERR,
+               "{}: reynolds chooses the blend of retraction calibrated; it needs "
+               "retraction calibrated",
+               kStyle);
 
   vector_flag = 1;
   size_vector = 7;
@@ -355,11 +367,11 @@ std::string FixLbIbm::taylor_green_map_note(std::string &msg) const
   const auto look = WETLB::LB::taylor_green_lookup(op_, tau_ - 0.5, mach);
   const std::string name = WETLB::LB::operator_name(op_);
   if (look.verdict == MapVerdict::Stable) {
-    msg += fmt::format("\n  stability map (doc/stability.md): {} kept a Taylor-Green vortex "
-                       "stable at tau - 1/2 = {:g} up to lattice Mach number {:g}; this run "
-                       "(tau - 1/2 = {:.3g}, Mach {:.3g}) is inside the measured stable region",
-                       name, look.row.tau_minus_half, look.row.largest_stable_mach, tau_ - 0.5,
-                       mach);
+    msg +=
+        fmt::format("\n  stability map (doc/stability.md): {} kept a Taylor-Green vortex "
+                    "stable at tau - 1/2 = {:g} up to lattice Mach number {:g}; this run "
+                    "(tau - 1/2 = {:.3g}, Mach {:.3g}) is inside the measured stable region",
+                    name, look.row.tau_minus_half, look.row.largest_stable_mach, tau_ - 0.5, mach);
     return "";
   }
   if (look.verdict == MapVerdict::Between) {

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <mpi.h>
 #include <string>
@@ -133,49 +134,83 @@ void FixLbIbm::post_run()
                    "{}: {:.4g} s in {} marker passes of the direct forcing (interpolation and "
                    "spreading, rank 0): {:.4g} us per marker per pass\n",
                    kStyle, pass_time_, marker_passes_, 1e6 * pass_time_ / marker_passes_);
-  lattice_time_ = coupling_time_ = pass_time_ = 0.0;
+  if (vtk_frames_ > 0) {
+    // every rank's share: the slowest writer and the bytes of all pieces
+    double time_max = 0.0, bytes = 0.0;
+    MPI_Reduce(&vtk_time_, &time_max, 1, MPI_DOUBLE, MPI_MAX, 0, world);
+    MPI_Reduce(&vtk_bytes_, &bytes, 1, MPI_DOUBLE, MPI_SUM, 0, world);
+    if (comm->me == 0)
+      utils::logmesg(lmp,
+                     "{}: {:.4g} s writing {} VTK frames ({}, {:.4g} MB of values per frame; "
+                     "slowest rank)\n",
+                     kStyle, time_max, vtk_frames_, vtk_double_ ? "float64" : "float32",
+                     1e-6 * bytes / vtk_frames_);
+  }
+  lattice_time_ = coupling_time_ = pass_time_ = vtk_time_ = vtk_bytes_ = 0.0;
   coupling_steps_ = marker_passes_ = 0;
+  vtk_frames_ = 0;
 }
 
 // VTK XML image data: one piece per rank (.vti) and a .pvti that ParaView opens. A lattice node is a
 // VTK cell (the nodes sit at cell centres), so the values are cell data and the image's points are
-// the cell corners, from boxlo with spacing dx; velocity and density in LAMMPS units.
+// the cell corners, from boxlo with spacing dx; velocity and density in LAMMPS units. The values
+// are raw binary appended to the XML (float32 by default, float64 with vtk_precision double), each
+// array behind its byte count as a UInt64, in the machine's byte order.
 void FixLbIbm::write_vtk()
 {
+  const double start = MPI_Wtime();
   const std::string base = fmt::format("{}.{}", vtk_prefix_, update->ntimestep);
   const double *origin = domain->boxlo;
   auto extent = [&](const int lo[3], const int n[3]) {    // in points: n cells need n + 1
     return fmt::format("{} {} {} {} {} {}", lo[0], lo[0] + n[0], lo[1], lo[1] + n[1], lo[2],
                        lo[2] + n[2]);
   };
+  const std::uint16_t one = 1;
+  const char *byte_order = *reinterpret_cast<const unsigned char *>(&one) == 1 ? "LittleEndian"
+                                                                               : "BigEndian";
+  const char *type = vtk_double_ ? "Float64" : "Float32";
+  const std::size_t value_bytes = vtk_double_ ? sizeof(double) : sizeof(float);
+  const std::size_t nodes = static_cast<std::size_t>(local_n_[0]) * local_n_[1] * local_n_[2];
+  const std::uint64_t density_bytes = nodes * value_bytes, velocity_bytes = 3 * density_bytes;
+
   const std::string piece = fmt::format("{}.{}.vti", base, comm->me);
-  FILE *fp = fopen(piece.c_str(), "w");
+  FILE *fp = fopen(piece.c_str(), "wb");
   if (!fp) error->one(FLERR, "{}: cannot open {} for writing", kStyle, piece);
   const std::string ext = extent(offset_, local_n_);
   fmt::print(fp,
-             "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"0.1\" "
-             "byte_order=\"LittleEndian\">\n<ImageData WholeExtent=\"{}\" Origin=\"{} {} {}\" "
-             "Spacing=\"{} {} {}\">\n<Piece Extent=\"{}\">\n<CellData Scalars=\"density\" "
-             "Vectors=\"velocity\">\n",
-             ext, origin[0], origin[1], origin[2], dx_, dx_, dx_, ext);
-  std::vector<double> rho_v, vel;
+             "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" "
+             "byte_order=\"{}\" header_type=\"UInt64\">\n<ImageData WholeExtent=\"{}\" "
+             "Origin=\"{} {} {}\" Spacing=\"{} {} {}\">\n<Piece Extent=\"{}\">\n<CellData "
+             "Scalars=\"density\" Vectors=\"velocity\">\n<DataArray type=\"{}\" "
+             "Name=\"density\" format=\"appended\" offset=\"0\"/>\n<DataArray type=\"{}\" "
+             "Name=\"velocity\" NumberOfComponents=\"3\" format=\"appended\" offset=\"{}\"/>\n"
+             "</CellData>\n</Piece>\n</ImageData>\n<AppendedData encoding=\"raw\">\n_",
+             byte_order, ext, origin[0], origin[1], origin[2], dx_, dx_, dx_, ext, type, type,
+             sizeof(std::uint64_t) + density_bytes);
+  std::vector<double> density(nodes), velocity(3 * nodes);
+  std::size_t n = 0;
   for (int k = 0; k < local_n_[2]; k++)
     for (int j = 0; j < local_n_[1]; j++)
-      for (int i = 0; i < local_n_[0]; i++) {
+      for (int i = 0; i < local_n_[0]; i++, n++) {
         double rho, u[3];
         node_state(i, j, k, rho, u);
-        rho_v.push_back(rho * rho_f_);
-        for (int d = 0; d < 3; d++) vel.push_back(u[d] * velocity_scale_);
+        density[n] = rho * rho_f_;
+        for (int d = 0; d < 3; d++) velocity[3 * n + d] = u[d] * velocity_scale_;
       }
-  fmt::print(fp, "<DataArray type=\"Float64\" Name=\"density\" format=\"ascii\">\n");
-  for (double r : rho_v) fmt::print(fp, "{:.17g}\n", r);
-  fmt::print(fp,
-             "</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" "
-             "NumberOfComponents=\"3\" format=\"ascii\">\n");
-  for (std::size_t m = 0; m < vel.size(); m += 3)
-    fmt::print(fp, "{:.17g} {:.17g} {:.17g}\n", vel[m], vel[m + 1], vel[m + 2]);
-  fmt::print(fp, "</DataArray>\n</CellData>\n</Piece>\n</ImageData>\n</VTKFile>\n");
-  fclose(fp);
+  auto append = [&](const std::vector<double> &values, std::uint64_t bytes) {
+    bool ok = fwrite(&bytes, sizeof(bytes), 1, fp) == 1;
+    if (vtk_double_) {
+      ok = ok && fwrite(values.data(), sizeof(double), values.size(), fp) == values.size();
+    } else {
+      const std::vector<float> narrow(values.begin(), values.end());
+      ok = ok && fwrite(narrow.data(), sizeof(float), narrow.size(), fp) == narrow.size();
+    }
+    return ok;
+  };
+  const bool written = append(density, density_bytes) && append(velocity, velocity_bytes) &&
+      fputs("\n</AppendedData>\n</VTKFile>\n", fp) >= 0;
+  if (fclose(fp) != 0 || !written)
+    error->one(FLERR, "{}: writing {} failed (disk full?)", kStyle, piece);
 
   // the .pvti lists every piece with its extent
   std::vector<int> all(6 * comm->nprocs), mine(6);
@@ -190,13 +225,14 @@ void FixLbIbm::write_vtk()
     if (!fp) error->one(FLERR, "{}: cannot open {} for writing", kStyle, name);
     const int zero[3] = {0, 0, 0};
     fmt::print(fp,
-               "<?xml version=\"1.0\"?>\n<VTKFile type=\"PImageData\" version=\"0.1\" "
-               "byte_order=\"LittleEndian\">\n<PImageData WholeExtent=\"{}\" GhostLevel=\"0\" "
-               "Origin=\"{} {} {}\" Spacing=\"{} {} {}\">\n<PCellData Scalars=\"density\" "
-               "Vectors=\"velocity\">\n<PDataArray type=\"Float64\" Name=\"density\"/>\n"
-               "<PDataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\"/>\n"
-               "</PCellData>\n",
-               extent(zero, global_n_), origin[0], origin[1], origin[2], dx_, dx_, dx_);
+               "<?xml version=\"1.0\"?>\n<VTKFile type=\"PImageData\" version=\"1.0\" "
+               "byte_order=\"{}\" header_type=\"UInt64\">\n<PImageData WholeExtent=\"{}\" "
+               "GhostLevel=\"0\" Origin=\"{} {} {}\" Spacing=\"{} {} {}\">\n<PCellData "
+               "Scalars=\"density\" Vectors=\"velocity\">\n<PDataArray type=\"{}\" "
+               "Name=\"density\"/>\n<PDataArray type=\"{}\" Name=\"velocity\" "
+               "NumberOfComponents=\"3\"/>\n</PCellData>\n",
+               byte_order, extent(zero, global_n_), origin[0], origin[1], origin[2], dx_, dx_, dx_,
+               type, type);
     for (int p = 0; p < comm->nprocs; p++) {
       const std::string file = fmt::format("{}.{}.vti", base, p);
       const std::size_t slash = file.find_last_of('/');
@@ -206,4 +242,7 @@ void FixLbIbm::write_vtk()
     fmt::print(fp, "</PImageData>\n</VTKFile>\n");
     fclose(fp);
   }
+  vtk_time_ += MPI_Wtime() - start;
+  vtk_bytes_ += static_cast<double>(density_bytes + velocity_bytes);
+  vtk_frames_++;
 }

@@ -120,6 +120,7 @@ for words, offset, ok in LB_NUMBERS:
                       field="fluid"))
 # words: an unknown word instead of the choice (the numeric variants are unknown words too)
 for words in (["operator", "trt"], ["precision", "double"], ["streaming", "aa"],
+              ["vtk_precision", "float"],
               ["kernel", "roma3"], ["impulse_flow", "potential"], ["buoyancy", "yes"],
               ["wall_velocity", "zhi", "0.01", "0", "0"]):
     index = len(LB) + 1

@@ -27,7 +27,7 @@ processors {grid}
 region box block 0 7 0 5 0 9
 create_box 1 box
 timestep 1.0
-fix fluid all lb/ibm 1.0 0.05 1.0 bodyforce 2e-5 -1e-5 0 wall_velocity zhi 0.01 0.005 0 wall_velocity ylo 0.003 0 -0.002 vtk 401 flow streaming {streaming}
+fix fluid all lb/ibm 1.0 0.05 1.0 bodyforce 2e-5 -1e-5 0 wall_velocity zhi 0.01 0.005 0 wall_velocity ylo 0.003 0 -0.002 vtk 401 flow vtk_precision double streaming {streaming}
 run 401
 """
 
