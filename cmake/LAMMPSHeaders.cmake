@@ -47,3 +47,46 @@ get_target_property(_lmp_location LAMMPS::lammps IMPORTED_LOCATION_${_lmp_config
 add_library(WETLB::lammps_library INTERFACE IMPORTED)
 set_target_properties(WETLB::lammps_library PROPERTIES INTERFACE_LINK_LIBRARIES "${_lmp_location};MPI::MPI_CXX")
 message(STATUS "LAMMPS library: ${_lmp_location}")
+
+# The LAMMPS API the host layer (src/wetlb_host.h) speaks: the headers have no version macro, so
+# the release date of version.h is passed on, and each API that changed in 2022 is tested here
+# against the headers themselves (compiled, not linked).
+include(CheckCXXSourceCompiles)
+set(CMAKE_REQUIRED_INCLUDES "${LAMMPS_SOURCE_DIR}/src" ${MPI_CXX_INCLUDE_DIRS})
+set(CMAKE_REQUIRED_DEFINITIONS)
+if(NOT _lmp_defs)
+  set(_lmp_defs)
+endif()
+foreach(_def IN LISTS _lmp_defs)
+  list(APPEND CMAKE_REQUIRED_DEFINITIONS "-D${_def}")
+endforeach()
+set(CMAKE_REQUIRED_QUIET ON)
+set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
+# tested anew at every configure: the same build folder may be pointed at another LAMMPS
+unset(WETLB_LAMMPS_ADD_REQUEST CACHE)
+unset(WETLB_LAMMPS_FORWARD_COMM_FIX CACHE)
+# 24 Mar 2022 on: neighbor->add_request(pair, NeighConst::REQ_FULL); before, neighbor->request and
+# the public flags of NeighRequest
+check_cxx_source_compiles([=[
+#include "neighbor.h"
+void request(LAMMPS_NS::Neighbor *n, LAMMPS_NS::Pair *p) { n->add_request(p, LAMMPS_NS::NeighConst::REQ_FULL); }
+]=] WETLB_LAMMPS_ADD_REQUEST)
+# before 2022: comm->forward_comm_fix(fix); since, comm->forward_comm(fix)
+check_cxx_source_compiles([=[
+#include "comm.h"
+void forward(LAMMPS_NS::Comm *c, LAMMPS_NS::Fix *f) { c->forward_comm_fix(f); }
+]=] WETLB_LAMMPS_FORWARD_COMM_FIX)
+unset(CMAKE_TRY_COMPILE_TARGET_TYPE)
+unset(CMAKE_REQUIRED_INCLUDES)
+unset(CMAKE_REQUIRED_DEFINITIONS)
+unset(CMAKE_REQUIRED_QUIET)
+set(_lmp_api WETLB_LAMMPS_VERSION=${WETLB_LAMMPS_SOURCE_VERSION})
+foreach(_api WETLB_LAMMPS_ADD_REQUEST WETLB_LAMMPS_FORWARD_COMM_FIX)
+  if(${_api})
+    list(APPEND _lmp_api ${_api}=1)
+  else()
+    list(APPEND _lmp_api ${_api}=0)
+  endif()
+endforeach()
+set_property(TARGET WETLB::lammps_headers APPEND PROPERTY INTERFACE_COMPILE_DEFINITIONS ${_lmp_api})
+message(STATUS "LAMMPS API: ${_lmp_api}")

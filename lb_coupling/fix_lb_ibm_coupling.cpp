@@ -66,7 +66,7 @@ void FixLbIbm::set_ghost_cutoff()
 
 void FixLbIbm::make_coupler()
 {
-  if (!atom->sphere_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     error->all(FLERR,
                "{}: the spheres of group {} need atom_style sphere (radius, rmass, omega, "
                "torque); use an empty group for the fluid alone",

@@ -9,7 +9,6 @@
 #include "comm.h"
 #include "error.h"
 #include "fix_wall_wet_stereo.h"
-#include "fix_wet_stereo_collide_last.h"
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
@@ -84,9 +83,10 @@ void allgather(MPI_Comm world, int nprocs, const std::vector<double> &mine,
 
 FixWetStereoCollide::FixWetStereoCollide(LAMMPS *lmp, int narg, char **arg) :
     WetHostFix(lmp, narg, arg), pair_(nullptr), iterations_(WetStereoSettings::kDefaultIterations),
-    nmax_(0), vdrift_(nullptr), wdrift_(nullptr), afluid_(nullptr), impacts_total_(0.0), energy_total_(0.0),
-    unresolved_total_(0.0), max_overlap_total_(0.0), shock_total_(0.0), warned_unresolved_(0),
-    velocity_tolerance_(0.0), resting_velocity_(0.0), up_axis_(2), up_sign_(1.0)
+    nmax_(0), vdrift_(nullptr), wdrift_(nullptr), afluid_(nullptr), impacts_total_(0.0),
+    energy_total_(0.0), unresolved_total_(0.0), max_overlap_total_(0.0), shock_total_(0.0),
+    warned_unresolved_(0), velocity_tolerance_(0.0), resting_velocity_(0.0), up_axis_(2),
+    up_sign_(1.0)
 {
   vector_flag = 1;
   size_vector = NUM_OUTPUTS;
@@ -107,14 +107,20 @@ FixWetStereoCollide::~FixWetStereoCollide()
 void FixWetStereoCollide::ensure(LAMMPS *lmp)
 {
   if (host::find_fix(lmp, kId) < 0) host::add_fix(lmp, host::format("{} all {}", kId, kId));
-  // where fixes cannot be added during the initialisation of a run, the last fix comes now
-  if (host::kFixListsBeforeInit) FixWetStereoCollideLast::place_last(lmp);
 }
 
 int FixWetStereoCollide::setmask()
 {
-  return 0;    // start_run() and end_of_step() are called by WET_STEREO_COLLIDE_LAST
+  return INITIAL_INTEGRATE | END_OF_STEP;
 }
+
+namespace {
+// LAMMPS fixes that change velocities at the end of a step: after the impulses they would undo the
+// resolution (a rescaled velocity may approach again)
+constexpr const char *kEndOfStepVelocityFixes[] = {
+    "temp/berendsen", "temp/rescale",   "temp/csvr", "temp/csld",
+    "momentum",       "momentum/chunk", "heat",      "ehex"};
+}    // namespace
 
 void FixWetStereoCollide::init()
 {
@@ -124,14 +130,51 @@ void FixWetStereoCollide::init()
               "and torque (atom style sphere)");
   if (utils::strmatch(update->integrate_style, "^respa"))
     host::all(error, FLERR, "Wet stereomechanical collisions do not support run_style respa");
-  // the impulses must see the complete force of the step (fix gravity, the fluid, ...) at the start
-  // of the run and at the end of every step, so they are run by a fix at the end of the list
-  FixWetStereoCollideLast::keep_last(lmp);
+
+  // This fix stays where the first wet style created it. Its end_of_step runs after every
+  // post_force of the step, so the impulses see the complete force wherever it is; a fix that
+  // changes velocities at the end of the step must come before it.
+  const int me = host::find_fix(lmp, kId);
+  const std::string where = host::format(
+      "the wet stereomechanical impulses (fix {}, created by the first pair_style wet/stereo or "
+      "fix wall/wet/stereo command)",
+      kId);
+  for (int i = me + 1; i < modify->nfix; i++) {
+    if (!(modify->fmask[i] & END_OF_STEP)) continue;
+    for (const char *style : kEndOfStepVelocityFixes)
+      if (strcmp(modify->fix[i]->style, style) == 0)
+        host::all(error, FLERR,
+                  "Fix {} (style {}) changes velocities at the end of a step after {}: define it "
+                  "before that command",
+                  modify->fix[i]->id, style, where);
+  }
+  // The start of a run needs the complete force of the setup too: the impulses are resolved in
+  // this fix's setup() if no fix after it adds a force (post_force), else at the start of the
+  // first step, before any fix that integrates (initial_integrate) moves the atoms.
+  int force_after = -1, integrator_before = -1;
+  for (int i = me + 1; i < modify->nfix && force_after < 0; i++)
+    if (modify->fmask[i] & POST_FORCE) force_after = i;
+  for (int i = 0; i < me && integrator_before < 0; i++)
+    if (modify->fmask[i] & INITIAL_INTEGRATE) integrator_before = i;
+  if (integrator_before < 0)
+    start_ = Start::FirstStep;
+  else if (force_after < 0)
+    start_ = Start::Setup;
+  else
+    host::all(error, FLERR,
+              "Fix {} (style {}) adds forces after {}, and fix {} (style {}) moves the atoms "
+              "before it: the impulses at the start of a run would miss that force. Define the "
+              "first pair_style wet/stereo or fix wall/wet/stereo before fix {} or after fix {}",
+              modify->fix[force_after]->id, modify->fix[force_after]->style, where,
+              modify->fix[integrator_before]->id, modify->fix[integrator_before]->style,
+              modify->fix[integrator_before]->id, modify->fix[force_after]->id);
+  start_pending_ = false;
 }
 
 // Collect the pair and wall models here rather than in init(): fix wall/wet/stereo may be defined
-// after this fix and so be initialised after it.
-void FixWetStereoCollide::start_run()
+// after this fix and so be initialised after it. A run of no steps changes no velocity: the
+// impulses only keep the next step's drift from closing a contact.
+void FixWetStereoCollide::setup(int /*vflag*/)
 {
   pair_ = dynamic_cast<PairWetStereo *>(force->pair_match("wet/stereo", 1));
   walls_.clear();
@@ -175,12 +218,24 @@ void FixWetStereoCollide::start_run()
     utils::logmesg(lmp, msg + "\n");
   }
 
-  resolve(true);
+  if (update->nsteps == 0) return;
+  if (start_ == Start::Setup)
+    resolve(true, update->ntimestep);
+  else
+    start_pending_ = true;
+}
+
+// the impulses of the start of the run, with the complete force of the setup, before the atoms move
+void FixWetStereoCollide::initial_integrate(int /*vflag*/)
+{
+  if (!start_pending_) return;
+  start_pending_ = false;
+  resolve(true, update->ntimestep - 1);
 }
 
 void FixWetStereoCollide::end_of_step()
 {
-  resolve(false);
+  resolve(false, update->ntimestep);
 }
 
 void FixWetStereoCollide::grow_arrays()
@@ -218,8 +273,7 @@ template <class Visit> void FixWetStereoCollide::for_each_contact(Visit &&visit)
         if (tag[i] >= tag[j]) continue;    // each pair once, from the owner of the lower ID
         const Vec3 d(x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]);
         const double dist = d.norm();
-        visit(i, j, static_cast<double>(tag[j]), Vec3(d / dist), dist - (radius[i] + radius[j]),
-              0);
+        visit(i, j, static_cast<double>(tag[j]), Vec3(d / dist), dist - (radius[i] + radius[j]), 0);
       }
     }
   }
@@ -299,8 +353,9 @@ int FixWetStereoCollide::find_contacts(double near_margin, std::vector<double> &
     const FixWallWetStereo *wall = j >= 0 ? nullptr : walls_[model - 1];
     const double e_dry = wall ? wall->e_dry() : pair_->e_dry(type[i], type[j]);
     const double friction = wall ? wall->friction() : pair_->friction(type[i], type[j]);
-    const double rec[C_SIZE] = {tag1,     key2, n.x(), n.y(), n.z(), gap, rstar, e_dry,
-                                friction, static_cast<double>(model), approach};
+    const double rec[C_SIZE] = {tag1,    key2,  n.x(), n.y(),    n.z(),
+                                gap,     rstar, e_dry, friction, static_cast<double>(model),
+                                approach};
     contacts.insert(contacts.end(), rec, rec + C_SIZE);
     push_body(i);
     if (j >= 0) push_body(j);
@@ -384,8 +439,20 @@ void FixWetStereoCollide::fluid_accelerations()
 void FixWetStereoCollide::rebound_window()
 {
   if (rebound_.empty()) return;
-  enum { R_TAG1, R_KEY2, R_TAG2, R_GAP, R_NX, R_NY, R_NZ, R_IMPULSE, R_SEPARATION, R_INVM1,
-         R_INVM2, R_SIZE };
+  enum {
+    R_TAG1,
+    R_KEY2,
+    R_TAG2,
+    R_GAP,
+    R_NX,
+    R_NY,
+    R_NZ,
+    R_IMPULSE,
+    R_SEPARATION,
+    R_INVM1,
+    R_INVM2,
+    R_SIZE
+  };
   const double dt = update->dt;
   double *rmass = atom->rmass;
   tagint *tag = atom->tag;
@@ -462,11 +529,11 @@ void FixWetStereoCollide::open_rebound_windows(
   }
 }
 
-void FixWetStereoCollide::resolve(bool check_overlap)
+void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
 {
   for (double &s : step_) s = 0.0;
   rows_.clear();
-  resolved_step_ = update->ntimestep;
+  resolved_step_ = step;
   sphere_impacts_.assign(atom->nlocal, 0);
   if (!pair_ && walls_.empty()) return;
 
@@ -524,7 +591,7 @@ void FixWetStereoCollide::resolve(bool check_overlap)
   }
 
   fluid_accelerations();
-  if (track_approach_ || !rebound_.empty()) comm->forward_comm_fix(this);
+  if (track_approach_ || !rebound_.empty()) host::forward_comm(lmp, this);
   if (track_approach_) track_approaches();
   // the windows take each step's fluid force once: not again at the start of a run, whose step
   // the end of the last one (or the run before a restart file) has already seen
@@ -536,7 +603,7 @@ void FixWetStereoCollide::resolve(bool check_overlap)
 
   std::map<std::pair<double, double>, std::array<double, 3>> warm_next;
   for (int round = 1;; round++) {
-    comm->forward_comm_fix(this);
+    host::forward_comm(lmp, this);
     my_contacts.clear();
     my_bodies.clear();
     double overlap = -INFINITY;
@@ -660,20 +727,20 @@ void FixWetStereoCollide::resolve(bool check_overlap)
       if (it == owned.end()) continue;    // reported by the owner of atom 1
       sphere_impacts_[it->second]++;
       const auto &imp = impact.impact;
-      rows_.push_back(ImpactRow{r[C_TAG1], r[C_KEY2] > 0.0 ? r[C_KEY2] : 0.0, imp.stokes,
-                                imp.restitution, static_cast<double>(imp.regime),
-                                imp.normal_impulse, imp.tangential_impulse,
-                                imp.reference_velocity > 0.0 ? imp.reference_velocity
-                                                             : imp.normal_approach_velocity,
-                                atom->mask[it->second]});
+      rows_.push_back(ImpactRow{
+          r[C_TAG1], r[C_KEY2] > 0.0 ? r[C_KEY2] : 0.0, imp.stokes, imp.restitution,
+          static_cast<double>(imp.regime), imp.normal_impulse, imp.tangential_impulse,
+          imp.reference_velocity > 0.0 ? imp.reference_velocity : imp.normal_approach_velocity,
+          atom->mask[it->second]});
     }
     for (size_t b = 0; b < bodies.size(); b++) {
       const double *r = &all_bodies[index[body_tag[b]]];
       const double change[6] = {bodies[b].v[0] - r[B_VX],     bodies[b].v[1] - r[B_VY],
                                 bodies[b].v[2] - r[B_VZ],     bodies[b].omega[0] - r[B_WX],
                                 bodies[b].omega[1] - r[B_WY], bodies[b].omega[2] - r[B_WZ]};
-      if (record_jumps_ && (change[0] != 0.0 || change[1] != 0.0 || change[2] != 0.0 ||
-                            change[3] != 0.0 || change[4] != 0.0 || change[5] != 0.0)) {
+      if (record_jumps_ &&
+          (change[0] != 0.0 || change[1] != 0.0 || change[2] != 0.0 || change[3] != 0.0 ||
+           change[4] != 0.0 || change[5] != 0.0)) {
         auto inserted = impulse_jumps.emplace(body_tag[b], std::array<double, 6>{});
         for (int d = 0; d < 6; d++) inserted.first->second[d] += change[d];
       }
@@ -701,13 +768,8 @@ void FixWetStereoCollide::resolve(bool check_overlap)
   impacts_total_ += step_[IMPACTS_STEP];
   energy_total_ += step_[ENERGY_STEP];
   unresolved_total_ += step_[UNRESOLVED_STEP];
-  step_[IMPACTS_TOTAL] = impacts_total_;
-  step_[ENERGY_TOTAL] = energy_total_;
-  step_[UNRESOLVED_TOTAL] = unresolved_total_;
   shock_total_ += step_[SHOCK_STEP];
-  step_[SHOCK_TOTAL] = shock_total_;
   max_overlap_total_ = std::max(max_overlap_total_, step_[MAX_OVERLAP]);
-  step_[MAX_OVERLAP_TOTAL] = max_overlap_total_;
   if (step_[UNRESOLVED_STEP] > 0 && comm->me == 0) {
     const auto total = static_cast<bigint>(unresolved_total_);
     if (total >= 2 * warned_unresolved_ || warned_unresolved_ == 0) {
@@ -721,9 +783,24 @@ void FixWetStereoCollide::resolve(bool check_overlap)
   }
 }
 
+// the last resolution's figures; the totals as they stand (restored from a restart file before the
+// first resolution of a run)
 double FixWetStereoCollide::compute_vector(int n)
 {
-  return step_[n];
+  switch (n) {
+    case IMPACTS_TOTAL:
+      return impacts_total_;
+    case ENERGY_TOTAL:
+      return energy_total_;
+    case UNRESOLVED_TOTAL:
+      return unresolved_total_;
+    case MAX_OVERLAP_TOTAL:
+      return max_overlap_total_;
+    case SHOCK_TOTAL:
+      return shock_total_;
+    default:
+      return step_[n];
+  }
 }
 
 // kRestartLayout (files written before it start with the impact total, >= 0, and have no resting
@@ -734,8 +811,12 @@ static constexpr double kRestartLayout = -2.0;
 
 void FixWetStereoCollide::write_restart(FILE *fp)
 {
-  std::vector<double> list = {kRestartLayout, impacts_total_, energy_total_, unresolved_total_,
-                              max_overlap_total_, shock_total_,
+  std::vector<double> list = {kRestartLayout,
+                              impacts_total_,
+                              energy_total_,
+                              unresolved_total_,
+                              max_overlap_total_,
+                              shock_total_,
                               static_cast<double>(approach_.size())};
   for (const auto &entry : approach_) {
     list.push_back(entry.first.first);

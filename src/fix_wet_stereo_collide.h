@@ -22,9 +22,9 @@ namespace LAMMPS_NS {
 
 // Internal fix, created by pair_style wet/stereo and fix wall/wet/stereo: at the end of every step it
 // finds the sphere-sphere and sphere-wall contacts that need an impulse (Sec. 2.3) and resolves them
-// by repeated impacts in the order of atom IDs, identically on every rank. Its start_run() and
-// end_of_step() are called by the internal fix WET_STEREO_COLLIDE_LAST, the last fix of the list
-// (fix_wet_stereo_collide_last.h); this one stays where it was created.
+// by repeated impacts in the order of atom IDs, identically on every rank. It stays where the first
+// wet style created it; init() checks that the fixes around it leave the impulses the complete
+// force of the step and of the setup (see there).
 class FixWetStereoCollide : public WetHostFix {
  public:
   static constexpr const char *kId = "WET_STEREO_COLLIDE";
@@ -61,7 +61,8 @@ class FixWetStereoCollide : public WetHostFix {
   ~FixWetStereoCollide() override;
   int setmask() override;
   void init() override;
-  void start_run();    // the impulses of the start of a run (setup)
+  void setup(int) override;
+  void initial_integrate(int) override;
   void end_of_step() override;
   double compute_vector(int) override;
   void write_restart(FILE *) override;
@@ -92,7 +93,7 @@ class FixWetStereoCollide : public WetHostFix {
 
   int nmax_;
   double **vdrift_, **wdrift_;    // drift velocities v + dt/2 F/m and omega + dt/2 T/I
-  double **afluid_;               // the fluid's acceleration of each atom in this step (F_fluid / m)
+  double **afluid_;    // the fluid's acceleration of each atom in this step (F_fluid / m)
 
   double step_[NUM_OUTPUTS];
   double impacts_total_, energy_total_, unresolved_total_, max_overlap_total_, shock_total_;
@@ -134,7 +135,13 @@ class FixWetStereoCollide : public WetHostFix {
   template <class Visit> void for_each_contact(Visit &&visit);
   double approach_velocity(int i, int j, const WETLB::Collision::Vec3 &n) const;
 
-  void resolve(bool check_overlap);
+  // where the impulses of the start of a run are resolved (init())
+  enum class Start { Setup, FirstStep };
+  Start start_ = Start::Setup;
+  bool start_pending_ = false;    // FirstStep: the first step's initial_integrate resolves
+
+  // the impulses for the drift from the state of step `step` (check_overlap: at a run's start)
+  void resolve(bool check_overlap, bigint step);
   int find_contacts(double near_margin, std::vector<double> &contacts, std::vector<double> &bodies,
                     double &max_overlap);
   void grow_arrays();

@@ -8,7 +8,6 @@
 #include "compute_wet_stereo.h"
 #include "fix_wall_wet_stereo.h"
 #include "fix_wet_stereo_collide.h"
-#include "fix_wet_stereo_collide_last.h"
 #include "input.h"
 #include "pair_wet_stereo.h"
 #include "wetlb_host.h"
@@ -68,7 +67,6 @@ void register_styles(LAMMPS *lmp)
   auto &fixes = *(lmp->modify->*Member<FixMapTag>::pointer);
   fixes["wall/wet/stereo"] = &make_fix<FixWallWetStereo>;
   fixes[FixWetStereoCollide::kId] = &make_fix<FixWetStereoCollide>;
-  fixes[FixWetStereoCollideLast::kId] = &make_fix<FixWetStereoCollideLast>;
   auto &computes = *(lmp->modify->*Member<ComputeMapTag>::pointer);
   computes["wet/stereo"] = &make_compute<ComputeWetStereo>;
   computes["wet/stereo/atom"] = &make_compute<ComputeWetStereoAtom>;

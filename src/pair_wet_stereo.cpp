@@ -10,7 +10,6 @@
 #include "error.h"
 #include "finite_numeric.h"
 #include "fix_wet_stereo_collide.h"
-#include "fix_wet_stereo_collide_last.h"
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
@@ -65,6 +64,11 @@ void PairWetStereo::compute(int eflag, int vflag)
 // pair_style wet/stereo mu St_c [keyword value ...]
 void PairWetStereo::settings(int narg, char **arg)
 {
+  // the fix that resolves the impulses takes the place of this command in the fix list (as the
+  // granular pair styles place their history fix); after read_restart, whose fix states come after
+  // the pair style's, init_style creates it
+  FixWetStereoCollide::ensure(lmp);
+
   if (narg < 2)
     host::all(error, FLERR,
               "Illegal pair_style wet/stereo command: expected mu St_c [keyword value ...]");
@@ -150,10 +154,9 @@ void PairWetStereo::init_style()
   MPI_Allreduce(local, maxrad_, ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
   delete[] local;
 
+  // appended if missing (a pair style from a restart file): Force::init comes before Modify::init,
+  // so the fix is initialised with the others and takes its state from the restart file
   FixWetStereoCollide::ensure(lmp);
-  // init_style runs in Force::init, before Modify::init and so before computes and fixes look up
-  // fix indices: the fix that runs the impulses can be re-created at the end of the list here
-  FixWetStereoCollideLast::place_last(lmp);
 }
 
 // e_dry and f of the pairs given without them (pair_coeff I J, LIGGGHTS): from fix property/global

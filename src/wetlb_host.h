@@ -1,8 +1,12 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   WETLB - the host layer: what differs between LAMMPS (29 Sep 2021) and LIGGGHTS (3.8.0)
+   WETLB - the host layer: what differs between the LAMMPS releases (29 Sep 2021 to 4 Feb 2025)
+   and LIGGGHTS (3.8.0)
 
    The collision styles are written once against this header. Built for LAMMPS (the default) every
    name here is LAMMPS's own (WetHostFix is Fix, host::all is Error::all, utils:: is LAMMPS's);
+   where the LAMMPS API changed in 2022 (neighbor requests, forward communication of a fix), the
+   configure step tests which one the headers have (cmake/LAMMPSHeaders.cmake defines
+   WETLB_LAMMPS_ADD_REQUEST and WETLB_LAMMPS_FORWARD_COMM_FIX);
    built with WETLB_HOST_LIGGGHTS defined, the same names map onto LIGGGHTS, which forked from LAMMPS
    in 2012: no fmt, no utils::, Error::all(file, line, text) only, the older Fix communication and
    Pair restart signatures, a Compute constructor with an argument cursor, neighbor requests without
@@ -13,6 +17,7 @@
 #ifndef WETLB_HOST_H
 #define WETLB_HOST_H
 
+#include "comm.h"
 #include "compute.h"
 #include "error.h"
 #include "fix.h"
@@ -84,11 +89,6 @@ namespace host {
     lmp->modify->replace_fix(id, command, 1);
     return true;
   }
-  // index of the first fix whose style begins with prefix, -1 if none
-  inline int find_fix_by_style_prefix(LAMMPS *lmp, const std::string &prefix)
-  {
-    return lmp->modify->find_fix_by_style(("^" + prefix).c_str());
-  }
   // LIGGGHTS's material properties (fix property/global NAME peratomtypepair ...): none in LAMMPS
   constexpr bool kMaterialProperties = false;
   inline bool material_coefficient(LAMMPS *, const char *, int, int, double &, const char *)
@@ -99,9 +99,24 @@ namespace host {
   // a full neighbor list for the pair style, radius-independent cutoff from init_one
   inline void request_full_list(LAMMPS *lmp, Pair *pair, int instance)
   {
+#if WETLB_LAMMPS_ADD_REQUEST
+    (void) instance;    // add_request takes the instance from the pair style
+    lmp->neighbor->add_request(pair, NeighConst::REQ_FULL);
+#else
     const int irequest = lmp->neighbor->request(pair, instance);
     lmp->neighbor->requests[irequest]->half = 0;
     lmp->neighbor->requests[irequest]->full = 1;
+#endif
+  }
+
+  // the fix's pack_forward_comm / unpack_forward_comm to the ghosts of every owned atom
+  inline void forward_comm(LAMMPS *lmp, Fix *fix)
+  {
+#if WETLB_LAMMPS_FORWARD_COMM_FIX
+    lmp->comm->forward_comm_fix(fix);
+#else
+    lmp->comm->forward_comm(fix);
+#endif
   }
 
 }    // namespace host
@@ -288,12 +303,6 @@ namespace host {
   {
     return false;
   }
-  inline int find_fix_by_style_prefix(LAMMPS *lmp, const std::string &prefix)
-  {
-    for (int i = 0; i < lmp->modify->nfix; i++)
-      if (strncmp(lmp->modify->fix[i]->style, prefix.c_str(), prefix.size()) == 0) return i;
-    return -1;
-  }
   // the (itype, jtype) entry of fix property/global NAME peratomtypepair N ... (LIGGGHTS's material
   // properties, e.g. coefficientRestitution, coefficientFriction); false if there is none
   constexpr bool kMaterialProperties = true;
@@ -313,6 +322,10 @@ namespace host {
     const int irequest = lmp->neighbor->request(pair);
     lmp->neighbor->requests[irequest]->half = 0;
     lmp->neighbor->requests[irequest]->full = 1;
+  }
+  inline void forward_comm(LAMMPS *lmp, Fix *fix)
+  {
+    lmp->comm->forward_comm_fix(fix);
   }
 
 }    // namespace host
@@ -383,4 +396,17 @@ namespace utils {
 }    // namespace LAMMPS_NS
 
 #endif
+
+namespace LAMMPS_NS {
+namespace host {
+  // index of the first fix whose style begins with prefix, -1 if none
+  inline int find_fix_by_style_prefix(LAMMPS *lmp, const std::string &prefix)
+  {
+    for (int i = 0; i < lmp->modify->nfix; i++)
+      if (strncmp(lmp->modify->fix[i]->style, prefix.c_str(), prefix.size()) == 0) return i;
+    return -1;
+  }
+}    // namespace host
+}    // namespace LAMMPS_NS
+
 #endif

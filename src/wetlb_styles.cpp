@@ -9,7 +9,6 @@
 #include "fix_lb_ibm.h"
 #include "fix_wall_wet_stereo.h"
 #include "fix_wet_stereo_collide.h"
-#include "fix_wet_stereo_collide_last.h"
 #include "force.h"
 #include "lammps.h"
 #include "modify.h"
@@ -39,9 +38,6 @@ const std::vector<StyleEntry> &styles()
        &make_other<FixWallWetStereo>},
       {StyleKind::Fix, FixWetStereoCollide::kId, "internal: resolves wet stereomechanical impacts",
        nullptr, &make_other<FixWetStereoCollide>},
-      {StyleKind::Fix, FixWetStereoCollideLast::kId,
-       "internal: runs WET_STEREO_COLLIDE after every other fix", nullptr,
-       &make_other<FixWetStereoCollideLast>},
       {StyleKind::Fix, "lb/ibm", "D3Q19 lattice-Boltzmann fluid", nullptr, &make_other<FixLbIbm>},
       {StyleKind::Compute, "wet/stereo", "statistics of wet stereomechanical impacts", nullptr,
        &make_other<ComputeWetStereo>},

@@ -1,14 +1,15 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# pure physics: links the kernels and GoogleTest only, no LAMMPS
+# pure physics: links the kernels and GoogleTest only, no LAMMPS; one ctest test per TEST() of the
+# sources (gtest_add_tests: known at configure time, so that the tiers below can label them)
 add_executable(test_collision
   collision/test_restitution.cpp
   collision/test_stereo_impact.cpp
   collision/test_contact_solver.cpp)
 target_link_libraries(test_collision PRIVATE wetlb_kernels GTest::gtest_main)
 target_compile_options(test_collision PRIVATE ${WETLB_WARNINGS})
-gtest_discover_tests(test_collision TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
+gtest_add_tests(TARGET test_collision TEST_PREFIX "unit.")
 
 add_executable(test_lb lb/test_d3q19.cpp lb/test_fluid_grid.cpp lb/test_fluid_grid_aa.cpp lb/test_ib.cpp
                lb/test_halo_exchange.cpp
@@ -16,11 +17,11 @@ add_executable(test_lb lb/test_d3q19.cpp lb/test_fluid_grid.cpp lb/test_fluid_gr
                lb/test_ib_coupling.cpp)
 target_link_libraries(test_lb PRIVATE wetlb_lb GTest::gtest_main)
 target_compile_options(test_lb PRIVATE ${WETLB_WARNINGS})
-gtest_discover_tests(test_lb TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
+gtest_add_tests(TARGET test_lb TEST_PREFIX "unit.")
 
 add_executable(test_spectrum lb/test_spectrum.cpp)
 target_link_libraries(test_spectrum PRIVATE wetlb_spectrum GTest::gtest_main)
-gtest_discover_tests(test_spectrum TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
+gtest_add_tests(TARGET test_spectrum TEST_PREFIX "unit.")
 
 # the plugin: loaded with dlopen into a LAMMPS instance that does not link the styles
 add_executable(test_plugin plugin/test_plugin.cpp)
@@ -147,3 +148,68 @@ add_test(NAME lammps.bed64_fluid
          COMMAND ${WETLB_PYTHON} ${CMAKE_SOURCE_DIR}/bench/bed64_fluid.py --lmp $<TARGET_FILE:lmp>
                  --steps 20000 --check --short)
 set_tests_properties(lammps.bed64_fluid PROPERTIES TIMEOUT 900)
+
+# The styles as a plugin in the host LAMMPS's own lmp (plugin load), where that LAMMPS has the
+# PLUGIN package (not Debian 12's): a collision case and a coupled case through regress.py --plugin,
+# and a plugin built for another LAMMPS (WETLB_FOREIGN_PLUGIN, e.g. the Debian 12 build's) refused
+# with a message instead of a crash
+find_program(WETLB_HOST_LMP lmp HINTS "${LAMMPS_DIR}/../../../bin" NO_DEFAULT_PATH)
+if(WETLB_HOST_LMP)
+  execute_process(COMMAND ${WETLB_HOST_LMP} -h OUTPUT_VARIABLE _host_help ERROR_QUIET)
+  if(_host_help MATCHES "PLUGIN")
+    message(STATUS "Plugin tests with ${WETLB_HOST_LMP}")
+    foreach(_run wall_rebound.1 oblique.1 cradle.2 ib_pair_collision.1 ib_pair_collision.2)
+      string(REPLACE "." ";" _run ${_run})
+      list(GET _run 0 _case)
+      list(GET _run 1 _np)
+      add_test(NAME plugin.${_case}.np${_np}
+               COMMAND ${WETLB_PYTHON} ${_regress} --lmp ${WETLB_HOST_LMP}
+                       --plugin $<TARGET_FILE:wetlbplugin> --case ${_case} --np ${_np})
+      set_tests_properties(plugin.${_case}.np${_np} PROPERTIES PROCESSORS ${_np} TIMEOUT 300)
+    endforeach()
+    set(WETLB_FOREIGN_PLUGIN "" CACHE FILEPATH
+        "a wetlbplugin.so built for another LAMMPS, which the host lmp must refuse (test)")
+    if(WETLB_FOREIGN_PLUGIN)
+      add_test(NAME plugin.foreign_lammps_refused
+               COMMAND ${WETLB_PYTHON} ${_regress} --lmp ${WETLB_HOST_LMP}
+                       --plugin ${WETLB_FOREIGN_PLUGIN} --error plugin_foreign_lammps)
+      set_tests_properties(plugin.foreign_lammps_refused PROPERTIES TIMEOUT 120)
+    endif()
+  endif()
+endif()
+
+# Test tiers, as ctest labels (ctest -L NAME): unit (the pure physics, no LAMMPS); quick (the unit
+# tests and at least one short case of every style, the fluid-coupled path and the plugin: the
+# loop while changing code, under 3 minutes on 2 cores); regression (every other LAMMPS, LIGGGHTS
+# and bad-input case); validation (published and analytic numbers, the scenes, the examples);
+# slow (the long runs: benchmarks with their checks). run-tests.sh runs them all.
+set(WETLB_QUICK_TESTS
+    plugin.registers_every_style tools.plan_scene
+    lammps.wall_rebound.np1 lammps.oblique.np1 lammps.cradle.np2 lammps.periodic_pair.np2
+    lammps.resting_output.np2 lammps.dry64.np2 lammps.fix_order.np2 lammps.fix_order_walls.np1
+    lammps.wall_rebound_table_restart.np1 lammps.restart64.np2
+    lammps.lb_poiseuille.np2 lammps.lb_shear_wave.np1 lammps.lb_couette_aa.np2 lammps.lb_restart.np2
+    lammps.lb_vtk lammps.lb_spectrum
+    lammps.ib_pair_collision.np2 lammps.ib_coupled_ranks.np2 lammps.ib_pair_collision_restart.np2
+    lammps.fluid_gap.np1 lammps.ib_wall_rest.np1 lammps.minimal.np2
+    error.overlap error.lb_mach error.pair_coeff_missing error.wall_periodic error.lb_spectrum_no_fix
+    plugin.wall_rebound.np1 plugin.ib_pair_collision.np2 plugin.foreign_lammps_refused)
+set(WETLB_VALIDATION_TESTS
+    lammps.lb_poiseuille_convergence examples.fluid_channel examples.wet_rebound
+    ib.zick_homsy ib.torque ib.shear ib.stability ib.settling ib.zick_homsy_calibrated ib.rising)
+set(WETLB_SLOW_TESTS lammps.bed64_fluid)
+get_property(_tests DIRECTORY PROPERTY TESTS)
+foreach(_t IN LISTS _tests)
+  if(_t MATCHES "^unit\\.")
+    set(_label unit quick)
+  elseif(_t IN_LIST WETLB_QUICK_TESTS)
+    set(_label quick)
+  elseif(_t IN_LIST WETLB_VALIDATION_TESTS OR _t MATCHES "^lammps\\.scene_")
+    set(_label validation)
+  elseif(_t IN_LIST WETLB_SLOW_TESTS)
+    set(_label slow)
+  else()
+    set(_label regression)
+  endif()
+  set_property(TEST ${_t} APPEND PROPERTY LABELS ${_label})
+endforeach()

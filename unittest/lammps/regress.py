@@ -3,7 +3,8 @@
 
 Each case in regression.json runs a LAMMPS input under mpirun and is judged by
   - its thermo columns against a checked-in reference log (per-column abs/rel tolerances),
-  - physics checks on columns: bounds (max, min, abs_max) or the exact largest value (peak),
+  - physics checks on columns: bounds (max, min, abs_max) or the exact largest value (peak), over
+    every row, the last, the first, or every row but a block's first ("row": "steps"),
   - for "compare" cases, a dump written on 1 rank against the same dump written on N ranks,
   - for "restart" cases, a run of 2N steps against N steps, write_restart, read_restart, N steps,
   - with "reference_case", against another case's reference log (the same flow by another scheme),
@@ -51,8 +52,19 @@ def mpirun_command(np_):
     return cmd
 
 
+# --plugin: the styles come from a plugin that every input loads first (plugin load), as a user of
+# a LAMMPS with the PLUGIN package would run them
+PLUGIN = None
+
+
 def run_lammps(lmp, input_path, np_, workdir, extra=(), timeout=1800):
     """Run lmp -in input in workdir; return (returncode, log text, screen text)."""
+    if PLUGIN is not None:
+        wrapper = os.path.join(workdir, f"in.plugin.{os.path.basename(input_path)}")
+        with open(wrapper, "w") as out:
+            out.write(f"plugin load {os.path.abspath(PLUGIN)}\n"
+                      f"include {os.path.abspath(input_path)}\n")
+        input_path = wrapper
     cmd = mpirun_command(np_) + [os.path.abspath(lmp), "-in", os.path.abspath(input_path),
                                  "-log", "log.lammps", "-echo", "screen"] + list(extra)
     env = dict(os.environ)
@@ -148,8 +160,18 @@ def run_checks(blocks, checks):
         if not values:
             failures.append(f"check: column {col} not found")
             continue
-        if check.get("row", "all") == "last":
+        which = check.get("row", "all")
+        if which == "last":
             values = values[-1:]
+        elif which == "first":
+            values = values[:1]
+        elif which == "steps":
+            # every row but each block's first (the state a run starts from)
+            values = []
+            for header, rows in blocks:
+                if col in header:
+                    k = header.index(col)
+                    values += [r[k] for r in rows[1:]]
         label = check.get("what", col)
         if "max" in check:
             got = max(values)
@@ -404,9 +426,10 @@ def run_error(args, name, case):
             failures.append("lmp finished normally; an ERROR was expected")
         if "ERROR" not in text:
             failures.append(f"no ERROR line (exit code {rc}):\n{text[-2000:]}")
-        elif case["expect"] not in text:
+        elif not any(e in text for e in case.get("expect_any", [case.get("expect")])):
             got = [line for line in text.splitlines() if "ERROR" in line]
-            failures.append(f"expected ERROR containing {case['expect']!r}, got {got[:3]}")
+            want = case.get("expect_any", [case.get("expect")])
+            failures.append(f"expected ERROR containing one of {want!r}, got {got[:3]}")
         if re.search(r"Segmentation|signal \d+|core dumped", text):
             failures.append("lmp crashed")
         lines = [line for line in text.splitlines() if "ERROR" in line]
@@ -426,9 +449,13 @@ def main():
     parser.add_argument("--update", action="store_true", help="write the reference log")
     parser.add_argument("--keep", action="store_true", help="keep the work directory")
     parser.add_argument("--list", action="store_true", help="list cases as 'case np' lines")
+    parser.add_argument("--plugin", help="load the styles from this plugin (plugin load) into "
+                        "an lmp of a LAMMPS with the PLUGIN package")
     parser.add_argument("--host", choices=["lammps", "liggghts"], default="lammps",
                         help="the program --lmp is: LAMMPS (default) or LIGGGHTS")
     args = parser.parse_args()
+    global PLUGIN
+    PLUGIN = args.plugin
     config = json.load(open(CONFIG))
     args.host_config = None
     if args.host != "lammps":
@@ -467,7 +494,8 @@ def main():
         if args.host != "lammps":
             label += f" ({args.host})"
     elif args.error:
-        failures, notes = run_error(args, args.error, config["errors"][args.error])
+        errors = dict(config["errors"], **config.get("plugin_errors", {}))
+        failures, notes = run_error(args, args.error, errors[args.error])
         label = f"bad input {args.error}"
     else:
         parser.error("give --case or --error")

@@ -59,13 +59,9 @@ TEST(Plugin, RegistersEveryStyleAndTheyRun)
   ASSERT_NE(init, nullptr) << "lammpsplugin_init is not exported";
   (*init)(lmp, handle, reinterpret_cast<void *>(&register_plugin));
 
-  const std::set<std::string> expected = {"pair wet/stereo",
-                                          "fix wall/wet/stereo",
-                                          "fix WET_STEREO_COLLIDE",
-                                          "fix WET_STEREO_COLLIDE_LAST",
-                                          "compute wet/stereo",
-                                          "compute wet/stereo/atom",
-                                          "fix lb/ibm",
+  const std::set<std::string> expected = {"pair wet/stereo",         "fix wall/wet/stereo",
+                                          "fix WET_STEREO_COLLIDE",  "compute wet/stereo",
+                                          "compute wet/stereo/atom", "fix lb/ibm",
                                           "compute lb/spectrum"};
   EXPECT_EQ(registered, expected);
 
@@ -97,6 +93,28 @@ TEST(Plugin, RegistersEveryStyleAndTheyRun)
       lmp->modify->fix[icollide]->extract("impulse_jumps", dim));
   ASSERT_NE(jumps, nullptr);
   EXPECT_EQ(jumps->size(), 0u) << "velocity jumps kept without a fluid";
+  delete lmp;
+}
+
+// a plugin built for another LAMMPS release registers nothing (its classes would not match the
+// host's) and says why in the log: the host here claims another version number
+TEST(Plugin, RefusesAnotherLammpsRelease)
+{
+  const char *args[] = {"test_plugin", "-log", "none", "-screen", "none", "-nocite"};
+  auto *lmp = new LAMMPS(6, const_cast<char **>(args), MPI_COMM_WORLD);
+  void *handle = dlopen(WETLB_PLUGIN_PATH, RTLD_NOW | RTLD_GLOBAL);
+  ASSERT_NE(handle, nullptr) << dlerror();
+  auto init = reinterpret_cast<lammpsplugin_initfunc>(dlsym(handle, "lammpsplugin_init"));
+  ASSERT_NE(init, nullptr);
+  const int own_version = lmp->num_ver;
+  lmp->num_ver = own_version + 1;
+  registered.clear();
+  (*init)(lmp, handle, reinterpret_cast<void *>(&register_plugin));
+  EXPECT_TRUE(registered.empty()) << "styles registered into another LAMMPS release";
+  EXPECT_EQ(lmp->force->pair_map->count("wet/stereo"), 0u);
+  lmp->num_ver = own_version;
+  (*init)(lmp, handle, reinterpret_cast<void *>(&register_plugin));
+  EXPECT_EQ(registered.count("pair wet/stereo"), 1u) << "the same release must be accepted";
   delete lmp;
 }
 
