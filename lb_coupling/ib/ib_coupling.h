@@ -151,10 +151,9 @@ namespace IB {
     // impulse_flow put there (kJumpMomentum, kJumpAngular): a jump the forcing is left to
     // (ImpulseFlow::Forced, or below impulse_min) reaches the inner fluid through the markers,
     // whose force and the inner change then cancel, so the sphere is not charged for turning its
-    // own inner fluid around. (Shifting the last inner integral by V dU for such jumps, as an
-    // earlier version did, charges it twice: a sphere resting on a wall, whose plastic impulse
-    // each step only undoes that step's free-flight velocity, then felt rho_f V times its free
-    // acceleration - a feedback of gain rho_f / rho_p that drove the load towards -m g.)
+    // own inner fluid around. Shifting the last inner integral by V dU for such jumps as well
+    // would charge them twice (a sphere resting on a wall would feel rho_f V times its free
+    // acceleration, a feedback that drives its load towards -m g).
     void loads(std::vector<double> &force, std::vector<double> &torque);
 
     // velocity window halo exchange: faces of halo() layers, x then y then z (a face spans the

@@ -123,13 +123,10 @@ namespace Collision {
 
     // The shock-propagation pass counts a contact as approaching above this fraction of the
     // solver's velocity tolerance (kRestingVelocityTolerance of the fastest surface speed): 100
-    // times inside the tolerance the contacts are counted unresolved with, far above the
-    // round-off of the impulses. With 0, the round-off its own plastic impacts leave (1e-24 m/s
-    // seen in bench/bed64_fluid.py) counted as approaching, and lammps.bed64 left contacts
-    // approaching after the collision fix's 50 rounds: 76 from step 64046 on while the spins of a
-    // level moved as one body were kept, 3 in the first 5000 steps with them set to 0; none in
-    // 1e5 steps with this. A resting sphere's drift velocity is left below it (2.3e-13 m/s in
-    // unittest/lammps/inputs/in.resting_output, beside a sphere landing at 0.5 m/s).
+    // times inside the tolerance the contacts are counted unresolved with, and far above the
+    // round-off its own plastic impacts leave (about 1e-24 m/s in a resting bed), which must not
+    // count as approaching. A resting sphere's drift velocity stays below it (test
+    // lammps.resting_output).
     constexpr double kShockTolerance = 1e-2;
 
     // contacts whose normal is closer to horizontal than this (|n . up| below it) join the bodies they
@@ -366,15 +363,12 @@ namespace Collision {
         // projected onto the velocities at which no contact with the walls or the levels below
         // approaches (the normal approach velocity depends on the translational velocities alone,
         // since ((R1 w1 + R2 w2) x n) . n = 0). From there each body gets its own velocity, the
-        // nearest to the one it came with, and keeps its spin. The common velocity alone (what
-        // the pass did until then) is rigid: the spheres beside one that rests on the level
-        // below hung on it (bench/bed64_fluid.py: up to 0.8 dx above their detection gap), and the
-        // spins the resting solve's friction had given against the relative motion that the
-        // common velocity took away were put back every step (a raft of touching spheres spun at
-        // R |omega| 1.2e-4 m/s against the fluid's torque; test
+        // nearest to the one it came with, and keeps its spin: moved rigidly, the spheres beside
+        // one that rests on the level below would hang on it, and the friction spins of the
+        // resting solve would be pumped every step (test
         // ContactSolver.ARowTheShockPassTakesComesToRestWithoutSpinOrHanging). A level of more
-        // than kLevelBodies bodies, or one whose projection fails, still moves as one body, its
-        // spins set to 0 (rotational energy is only taken out).
+        // than kLevelBodies bodies, or one whose projection fails, moves as one body, its spins
+        // set to 0 (rotational energy is only taken out).
         double mass = 0.0;
         Vec3 momentum = Vec3::Zero();
         double energy_before = 0.0;
