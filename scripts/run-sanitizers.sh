@@ -3,14 +3,15 @@
 # UndefinedBehaviorSanitizer (cmake -D WETLB_SANITIZE=ON) in build-sanitize/. Any report aborts the
 # process and fails its test. Run after scripts/build.sh (it needs the set-up machine). Measured:
 # 6.1 CPU-minutes in all (5.3 user, 0.8 system; configure, the -O1 instrumented build, 85 unit
-# tests and 8 lmp cases), so 3-5 minutes on 2 idle cores; no report.
+# tests and 8 lmp cases), so 3-5 minutes on 2 idle cores; no report. The unit tests of the
+# spectrum and two cases of the fix order joined since.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build="$here/build-sanitize"
 jobs=$(nproc)
 
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DWETLB_SANITIZE=ON -DWETLB_NATIVE=OFF
-cmake --build "$build" -j "$jobs" --target test_collision test_lb lmp
+cmake --build "$build" -j "$jobs" --target test_collision test_lb test_spectrum lmp
 
 # detect_leaks=0: Open MPI (mpirun's ranks) leaks by design at MPI_Init/MPI_Finalize, and Debian's
 # uninstrumented liblammps allocates through it, so LeakSanitizer would fail every lmp run on
@@ -24,4 +25,4 @@ ctest --output-on-failure -j "$jobs" -R '^unit\.'
 # spheres coupled to the fluid colliding across the processor boundary
 export ASAN_OPTIONS=halt_on_error=1:detect_leaks=0
 ctest --output-on-failure -j "$jobs" \
-  -R '^(lammps\.(wall_rebound\.np1|oblique\.np1|cradle\.np2|lb_poiseuille\.np2|ib_pair_collision\.np2|fluid_gap\.np1)|error\.(overlap|lb_mach))$'
+  -R '^(lammps\.(wall_rebound\.np1|oblique\.np1|cradle\.np2|lb_poiseuille\.np2|ib_pair_collision\.np2|fluid_gap\.np1|fix_order\.np1)|error\.(overlap|lb_mach|order_force_after_integrator))$'
