@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The unit tests (pure physics, no LAMMPS) and a few short lmp cases, built with AddressSanitizer and
 # UndefinedBehaviorSanitizer (cmake -D WETLB_SANITIZE=ON) in build-sanitize/. Any report aborts the
-# process and fails its test. Run after scripts/build.sh (it needs the set-up machine). Measured:
-# 6.1 CPU-minutes in all (5.3 user, 0.8 system; configure, the -O1 instrumented build, 85 unit
-# tests and 8 lmp cases), so 3-5 minutes on 2 idle cores; no report. The unit tests of the
-# spectrum and two cases of the fix order joined since.
+# process and fails its test. Run after scripts/build.sh (it needs the set-up machine): the unit
+# tests, then short lmp cases (walls, oblique impacts, pairs across processor boundaries, the fluid
+# on 2 ranks, a coupled collision across the processor boundary, the order of fixes, bad input).
+# Measured in .ci/run from a fresh clone: about 4 minutes on 2 cores; no report.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build="$here/build-sanitize"
