@@ -4,7 +4,8 @@
 # process and fails its test. Run after scripts/build.sh (it needs the set-up machine): the unit
 # tests, then short lmp cases (walls, oblique impacts, pairs across processor boundaries, the fluid
 # on 2 ranks, a coupled collision across the processor boundary, the order of fixes, bad input).
-# Measured in .ci/run from a fresh clone: about 4 minutes on 2 cores; no report.
+# The configure, the -O1 instrumented build and the runs took 6.1 CPU-minutes when measured (3-5
+# minutes on 2 idle cores); no report.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build="$here/build-sanitize"
