@@ -100,6 +100,7 @@ class FixLbIbm : public Fix {
   void calibrate_retraction(double d_min, double d_max);
   std::string retraction_note(double r_min, double r_max) const;
   std::string taylor_green_map_note(std::string &msg) const;    // and on the fluid
+  std::string time_step_advice() const;    // the time steps that fit tau and umax's Mach number
   void compute_diagnostics();
   void write_vtk();
   void read_fluid_state();

@@ -328,13 +328,13 @@ void FixLbIbm::init()
     if (tau_ < kRiskyTau && op_ != CollisionOperator::Regularized)
       error->warning(FLERR,
                      "{}: tau = {:.4g} is close to 1/2: stable only for smooth flows; "
-                     "consider operator regularized or bgk, or a finer lattice",
-                     kStyle, tau_);
+                     "consider operator regularized or bgk, or a finer lattice; {}",
+                     kStyle, tau_, time_step_advice());
     if (umax_ > 0.0 && umax_ / velocity_scale_ / std::sqrt(D3Q19::cs2) > 0.1)
       error->warning(FLERR,
                      "{}: lattice Mach number of umax above 0.1: compressibility errors grow as "
-                     "Ma^2; reduce dt_lb (the time step times nevery)",
-                     kStyle);
+                     "Ma^2; reduce dt_lb (the time step times nevery); {}",
+                     kStyle, time_step_advice());
   }
   if (!grid_) {
     build_lattice();
@@ -357,6 +357,26 @@ void FixLbIbm::init()
 }
 
 // The set-up report's verdict of the Taylor-Green stability map (doc/stability.md) on this run's
+// The MD time steps (with this nevery and dx) at which tau >= kRiskyTau and, with umax, the lattice
+// Mach number of umax <= 0.1: tau - 1/2 = nu dt_lb / (cs^2 dx^2), Ma = umax dt_lb / (cs dx).
+std::string FixLbIbm::time_step_advice() const
+{
+  const double nu = (tau_ - 0.5) * D3Q19::cs2 * dx_ * dx_ / dt_lb_;    // kinematic viscosity
+  const double shortest = (kRiskyTau - 0.5) * D3Q19::cs2 * dx_ * dx_ / nu / nevery_;
+  if (umax_ <= 0.0)
+    return fmt::format("a time step of at least {:.4g} gives tau {} (this one: {:.4g})", shortest,
+                       kRiskyTau, update->dt);
+  const double longest = 0.1 * std::sqrt(D3Q19::cs2) * dx_ / umax_ / nevery_;
+  if (shortest > longest)
+    return fmt::format("no time step gives both tau >= {} (at least {:.4g}) and a Mach number of "
+                       "umax <= 0.1 (at most {:.4g}) at dx = {}: use a finer lattice or the "
+                       "regularized operator",
+                       kRiskyTau, shortest, longest, dx_);
+  return fmt::format("a time step between {:.4g} (tau {}) and {:.4g} (Mach number 0.1 at umax = "
+                     "{}) fits (this one: {:.4g})",
+                     shortest, kRiskyTau, longest, umax_, update->dt);
+}
+
 // operator, tau and grid Reynolds number of umax: a note appended to msg, or the text of a warning
 // (returned) when the run lies in the measured unstable region or below the map
 std::string FixLbIbm::taylor_green_map_note(std::string &msg) const

@@ -192,6 +192,7 @@ set(WETLB_QUICK_TESTS
     lammps.lb_vtk lammps.lb_spectrum
     lammps.ib_pair_collision.np2 lammps.ib_coupled_ranks.np2 lammps.ib_pair_collision_restart.np2
     lammps.fluid_gap.np1 lammps.ib_wall_rest.np1 lammps.minimal.np2
+    lammps.lb_time_step_advice.np1
     error.overlap error.lb_mach error.pair_coeff_missing error.wall_periodic error.lb_spectrum_no_fix
     plugin.wall_rebound.np1 plugin.ib_pair_collision.np2 plugin.foreign_lammps_refused)
 set(WETLB_VALIDATION_TESTS

@@ -9,7 +9,8 @@ Each case in regression.json runs a LAMMPS input under mpirun and is judged by
   - for "restart" cases, a run of 2N steps against N steps, write_restart, read_restart, N steps,
   - with "reference_case", against another case's reference log (the same flow by another scheme),
   - with "baseline", against the thermo of the same input run with other arguments,
-  - with "forbid", strings (e.g. warnings) that must not appear in the output of the run,
+  - with "forbid", strings (e.g. warnings) that must not appear in the output of the run, with
+    "require", strings that must,
   - for error cases, the ERROR: message LAMMPS must stop with.
 
 Usage:
@@ -328,6 +329,9 @@ def run_case(args, name, case):
                 found = [line for line in (screen + log).splitlines() if text in line]
                 if found:
                     failures.append(f"the output contains {text!r}: {found[0]}")
+            for text in case.get("require", []):
+                if text not in screen + log:
+                    failures.append(f"the output lacks {text!r}")
         elapsed = time.time() - start
         if failures:
             return failures, notes
