@@ -10,7 +10,7 @@
    built with WETLB_HOST_LIGGGHTS defined, the same names map onto LIGGGHTS, which forked from LAMMPS
    in 2012: no fmt, no utils::, Error::all(file, line, text) only, the older Fix communication and
    Pair restart signatures, a Compute constructor with an argument cursor, neighbor requests without
-   an instance number, Modify::add_fix(narg, arg) and delete_fix(id). Nothing else in the styles
+   an instance number, Modify::add_fix(narg, arg). Nothing else in the styles
    knows which host it is compiled for.
 ------------------------------------------------------------------------- */
 
@@ -49,9 +49,6 @@ using WetHostCompute = Compute;
 namespace host {
 
   constexpr const char *kName = "LAMMPS";
-  // Modify::init builds its per-stage fix lists after the fixes' init(): a fix appended by another
-  // fix's init is run in the same run
-  constexpr bool kFixListsBeforeInit = false;
 
   template <class... Args> std::string format(const char *text, Args &&...args)
   {
@@ -75,19 +72,9 @@ namespace host {
   {
     lmp->modify->add_fix(command);
   }
-  inline void delete_fix(LAMMPS *lmp, int index)
-  {
-    lmp->modify->delete_fix(index);
-  }
   inline int find_fix(LAMMPS *lmp, const std::string &id)
   {
     return lmp->modify->find_fix(id);
-  }
-  // replace fix id in its slot by a new one; false where the host cannot (LIGGGHTS)
-  inline bool replace_fix(LAMMPS *lmp, const std::string &id, const std::string &command)
-  {
-    lmp->modify->replace_fix(id, command, 1);
-    return true;
   }
   // LIGGGHTS's material properties (fix property/global NAME peratomtypepair ...): none in LAMMPS
   constexpr bool kMaterialProperties = false;
@@ -197,9 +184,6 @@ class WetHostCompute : public Compute {
 namespace host {
 
   constexpr const char *kName = "LIGGGHTS";
-  // Modify::init builds its per-stage fix lists before the fixes' init(): a fix appended by another
-  // fix's init would be initialised but never run
-  constexpr bool kFixListsBeforeInit = true;
 
   // fmt's "{}" and "{:spec}" (a printf conversion: "{:.3g}") for the argument types the styles use
   namespace detail {
@@ -289,19 +273,9 @@ namespace host {
     for (auto &w : words) args.push_back(&w[0]);
     lmp->modify->add_fix(static_cast<int>(args.size()), args.data());
   }
-  inline void delete_fix(LAMMPS *lmp, int index)
-  {
-    const std::string id = lmp->modify->fix[index]->id;
-    lmp->modify->delete_fix(id.c_str());
-  }
   inline int find_fix(LAMMPS *lmp, const std::string &id)
   {
     return lmp->modify->find_fix(id.c_str());
-  }
-  // LIGGGHTS has neither Modify::replace_fix nor FixDummy
-  inline bool replace_fix(LAMMPS *, const std::string &, const std::string &)
-  {
-    return false;
   }
   // the (itype, jtype) entry of fix property/global NAME peratomtypepair N ... (LIGGGHTS's material
   // properties, e.g. coefficientRestitution, coefficientFriction); false if there is none
