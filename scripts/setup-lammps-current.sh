@@ -76,7 +76,10 @@ cmake -S "$src/cmake" -B "$build" -D CMAKE_BUILD_TYPE=Release -D BUILD_MPI=on -D
   -D CMAKE_INSTALL_RPATH="$install/lib" >"$prefix/configure.log"
 cmake --build "$build" -j "$(nproc)" --target install >"$prefix/build.log"
 # the lmp just built must run this release's library, not Debian 12's (the same soname)
-if ! "$install/bin/lmp" -h 2>/dev/null | head -n 20 | grep -q "4 Feb 2025"; then
+# (the help text is read whole: with pipefail, a reader that stops early sends lmp a SIGPIPE and
+# fails the check at random)
+banner=$("$install/bin/lmp" -h 2>/dev/null || true)
+if [[ "$banner" != *"4 Feb 2025"* ]]; then
   echo "ERROR: $install/bin/lmp does not report LAMMPS 4 Feb 2025 (a library without RPATH?)" >&2
   exit 1
 fi
