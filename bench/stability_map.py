@@ -96,7 +96,7 @@ def run_lmp(lmp, input_name, variables, timeout, state=None):
     """lmp -in INPUT on one rank (no mpirun) in a scratch directory; thermo rows, status"""
     with tempfile.TemporaryDirectory(prefix="wetlb-stab-") as work:
         if state is not None:
-            lb_spectrum.write_state(os.path.join(work, "tg.lb.fluid.0"), state["nu"],
+            lb_spectrum.write_state(os.path.join(work, "tg.lb.fluid"), state["nu"],
                                     amplitude=state["U"], nodes=state["n"])
         cmd = [lmp, "-in", os.path.join(INPUTS, input_name), "-log", "none"]
         for key, value in variables.items():

@@ -104,6 +104,8 @@ class FixLbIbm : public Fix {
   void compute_diagnostics();
   void write_vtk();
   void read_fluid_state();
+  std::string fluid_file(const char *restart) const;    // the companion of restart file FILE
+  double write_time_ = 0.0;                             // seconds of the last write_restart_file
   double local_mass() const;
   void node_state(int i, int j, int k, double &rho, double u[3]) const;
 

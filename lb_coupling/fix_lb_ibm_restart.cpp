@@ -1,5 +1,5 @@
 /* ----------------------------------------------------------------------
-   WETLB - fix lb/ibm: the restart companion files (write_restart, read_fluid)
+   WETLB - fix lb/ibm: the restart companion file (write_restart, read_fluid)
 ------------------------------------------------------------------------- */
 
 #include "fix_lb_ibm.h"
@@ -8,10 +8,14 @@
 #include "comm.h"
 #include "error.h"
 #include "lammps.h"
+#include "update.h"
 #include "utils.h"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <mpi.h>
 #include <string>
 #include <vector>
@@ -20,79 +24,170 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 using namespace LAMMPS_NS::LbIbmDetail;
 
+// The companion file FILE.lb.ID of write_restart FILE holds the fluid in global node order, so that
+// any number of ranks on any processor grid reads it back:
+//   header   kHeader int64 values (below);
+//   slots    D3Q19::Q arrays of N = nx ny nz values (float or double, as the grid stores them:
+//            f - w_s in single precision), slot s of global node (i, j, k) at
+//            s N + (k ny + j) nx + i; what a slot holds is the grid's (the AA layout at the
+//            recorded parity);
+//   field    with the field flag, 3 arrays of N doubles: the immersed boundary's force density
+//            of the last lattice step, which the diagnostics of the next output read;
+//   spheres  the coupling state of each sphere, kRestartValues doubles (fix_lb_ibm_detail.h), in
+//            order of atom ID; every rank holds it all (global reductions), rank 0 writes it.
+// Native byte order. The ranks write and read their blocks with collective MPI-IO (BlockArray).
+// The halo needs no saving: both grids refill it (the
+// exchange before a step that streams from it) before they read it.
+//
+// Safety: the file is written as FILE.lb.ID.part, synced, and renamed when complete, so that a run
+// killed while writing leaves the previous companion intact; it records the step it was written at,
+// and read_fluid refuses a file whose step is not the step read_restart set.
 namespace {
-// first values of a companion file: "WLBF" and the layout's version (2: processor grid, place and
-// offset of the rank's block in the header; version 1 files, without them, are refused)
-constexpr int kMagic = 0x46424c57;
-constexpr int kVersion = 2;
-// magic, version, ranks, processor grid (3), this rank's place in it (3), lattice (3), offset (3)
-// and size (3) of its block, bytes per value, streaming (1: aa), parity of the AA layout
-constexpr int kHeader = 20;
+constexpr std::int64_t kMagic = 0x46424c57;    // "WLBF"
+// 3: one file in global node order (2: one file per rank, FILE.lb.ID.RANK, read on the same grid)
+constexpr std::int64_t kVersion = 3;
+enum Header {
+  H_MAGIC,
+  H_VERSION,
+  H_NX,
+  H_NY,
+  H_NZ,
+  H_BYTES,            // bytes per population value: 8 (double) or 4 (single)
+  H_STREAMING,        // 1: aa, 0: ab
+  H_PARITY,           // where the AA layout is in its cycle
+  H_FIELD,            // 1: the force field follows the slots
+  H_SPHERES,          // number of spheres in the coupling section
+  H_TIMESTEP,         // update->ntimestep when written
+  H_LATTICE_STEPS,    // lattice steps taken since the fluid was made
+  H_MASS0,            // the initial fluid mass, the bits of a double
+  kHeader = 16
+};
+constexpr MPI_Offset kHeaderBytes = kHeader * sizeof(std::int64_t);
 
-// the header of this rank's file in this run, but for the parity (header[19])
-void layout(const Comm *comm, const int global_n[3], const int offset[3], const int local_n[3],
-            int bytes, int aa, int header[kHeader])
+std::string triple(const std::int64_t *h)
 {
-  header[0] = kMagic;
-  header[1] = kVersion;
-  header[2] = comm->nprocs;
-  for (int d = 0; d < 3; d++) {
-    header[3 + d] = comm->procgrid[d];
-    header[6 + d] = comm->myloc[d];
-    header[9 + d] = global_n[d];
-    header[12 + d] = offset[d];
-    header[15 + d] = local_n[d];
-  }
-  header[18] = 16 * bytes + aa;
-  header[19] = 0;
+  return fmt::format("{} x {} x {}", h[0], h[1], h[2]);
 }
 
-// header[first .. first + 3) as "a x b x c"
-std::string triple(const int *h, int first)
+std::string mpi_message(int code)
 {
-  return fmt::format("{} x {} x {}", h[first], h[first + 1], h[first + 2]);
+  char text[MPI_MAX_ERROR_STRING];
+  int length = 0;
+  MPI_Error_string(code, text, &length);
+  return std::string(text, length);
 }
 
-// The lowest rank's complaint about its companion file ("" for none) stops the run on every rank,
-// with that rank's message.
-void stop_on_first(LAMMPS *lmp, const std::string &mine, FILE *fp)
+// The lowest rank's complaint ("" for none) stops the run on every rank, with that rank's message.
+void stop_on_first(LAMMPS *lmp, const std::string &mine, MPI_File *fh)
 {
   const int me = lmp->comm->me;
   int bad = mine.empty() ? lmp->comm->nprocs : me, first = 0;
   MPI_Allreduce(&bad, &first, 1, MPI_INT, MPI_MIN, lmp->world);
   if (first == lmp->comm->nprocs) return;
-  if (fp) fclose(fp);
+  if (fh && *fh != MPI_FILE_NULL) MPI_File_close(fh);
   int length = me == first ? static_cast<int>(mine.size()) : 0;
   MPI_Bcast(&length, 1, MPI_INT, first, lmp->world);
   std::string message = me == first ? mine : std::string(length, ' ');
   MPI_Bcast(&message[0], length, MPI_CHAR, first, lmp->world);
   lmp->error->all(FLERR, "{}: {}", kStyle, message);
 }
+
+// One array of the block (a population slot or a force-field component, halo included, x
+// fastest) to and from its place in a global array of the file: the block's interior rows are
+// copied into a contiguous buffer, which goes through a file view of the block (a subarray of the
+// global lattice) in one collective call. (A memory datatype of the interior instead of the buffer
+// read at a tenth of the disk's speed with Open MPI 4.1.)
+class BlockArray {
+ public:
+  BlockArray(const int global[3], const int offset[3], const int local[3], MPI_Datatype value,
+             int bytes) :
+      value_(value),
+      bytes_(bytes)
+  {
+    const int whole[3] = {global[2], global[1], global[0]};
+    const int part[3] = {local[2], local[1], local[0]};
+    const int start[3] = {offset[2], offset[1], offset[0]};
+    MPI_Type_create_subarray(3, whole, part, start, MPI_ORDER_C, value, &view_);
+    MPI_Type_commit(&view_);
+    for (int d = 0; d < 3; d++) n_[d] = local[d];
+    buffer_.resize(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2] * bytes);
+  }
+  ~BlockArray() { MPI_Type_free(&view_); }
+  BlockArray(const BlockArray &) = delete;
+  BlockArray &operator=(const BlockArray &) = delete;
+
+  // the array (nodes in WETLB::LB::node_index layout) at byte offset disp of the file
+  int write(MPI_File fh, MPI_Offset disp, const void *array)
+  {
+    rows(
+        [&](char *row, std::size_t at) {
+          std::memcpy(&buffer_[at], row, row_bytes());
+        },
+        const_cast<void *>(array));
+    return transfer(fh, disp, true);
+  }
+  int read(MPI_File fh, MPI_Offset disp, void *array)
+  {
+    const int code = transfer(fh, disp, false);
+    if (code == MPI_SUCCESS)
+      rows(
+          [&](char *row, std::size_t at) {
+            std::memcpy(row, &buffer_[at], row_bytes());
+          },
+          array);
+    return code;
+  }
+
+ private:
+  MPI_Datatype value_, view_ = MPI_DATATYPE_NULL;
+  int bytes_, n_[3];
+  std::vector<char> buffer_;
+  std::size_t row_bytes() const { return static_cast<std::size_t>(n_[0]) * bytes_; }
+  // visit(address of the first interior node of row (j, k), its place in the buffer)
+  template <class Visit> void rows(Visit &&visit, void *array)
+  {
+    auto *base = static_cast<char *>(array);
+    std::size_t at = 0;
+    for (int k = 0; k < n_[2]; k++)
+      for (int j = 0; j < n_[1]; j++, at += row_bytes())
+        visit(base + WETLB::LB::node_index(n_, 0, j, k) * bytes_, at);
+  }
+  int transfer(MPI_File fh, MPI_Offset disp, bool out)
+  {
+    int code = MPI_File_set_view(fh, disp, value_, view_, "native", MPI_INFO_NULL);
+    if (code != MPI_SUCCESS) return code;
+    MPI_Status status;
+    const int count = static_cast<int>(buffer_.size() / bytes_);
+    return out ? MPI_File_write_all(fh, buffer_.data(), count, value_, &status)
+               : MPI_File_read_all(fh, buffer_.data(), count, value_, &status);
+  }
+};
+
+// the sections' sizes in bytes
+struct Sections {
+  MPI_Offset slots, field, spheres;
+  explicit Sections(const std::int64_t *h)
+  {
+    const MPI_Offset nodes = static_cast<MPI_Offset>(h[H_NX]) * h[H_NY] * h[H_NZ];
+    slots = D3Q19::Q * nodes * h[H_BYTES];
+    field = h[H_FIELD] ? 3 * nodes * static_cast<MPI_Offset>(sizeof(double)) : 0;
+    spheres = h[H_SPHERES] * kRestartValues * static_cast<MPI_Offset>(sizeof(double));
+  }
+  MPI_Offset total() const { return kHeaderBytes + slots + field + spheres; }
+};
 }    // namespace
 
-// Restart: every rank writes its populations to FILE.lb.ID.RANK next to the restart file; fix
-// lb/ibm ... read_fluid FILE reads them back (same number of ranks and processor grid).
+std::string FixLbIbm::fluid_file(const char *restart) const
+{
+  return fmt::format("{}.lb.{}", restart, id);
+}
+
+// Called by write_restart (and restart) on every rank, after LAMMPS's own file is written.
 void FixLbIbm::write_restart_file(const char *file)
 {
-  const std::string name = fmt::format("{}.lb.{}.{}", file, id, comm->me);
-  FILE *fp = fopen(name.c_str(), "wb");
-  if (!fp) error->one(FLERR, "{}: cannot open {} for writing", kStyle, name);
-  // the decomposition, the lattice, the bytes per value, the streaming (1 for AA) and the parity of
-  // the AA layout
-  const int bytes = static_cast<int>(grid_->bytes_per_value()), aa = streaming_aa_ ? 1 : 0;
-  int header[kHeader];
-  layout(comm, global_n_, offset_, local_n_, bytes, aa, header);
-  header[19] = grid_->parity();
-  fwrite(header, sizeof(int), kHeader, fp);
-  fwrite(&lattice_steps_, sizeof(bigint), 1, fp);
-  fwrite(&mass0_, sizeof(double), 1, fp);
-  fwrite(grid_->state(), grid_->bytes_per_value(), D3Q19::Q * grid_->nodes(), fp);
-  // the coupling: the force field of the last step (the diagnostics need it) and, per sphere, the
-  // inner-fluid integrals and the held loads
-  const int has_field = grid_->has_force_field() ? 1 : 0;
-  fwrite(&has_field, sizeof(int), 1, fp);
-  if (has_field)
-    for (int c = 0; c < 3; c++) fwrite(grid_->force_field(c), sizeof(double), grid_->nodes(), fp);
+  const double start = MPI_Wtime();
+  const std::string name = fluid_file(file), part = name + ".part";
+  // the coupling state, per sphere in order of atom ID (std::map's order)
   std::vector<double> spheres;
   if (coupler_)
     for (const auto &entry : coupler_->previous_inner()) {
@@ -112,123 +207,203 @@ void FixLbIbm::write_restart_file(const char *file)
       }
       for (int d = 0; d < 6; d++) spheres.push_back((*jump)[d]);
     }
-  const int nspheres = static_cast<int>(spheres.size() / kRestartValues);
-  fwrite(&nspheres, sizeof(int), 1, fp);
-  fwrite(spheres.data(), sizeof(double), spheres.size(), fp);
-  fclose(fp);
+  std::int64_t header[kHeader] = {0};
+  header[H_MAGIC] = kMagic;
+  header[H_VERSION] = kVersion;
+  for (int d = 0; d < 3; d++) header[H_NX + d] = global_n_[d];
+  header[H_BYTES] = static_cast<std::int64_t>(grid_->bytes_per_value());
+  header[H_STREAMING] = streaming_aa_ ? 1 : 0;
+  header[H_PARITY] = grid_->parity();
+  header[H_FIELD] = grid_->has_force_field() ? 1 : 0;
+  header[H_SPHERES] = static_cast<std::int64_t>(spheres.size() / kRestartValues);
+  header[H_TIMESTEP] = update->ntimestep;
+  header[H_LATTICE_STEPS] = lattice_steps_;
+  std::memcpy(&header[H_MASS0], &mass0_, sizeof(double));
+  const Sections size(header);
+
+  MPI_File fh = MPI_FILE_NULL;
+  std::string fault;
+  auto check = [&](int code, const char *what) {
+    if (fault.empty() && code != MPI_SUCCESS)
+      fault = fmt::format("writing {} failed in {}: {}", part, what, mpi_message(code));
+  };
+  check(MPI_File_open(world, part.c_str(), MPI_MODE_CREATE | MPI_MODE_WRONLY, MPI_INFO_NULL, &fh),
+        "opening it");
+  stop_on_first(lmp, fault, &fh);
+  // empty: a .part left by a killed write may be longer
+  check(MPI_File_set_size(fh, 0), "emptying it");
+  MPI_Status status;
+  if (comm->me == 0)
+    check(MPI_File_write_at(fh, 0, header, kHeader, MPI_INT64_T, &status), "the header");
+  const MPI_Datatype value = header[H_BYTES] == 4 ? MPI_FLOAT : MPI_DOUBLE;
+  const MPI_Offset nodes = size.slots / (D3Q19::Q * header[H_BYTES]);
+  {
+    const int vbytes = static_cast<int>(header[H_BYTES]);
+    BlockArray slot(global_n_, offset_, local_n_, value, vbytes);
+    const auto *state = static_cast<const char *>(grid_->state());
+    for (int s = 0; s < D3Q19::Q; s++)
+      check(slot.write(fh, kHeaderBytes + s * nodes * vbytes, state + s * grid_->nodes() * vbytes),
+            "the populations");
+  }
+  if (header[H_FIELD]) {
+    BlockArray component(global_n_, offset_, local_n_, MPI_DOUBLE, sizeof(double));
+    for (int c = 0; c < 3; c++)
+      check(component.write(fh, kHeaderBytes + size.slots + c * nodes * 8, grid_->force_field(c)),
+            "the force field");
+  }
+  check(MPI_File_set_view(fh, 0, MPI_BYTE, MPI_BYTE, "native", MPI_INFO_NULL), "the spheres");
+  if (comm->me == 0 && !spheres.empty())
+    check(MPI_File_write_at(fh, kHeaderBytes + size.slots + size.field, spheres.data(),
+                            static_cast<int>(spheres.size()), MPI_DOUBLE, &status),
+          "the spheres");
+  // on the disk before it takes the name: a crash after the rename finds it complete
+  check(MPI_File_sync(fh), "syncing it");
+  stop_on_first(lmp, fault, &fh);
+  MPI_File_close(&fh);
+  if (comm->me == 0 && std::rename(part.c_str(), name.c_str()) != 0)
+    fault = fmt::format("cannot rename {} to {}: {}", part, name, utils::getsyserror());
+  stop_on_first(lmp, fault, nullptr);
+  write_time_ = MPI_Wtime() - start;
+  if (comm->me == 0)
+    utils::logmesg(lmp, "{}: fluid state written to {} ({} bytes, {:.3g} s)\n", kStyle, name,
+                   static_cast<bigint>(size.total()), write_time_);
 }
 
-// Every fault of a companion file (missing, truncated, longer, of an older version, or written for
-// another processor grid, lattice, precision or streaming) stops the run with an ERROR that names
-// the file and what differs.
+// read_fluid FILE, at the first init after read_restart FILE: the companion FILE.lb.ID on any
+// number of ranks and processor grid. Every fault (missing, truncated, longer, of another layout,
+// written at another step or for another lattice, precision or streaming) stops the run with an
+// ERROR that names the file and what differs, before the fluid is changed.
 void FixLbIbm::read_fluid_state()
 {
-  const std::string name = fmt::format("{}.lb.{}.{}", read_fluid_, id, comm->me);
-  FILE *fp = fopen(name.c_str(), "rb");
+  const double start = MPI_Wtime();
+  const std::string name = fluid_file(read_fluid_.c_str());
+  MPI_File fh = MPI_FILE_NULL;
   std::string fault;
-  if (!fp)
-    fault = fmt::format("cannot open the fluid state {}: {} (write_restart {} writes {}.lb.{}.RANK "
-                        "for fix ID {} on each of the ranks that read it back)",
-                        name, utils::getsyserror(), read_fluid_, read_fluid_, id, id);
-  long size = 0;
-  if (fp) {
-    fseek(fp, 0, SEEK_END);
-    size = ftell(fp);
-    rewind(fp);
-  }
-  // reads count values unless a fault was found; a short read is a truncated file
-  auto read = [&](void *data, std::size_t bytes, std::size_t count, const char *part) {
-    if (!fault.empty() || count == 0) return;
-    if (fread(data, bytes, count, fp) != count)
-      fault = fmt::format("the fluid state {} is truncated: it ends in {} ({} bytes)", name, part,
-                          size);
-  };
-  int header[kHeader] = {0};
-  read(header, sizeof(int), kHeader, "its header");
-  if (fault.empty() && (header[0] != kMagic || header[1] != kVersion))
-    fault = header[0] == kMagic
-        ? fmt::format("the fluid state {} has layout version {}, this build reads version {}: "
-                      "write it again with this build",
-                      name, header[1], kVersion)
-        : fmt::format("{} is not a fluid state of fix lb/ibm (or one written before its layout "
-                      "version {})",
-                      name, kVersion);
-  if (fault.empty()) {
-    const int bytes = static_cast<int>(grid_->bytes_per_value()), aa = streaming_aa_ ? 1 : 0;
-    int run[kHeader];
-    layout(comm, global_n_, offset_, local_n_, bytes, aa, run);
-    auto differs = [&](int first, int last) {
-      return !std::equal(header + first, header + last, run + first);
-    };
-    auto both = [&](int first, const char *what) {
-      return fmt::format("{} {} (this run: {})", what, triple(header, first), triple(run, first));
-    };
-    std::vector<std::string> what;
-    if (differs(2, 3))
-      what.push_back(fmt::format("was written on {} rank(s) (this run: {})", header[2], run[2]));
-    else if (differs(3, 6))
-      what.push_back(both(3, "was written on the processor grid"));
-    else if (differs(6, 9))
-      what.push_back(both(6, "was written by the rank at place"));
-    if (differs(9, 12)) what.push_back(both(9, "holds a lattice of"));
-    if (!differs(2, 12) && differs(12, 18))
-      what.push_back(fmt::format("holds the block of {} nodes at {} (this run: {} at {}): another "
-                                 "decomposition of the box",
-                                 triple(header, 15), triple(header, 12), triple(run, 15),
-                                 triple(run, 12)));
-    auto precision = [](int b) { return b == 4 ? "single" : (b == 8 ? "double" : "unknown"); };
-    if (header[18] / 16 != bytes)
-      what.push_back(fmt::format("has precision {} (this run: precision {})",
-                                 precision(header[18] / 16), precision(bytes)));
-    if (header[18] % 16 != aa)
-      what.push_back(fmt::format("has streaming {} (this run: streaming {})",
-                                 header[18] % 16 ? "aa" : "ab", aa ? "aa" : "ab"));
-    if (!what.empty()) {
-      fault = fmt::format("the fluid state {} ", name);
-      for (std::size_t k = 0; k < what.size(); k++)
-        fault += (k == 0 ? "" : (k + 1 == what.size() ? " and " : ", ")) + what[k];
-      fault += "; read it with the lattice, ranks, processor grid, precision and streaming of the "
-               "run that wrote it";
+  // rank 0 looks first, for the system's reason
+  if (comm->me == 0) {
+    if (FILE *fp = fopen(name.c_str(), "rb")) {
+      fclose(fp);
+    } else {
+      fault = fmt::format("cannot open the fluid state {}: {} (write_restart {} writes it for fix "
+                          "ID {})",
+                          name, utils::getsyserror(), read_fluid_, id);
+      const std::string legacy = name + ".0";
+      if (FILE *old = fopen(legacy.c_str(), "rb")) {
+        fclose(old);
+        fault += fmt::format("; {} is a fluid state in the layout of older versions (one file "
+                             "per rank): write it again with this build",
+                             legacy);
+      }
     }
   }
-  bigint steps = 0;
-  double mass0 = 0.0;
-  int has_field = 0, nspheres = 0;
-  std::vector<double> field;
-  std::vector<double> spheres;
-  read(&steps, sizeof(bigint), 1, "its step count");
-  read(&mass0, sizeof(double), 1, "its initial mass");
-  // read into a copy: the grid keeps its state until the whole file is read
-  std::vector<char> state(fault.empty() ? grid_->bytes_per_value() * D3Q19::Q * grid_->nodes() : 0);
-  read(state.data(), 1, state.size(), "the populations");
-  read(&has_field, sizeof(int), 1, "the force-field flag");
-  if (has_field) field.resize(3 * grid_->nodes());
-  read(field.data(), sizeof(double), field.size(), "the force field");
-  read(&nspheres, sizeof(int), 1, "the sphere count");
-  if (fault.empty() && (nspheres < 0 || (size - ftell(fp)) / (kRestartValues * 8L) < nspheres))
-    fault = fmt::format("the fluid state {} is truncated: it ends in the coupling state of its "
-                        "{} sphere(s) ({} bytes)",
-                        name, nspheres, size);
-  if (fault.empty()) spheres.resize(kRestartValues * static_cast<std::size_t>(nspheres));
-  read(spheres.data(), sizeof(double), spheres.size(), "the spheres");
-  if (fault.empty() && ftell(fp) != size)
-    fault = fmt::format("the fluid state {} has {} bytes after its content ({} bytes): not a "
-                        "file of this layout",
-                        name, size - ftell(fp), size);
-  stop_on_first(lmp, fault, fp);
-  fclose(fp);
-  std::copy(state.begin(), state.end(), static_cast<char *>(grid_->state()));
-  if (has_field) {
-    grid_->enable_force_field();
-    for (int c = 0; c < 3; c++)
-      std::copy(field.begin() + c * grid_->nodes(), field.begin() + (c + 1) * grid_->nodes(),
-                grid_->force_field(c));
+  stop_on_first(lmp, fault, &fh);
+  const int opened = MPI_File_open(world, name.c_str(), MPI_MODE_RDONLY, MPI_INFO_NULL, &fh);
+  if (opened != MPI_SUCCESS)
+    fault = fmt::format("cannot open the fluid state {}: {}", name, mpi_message(opened));
+  stop_on_first(lmp, fault, &fh);
+  MPI_Offset bytes = 0;
+  MPI_File_get_size(fh, &bytes);
+  MPI_Status status;
+  std::int64_t header[kHeader] = {0};
+  if (bytes < kHeaderBytes)
+    fault = fmt::format("the fluid state {} is truncated: it ends in its header ({} bytes)", name,
+                        static_cast<bigint>(bytes));
+  else if (MPI_File_read_at_all(fh, 0, header, kHeader, MPI_INT64_T, &status) != MPI_SUCCESS)
+    fault = fmt::format("cannot read the header of the fluid state {}", name);
+  else if (header[H_MAGIC] != kMagic)
+    fault = fmt::format("{} is not a fluid state of fix lb/ibm (or one written before its layout "
+                        "version {})",
+                        name, kVersion);
+  else if (header[H_VERSION] != kVersion)
+    fault = fmt::format("the fluid state {} has layout version {}, this build reads version {}: "
+                        "write it again with this build",
+                        name, header[H_VERSION], kVersion);
+  stop_on_first(lmp, fault, &fh);
+
+  // the run that reads it must be the one that wrote it, continued
+  const std::int64_t run_n[3] = {global_n_[0], global_n_[1], global_n_[2]};
+  const std::int64_t bytes_per_value = static_cast<std::int64_t>(grid_->bytes_per_value());
+  const std::int64_t aa = streaming_aa_ ? 1 : 0;
+  std::vector<std::string> what;
+  if (!std::equal(run_n, run_n + 3, header + H_NX))
+    what.push_back(
+        fmt::format("holds a lattice of {} (this run: {})", triple(header + H_NX), triple(run_n)));
+  auto precision = [](std::int64_t b) {
+    return b == 4 ? "single" : (b == 8 ? "double" : "unknown");
+  };
+  if (header[H_BYTES] != bytes_per_value)
+    what.push_back(fmt::format("has precision {} (this run: precision {})",
+                               precision(header[H_BYTES]), precision(bytes_per_value)));
+  if (header[H_STREAMING] != aa)
+    what.push_back(fmt::format("has streaming {} (this run: streaming {})",
+                               header[H_STREAMING] ? "aa" : "ab", aa ? "aa" : "ab"));
+  if (!what.empty()) {
+    fault = fmt::format("the fluid state {} ", name);
+    for (std::size_t k = 0; k < what.size(); k++)
+      fault += (k == 0 ? "" : (k + 1 == what.size() ? " and " : ", ")) + what[k];
+    fault += "; read it with the lattice, precision and streaming of the run that wrote it";
+  } else if (header[H_TIMESTEP] != update->ntimestep) {
+    fault =
+        fmt::format("the fluid state {} was written at step {}, but this run starts at step {}: "
+                    "it belongs to another restart file (read_fluid takes the FILE of the "
+                    "read_restart before it)",
+                    name, header[H_TIMESTEP], update->ntimestep);
+  } else if (header[H_SPHERES] < 0 || header[H_FIELD] < 0 || header[H_FIELD] > 1) {
+    fault = fmt::format("{} is not a fluid state of fix lb/ibm (its header is damaged)", name);
+  } else {
+    const Sections size(header);
+    const MPI_Offset ends[3] = {kHeaderBytes + size.slots, kHeaderBytes + size.slots + size.field,
+                                size.total()};
+    const char *parts[3] = {"the populations", "the force field",
+                            "the coupling state of its spheres"};
+    for (int p = 0; p < 3 && fault.empty(); p++)
+      if (bytes < ends[p])
+        fault = fmt::format("the fluid state {} is truncated: it ends in {} ({} bytes)", name,
+                            parts[p], static_cast<bigint>(bytes));
+    if (fault.empty() && bytes > size.total())
+      fault =
+          fmt::format("the fluid state {} has {} bytes after its content ({} bytes): not a "
+                      "file of this layout",
+                      name, static_cast<bigint>(bytes - size.total()), static_cast<bigint>(bytes));
   }
+  stop_on_first(lmp, fault, &fh);
+
+  const Sections size(header);
+  const MPI_Datatype value = header[H_BYTES] == 4 ? MPI_FLOAT : MPI_DOUBLE;
+  const MPI_Offset nodes = size.slots / (D3Q19::Q * header[H_BYTES]);
+  auto check = [&](int code, const char *what) {
+    if (fault.empty() && code != MPI_SUCCESS)
+      fault =
+          fmt::format("reading {} of the fluid state {} failed: {}", what, name, mpi_message(code));
+  };
+  {
+    const int vbytes = static_cast<int>(header[H_BYTES]);
+    BlockArray slot(global_n_, offset_, local_n_, value, vbytes);
+    auto *state = static_cast<char *>(grid_->state());
+    for (int s = 0; s < D3Q19::Q; s++)
+      check(slot.read(fh, kHeaderBytes + s * nodes * vbytes, state + s * grid_->nodes() * vbytes),
+            "the populations");
+  }
+  if (header[H_FIELD]) {
+    grid_->enable_force_field();
+    BlockArray component(global_n_, offset_, local_n_, MPI_DOUBLE, sizeof(double));
+    for (int c = 0; c < 3; c++)
+      check(component.read(fh, kHeaderBytes + size.slots + c * nodes * 8, grid_->force_field(c)),
+            "the force field");
+  }
+  std::vector<double> spheres(kRestartValues * static_cast<std::size_t>(header[H_SPHERES]));
+  check(MPI_File_set_view(fh, 0, MPI_BYTE, MPI_BYTE, "native", MPI_INFO_NULL), "the spheres");
+  check(MPI_File_read_at_all(fh, kHeaderBytes + size.slots + size.field, spheres.data(),
+                             static_cast<int>(spheres.size()), MPI_DOUBLE, &status),
+        "the spheres");
+  stop_on_first(lmp, fault, &fh);
+  MPI_File_close(&fh);
+
   pending_inner_.clear();
   loads_.clear();
   acceleration_.clear();
   pending_jumps_.clear();
-  for (int s = 0; s < nspheres; s++) {
+  for (std::int64_t s = 0; s < header[H_SPHERES]; s++) {
     const double *v = &spheres[kRestartValues * s];
     const tagint tag = static_cast<tagint>(v[0]);
     pending_inner_[tag] = std::vector<double>(v + 1, v + 8);
@@ -243,7 +418,10 @@ void FixLbIbm::read_fluid_state()
       for (int d = 0; d < 6; d++) jump[d] = v[26 + d];
     }
   }
-  grid_->set_parity(header[19]);    // AA: where the layout is in its cycle
-  lattice_steps_ = steps;
-  mass0_ = mass0;
+  grid_->set_parity(static_cast<int>(header[H_PARITY]));    // AA: where the layout is in its cycle
+  lattice_steps_ = header[H_LATTICE_STEPS];
+  std::memcpy(&mass0_, &header[H_MASS0], sizeof(double));
+  if (comm->me == 0)
+    utils::logmesg(lmp, "{}: fluid state read from {} ({} bytes, {:.3g} s)\n", kStyle, name,
+                   static_cast<bigint>(bytes), MPI_Wtime() - start);
 }

@@ -97,11 +97,17 @@ set_tests_properties(lammps.lb_ranks PROPERTIES PROCESSORS 2 TIMEOUT 300)
 add_test(NAME lammps.lb_spectrum
          COMMAND ${WETLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/lb_spectrum.py --lmp $<TARGET_FILE:lmp>)
 set_tests_properties(lammps.lb_spectrum PROPERTIES PROCESSORS 2 TIMEOUT 300)
-# restart companion files: every fault (missing, truncated, another grid, precision or streaming)
-# an ERROR naming the file and what differs; a run killed after write_restart resumes bitwise
+# the restart companion file: every fault (missing, truncated, stale, another lattice, precision
+# or streaming) an ERROR naming the file and what differs; a run killed after write_restart
+# resumes bitwise; a run killed while writing it leaves the previous one intact
 add_test(NAME lammps.lb_restart_faults
          COMMAND ${WETLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/lb_restart_faults.py --lmp $<TARGET_FILE:lmp>)
 set_tests_properties(lammps.lb_restart_faults PROPERTIES PROCESSORS 2 TIMEOUT 600)
+# restart on another number of ranks and processor grid: written on 2, read on 1, 3 and 4, the
+# fluid and the spheres bitwise those of the straight run on 1 rank
+add_test(NAME lammps.lb_restart_ranks
+         COMMAND ${WETLB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/lb_restart_ranks.py --lmp $<TARGET_FILE:lmp>)
+set_tests_properties(lammps.lb_restart_ranks PROPERTIES PROCESSORS 2 TIMEOUT 600)
 # the fluid example: start-up of Poiseuille flow against the series solution, read back from VTK
 add_test(NAME examples.fluid_channel
          COMMAND ${CMAKE_COMMAND} -E env WETLB_OUTPUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/fluid_channel

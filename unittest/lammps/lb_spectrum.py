@@ -65,7 +65,7 @@ D3Q19_W = np.array([1 / 3] + [1 / 18] * 6 + [1 / 36] * 12)
 
 
 def write_state(path, nu, noise=0.0, seed=12, amplitude=U, nodes=N):
-    """Fluid state file of fix lb/ibm (write_restart_file's layout) for one rank, fix ID fluid, a
+    """Fluid state file of fix lb/ibm (write_restart_file's layout; FILE.lb.fluid for fix ID fluid): a
     nodes x nodes x 2 lattice (also used by bench/stability_map.py)."""
     n = (nodes, nodes, 2)
     A = amplitude
@@ -96,18 +96,13 @@ def write_state(path, nu, noise=0.0, seed=12, amplitude=U, nodes=N):
     ccg = np.einsum("qa,qb,abji->qji", D3Q19_C, D3Q19_C, grad)
     tau = 3 * nu + 0.5
     feq -= (3 * (tau - 1) * D3Q19_W[:, None, None] * ccg)[:, None, :, :] * rho
-    f = np.zeros((19, n[2] + 2, n[1] + 2, n[0] + 2))  # halo included, x fastest
-    f[:, 1:-1, 1:-1, 1:-1] = feq
     with open(path, "wb") as fh:
-        # the companion-file header of fix_lb_ibm_restart.cpp (layout version 2): magic "WLBF",
-        # version, ranks, processor grid, this rank's place, lattice, block offset and size,
-        # 16 x bytes per value + streaming (0: A/B), parity
-        fh.write(struct.pack("20i", 0x46424c57, 2, 1, 1, 1, 1, 0, 0, 0, *n, 0, 0, 0, *n,
-                             16 * 8 + 0, 0))
-        fh.write(struct.pack("q", 0))                   # lattice steps
-        fh.write(struct.pack("d", float(rho.sum())))    # mass at the start
-        fh.write(f.astype("<f8").tobytes())
-        fh.write(struct.pack("ii", 0, 0))               # no force field, no spheres
+        # the companion-file header of fix_lb_ibm_restart.cpp (layout version 3, 16 int64): magic
+        # "WLBF", version, lattice, bytes per value, streaming (0: A/B), parity, force-field flag,
+        # spheres, step, lattice steps, the initial mass (a double's bits), 3 unused
+        mass = struct.unpack("q", struct.pack("d", float(rho.sum())))[0]
+        fh.write(struct.pack("16q", 0x46424c57, 3, *n, 8, 0, 0, 0, 0, 0, 0, mass, 0, 0, 0))
+        fh.write(feq.astype("<f8").tobytes())    # slot q of node (i, j, k) in global order
 
 
 def read_spectra(path):
@@ -135,7 +130,7 @@ def run(np_, variables, may_fail=False):
     extra = []
     for name, value in variables.items():
         if name == "state" and value != "none":
-            write_state(os.path.join(work, "tg.lb.fluid.0"), float(variables["nu"]), noise=value,
+            write_state(os.path.join(work, "tg.lb.fluid"), float(variables["nu"]), noise=value,
                         amplitude=float(variables.get("U", U)))
             value = "tg"
         extra += ["-var", name, str(value)]
