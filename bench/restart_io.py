@@ -127,8 +127,8 @@ def main():
             print(f"  round {r + 1}: restart {size / 1e6:.1f} MB written in {write:.3f} s "
                   f"({size / write / 1e6:.0f} MB/s, {args.np} ranks), read in {read:.3f} s "
                   f"({size / read / 1e6:.0f} MB/s, {args.read_np} rank(s)); dd: "
-                  f"{dd_size / 1e6:.1f} MB written in {dd_write_s:.3f} s ({dd_size / dd_write_s / 1e6:.0f} MB/s), the "
-                  f"companion read in {dd_read_s:.3f} s ({size / dd_read_s / 1e6:.0f} MB/s)")
+                  f"{dd_size / 1e6:.1f} MB written in {dd_write_s:.3f} s "
+                  f"({dd_size / dd_write_s / 1e6:.0f} MB/s), the companion read in {dd_read_s:.3f} s ({size / dd_read_s / 1e6:.0f} MB/s)")
     finally:
         shutil.rmtree(work, ignore_errors=True)
     size = rows[0][0]

@@ -3,7 +3,8 @@
 # UndefinedBehaviorSanitizer (cmake -D WETLB_SANITIZE=ON) in build-sanitize/. Any report aborts the
 # process and fails its test. Run after scripts/build.sh (it needs the set-up machine): the unit
 # tests, then short lmp cases (walls, oblique impacts, pairs across processor boundaries, the fluid
-# on 2 ranks, a coupled collision across the processor boundary, the order of fixes, bad input).
+# on 2 ranks and its restart (MPI-IO), a coupled collision across the processor boundary, the
+# order of fixes, bad input).
 # The configure, the -O1 instrumented build and the runs took 6.1 CPU-minutes when measured (3-5
 # minutes on 2 idle cores); no report.
 set -euo pipefail
@@ -26,4 +27,4 @@ ctest --output-on-failure -j "$jobs" -R '^unit\.'
 # spheres coupled to the fluid colliding across the processor boundary
 export ASAN_OPTIONS=halt_on_error=1:detect_leaks=0
 ctest --output-on-failure -j "$jobs" \
-  -R '^(lammps\.(wall_rebound\.np1|oblique\.np1|cradle\.np2|lb_poiseuille\.np2|ib_pair_collision\.np2|fluid_gap\.np1|fix_order\.np1)|error\.(overlap|lb_mach|order_force_after_integrator))$'
+  -R '^(lammps\.(wall_rebound\.np1|oblique\.np1|cradle\.np2|lb_poiseuille\.np2|ib_pair_collision\.np2|lb_restart\.np2|fluid_gap\.np1|fix_order\.np1)|error\.(overlap|lb_mach|order_force_after_integrator))$'

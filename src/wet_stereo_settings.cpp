@@ -226,8 +226,9 @@ void WetStereoSettings::write(FILE *fp) const
                                          static_cast<double>(law.coeffs.size()),
                                          rebound};
   fwrite(values, sizeof(double), kRestartFields, fp);
-  fwrite(law.name.data(), sizeof(char), law.name.size(), fp);
-  fwrite(law.coeffs.data(), sizeof(double), law.coeffs.size(), fp);
+  // (fwrite of no values may not be given the null data() of an empty vector)
+  if (!law.name.empty()) fwrite(law.name.data(), sizeof(char), law.name.size(), fp);
+  if (!law.coeffs.empty()) fwrite(law.coeffs.data(), sizeof(double), law.coeffs.size(), fp);
 }
 
 void WetStereoSettings::read(LAMMPS *lmp, FILE *fp)
