@@ -10,7 +10,8 @@ file itself. Before each read the file's pages are dropped from the page cache (
 DONTNEED on the synced file), so no figure is a page-cache one of this machine (on a virtual disk
 the host's cache may still serve a read the guest evicted: the figures of a round then vary, and
 both columns see the same disk). Repeated --repeat times alternately; the best of each is compared.
-Target: within a factor of two of dd, for both write and read.
+Target: within a factor of two of dd, for both write and read. Then the file is read on 3 ranks
+(blocks of unequal size, untimed) and written again: it must come back byte for byte.
 
   bench/restart_io.py --lmp build/lmp [--np 2] [--read-np 1] [--n 256 128 128] [--dir DIR]
 """
@@ -32,7 +33,7 @@ parser.add_argument("--lmp", required=True)
 parser.add_argument("--np", type=int, default=2, help="ranks of the writing run")
 parser.add_argument("--read-np", type=int, default=1, help="ranks of the reading run")
 parser.add_argument("--n", type=int, nargs=3, default=[256, 128, 128])
-parser.add_argument("--repeat", type=int, default=2)
+parser.add_argument("--repeat", type=int, default=5)
 parser.add_argument("--dir", help="where to write (default: a directory under the current one)")
 args = parser.parse_args()
 
@@ -51,6 +52,7 @@ READ = """
 read_restart bench.restart
 fix fluid all lb/ibm 1.0 0.1 1.0 bodyforce 1e-6 0 0 read_fluid bench.restart
 run 0
+{again}
 """
 
 
@@ -112,14 +114,14 @@ def main():
     base = args.dir or os.getcwd()
     work = tempfile.mkdtemp(prefix="wetlb-restart-io-", dir=base)
     nx, ny, nz = args.n
-    rows = []
+    rows, same = [], False
     try:
         for r in range(args.repeat):
             out = lmp(work, WRITE.format(nx=nx, ny=ny, nz=nz), args.np)
             size, write = fix_figure(out, "written to")
             companion = os.path.join(work, "bench.restart.lb.fluid")
             drop_cache(companion)
-            out = lmp(work, READ, args.read_np)
+            out = lmp(work, READ.format(again=""), args.read_np)
             _, read = fix_figure(out, "read from")
             dd_read_s = dd_read(companion)
             dd_size, dd_write_s = dd_write(work, size)
@@ -129,6 +131,13 @@ def main():
                   f"({size / read / 1e6:.0f} MB/s, {args.read_np} rank(s)); dd: "
                   f"{dd_size / 1e6:.1f} MB written in {dd_write_s:.3f} s "
                   f"({dd_size / dd_write_s / 1e6:.0f} MB/s), the companion read in {dd_read_s:.3f} s ({size / dd_read_s / 1e6:.0f} MB/s)")
+        # the chunked transfers, with blocks of unequal size: read on 3 ranks (not timed) and
+        # written again, the file must come back byte for byte
+        lmp(work, READ.format(again="write_restart again.restart"), 3)
+        with open(os.path.join(work, "bench.restart.lb.fluid"), "rb") as a, \
+                open(os.path.join(work, "again.restart.lb.fluid"), "rb") as b:
+            same = a.read() == b.read()
+        print(f"read on 3 ranks and written again: {'the same bytes' if same else 'DIFFERENT'}")
     finally:
         shutil.rmtree(work, ignore_errors=True)
     size = rows[0][0]
@@ -144,7 +153,7 @@ def main():
           f"{write_rate / dd_write_rate:.2f} |")
     print(f"| read (not cached) | {read_rate / 1e6:.0f} MB/s | {dd_read_rate / 1e6:.0f} MB/s | "
           f"{read_rate / dd_read_rate:.2f} |")
-    ok = write_rate >= 0.5 * dd_write_rate and read_rate >= 0.5 * dd_read_rate
+    ok = same and write_rate >= 0.5 * dd_write_rate and read_rate >= 0.5 * dd_read_rate
     print(f"{'PASS' if ok else 'FAIL'} within a factor of two of dd for write and read")
     return 0 if ok else 1
 

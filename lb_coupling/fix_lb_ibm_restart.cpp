@@ -93,14 +93,18 @@ void stop_on_first(LAMMPS *lmp, const std::string &mine, MPI_File *fh)
 }
 
 // One array of the block (a population slot or a force-field component, halo included, x
-// fastest) to and from its place in a global array of the file: the block's interior rows are
-// copied into a contiguous buffer, which goes through a file view of the block (a subarray of the
-// global lattice) in one collective call. (A memory datatype of the interior instead of the buffer
-// read at a tenth of the disk's speed with Open MPI 4.1.)
+// fastest) to and from its place in a global array of the file, through a file view of the block
+// (a subarray of the global lattice). The interior rows go in chunks of at most kChunkBytes through
+// a contiguous buffer, one collective call per chunk (every rank makes as many calls as the rank
+// with the most chunks, the extra ones empty). On this machine a read through an MPI datatype of
+// the interior instead ran at a tenth of the disk's speed (Open MPI 4.1), and one buffer of the
+// whole block at a third: the kernel's copy into a buffer that no longer fits in the cache.
 class BlockArray {
  public:
-  BlockArray(const int global[3], const int offset[3], const int local[3], MPI_Datatype value,
-             int bytes) :
+  static constexpr std::size_t kChunkBytes = 4 << 20;
+
+  BlockArray(MPI_Comm world, const int global[3], const int offset[3], const int local[3],
+             MPI_Datatype value, int bytes) :
       value_(value),
       bytes_(bytes)
   {
@@ -110,7 +114,11 @@ class BlockArray {
     MPI_Type_create_subarray(3, whole, part, start, MPI_ORDER_C, value, &view_);
     MPI_Type_commit(&view_);
     for (int d = 0; d < 3; d++) n_[d] = local[d];
-    buffer_.resize(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2] * bytes);
+    rows_ = n_[1] * n_[2];
+    chunk_rows_ = static_cast<int>(std::max<std::size_t>(1, kChunkBytes / row_bytes()));
+    int mine = (rows_ + chunk_rows_ - 1) / chunk_rows_;
+    MPI_Allreduce(&mine, &chunks_, 1, MPI_INT, MPI_MAX, world);
+    buffer_.resize(std::min(rows_, chunk_rows_) * row_bytes());
   }
   ~BlockArray() { MPI_Type_free(&view_); }
   BlockArray(const BlockArray &) = delete;
@@ -119,47 +127,39 @@ class BlockArray {
   // the array (nodes in WETLB::LB::node_index layout) at byte offset disp of the file
   int write(MPI_File fh, MPI_Offset disp, const void *array)
   {
-    rows(
-        [&](char *row, std::size_t at) {
-          std::memcpy(&buffer_[at], row, row_bytes());
-        },
-        const_cast<void *>(array));
-    return transfer(fh, disp, true);
+    return transfer(fh, disp, const_cast<void *>(array), true);
   }
-  int read(MPI_File fh, MPI_Offset disp, void *array)
-  {
-    const int code = transfer(fh, disp, false);
-    if (code == MPI_SUCCESS)
-      rows(
-          [&](char *row, std::size_t at) {
-            std::memcpy(row, &buffer_[at], row_bytes());
-          },
-          array);
-    return code;
-  }
+  int read(MPI_File fh, MPI_Offset disp, void *array) { return transfer(fh, disp, array, false); }
 
  private:
   MPI_Datatype value_, view_ = MPI_DATATYPE_NULL;
-  int bytes_, n_[3];
+  int bytes_, n_[3], rows_, chunk_rows_, chunks_ = 0;
   std::vector<char> buffer_;
   std::size_t row_bytes() const { return static_cast<std::size_t>(n_[0]) * bytes_; }
-  // visit(address of the first interior node of row (j, k), its place in the buffer)
-  template <class Visit> void rows(Visit &&visit, void *array)
+  // the first interior node of row r = j + ny k
+  char *row(void *array, int r) const
   {
-    auto *base = static_cast<char *>(array);
-    std::size_t at = 0;
-    for (int k = 0; k < n_[2]; k++)
-      for (int j = 0; j < n_[1]; j++, at += row_bytes())
-        visit(base + WETLB::LB::node_index(n_, 0, j, k) * bytes_, at);
+    return static_cast<char *>(array) + WETLB::LB::node_index(n_, 0, r % n_[1], r / n_[1]) * bytes_;
   }
-  int transfer(MPI_File fh, MPI_Offset disp, bool out)
+  int transfer(MPI_File fh, MPI_Offset disp, void *array, bool out)
   {
     int code = MPI_File_set_view(fh, disp, value_, view_, "native", MPI_INFO_NULL);
-    if (code != MPI_SUCCESS) return code;
     MPI_Status status;
-    const int count = static_cast<int>(buffer_.size() / bytes_);
-    return out ? MPI_File_write_all(fh, buffer_.data(), count, value_, &status)
-               : MPI_File_read_all(fh, buffer_.data(), count, value_, &status);
+    for (int c = 0; c < chunks_; c++) {
+      const int first = std::min(rows_, c * chunk_rows_);
+      const int last = std::min(rows_, first + chunk_rows_);
+      const int count = static_cast<int>((last - first) * row_bytes() / bytes_);
+      if (out)
+        for (int r = first; r < last; r++)
+          std::memcpy(&buffer_[(r - first) * row_bytes()], row(array, r), row_bytes());
+      const int done = out ? MPI_File_write_all(fh, buffer_.data(), count, value_, &status)
+                           : MPI_File_read_all(fh, buffer_.data(), count, value_, &status);
+      if (code == MPI_SUCCESS) code = done;
+      if (!out && done == MPI_SUCCESS)
+        for (int r = first; r < last; r++)
+          std::memcpy(row(array, r), &buffer_[(r - first) * row_bytes()], row_bytes());
+    }
+    return code;
   }
 };
 
@@ -239,14 +239,14 @@ void FixLbIbm::write_restart_file(const char *file)
   const MPI_Offset nodes = size.slots / (D3Q19::Q * header[H_BYTES]);
   {
     const int vbytes = static_cast<int>(header[H_BYTES]);
-    BlockArray slot(global_n_, offset_, local_n_, value, vbytes);
+    BlockArray slot(world, global_n_, offset_, local_n_, value, vbytes);
     const auto *state = static_cast<const char *>(grid_->state());
     for (int s = 0; s < D3Q19::Q; s++)
       check(slot.write(fh, kHeaderBytes + s * nodes * vbytes, state + s * grid_->nodes() * vbytes),
             "the populations");
   }
   if (header[H_FIELD]) {
-    BlockArray component(global_n_, offset_, local_n_, MPI_DOUBLE, sizeof(double));
+    BlockArray component(world, global_n_, offset_, local_n_, MPI_DOUBLE, sizeof(double));
     for (int c = 0; c < 3; c++)
       check(component.write(fh, kHeaderBytes + size.slots + c * nodes * 8, grid_->force_field(c)),
             "the force field");
@@ -378,7 +378,7 @@ void FixLbIbm::read_fluid_state()
   };
   {
     const int vbytes = static_cast<int>(header[H_BYTES]);
-    BlockArray slot(global_n_, offset_, local_n_, value, vbytes);
+    BlockArray slot(world, global_n_, offset_, local_n_, value, vbytes);
     auto *state = static_cast<char *>(grid_->state());
     for (int s = 0; s < D3Q19::Q; s++)
       check(slot.read(fh, kHeaderBytes + s * nodes * vbytes, state + s * grid_->nodes() * vbytes),
@@ -386,7 +386,7 @@ void FixLbIbm::read_fluid_state()
   }
   if (header[H_FIELD]) {
     grid_->enable_force_field();
-    BlockArray component(global_n_, offset_, local_n_, MPI_DOUBLE, sizeof(double));
+    BlockArray component(world, global_n_, offset_, local_n_, MPI_DOUBLE, sizeof(double));
     for (int c = 0; c < 3; c++)
       check(component.read(fh, kHeaderBytes + size.slots + c * nodes * 8, grid_->force_field(c)),
             "the force field");
