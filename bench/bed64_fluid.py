@@ -18,7 +18,7 @@ wet collision law), on one rank (--np, --res to change). Prints and (with --json
   bed64_fluid.py [--lmp build/lmp] [--steps 100000] [--check] [--json FILE] [--friction F]
                  [--spacing S] [--nevery N] [--res 6] [--np 1] [--umax U]
 
---check applies the bounds of issue 12 (overlap < 1e-3 R*, no creep over the last quarter beyond
+--check applies the resting-bed bounds (overlap < 1e-3 R*, no creep over the last quarter beyond
 1e-6 d, the fluid's kinetic energy at the end below 1e-6 of its peak, the mass drift below 1e-9);
 with --short (the ctest case lammps.bed64_fluid, 20000 steps = 0.92 s) the fluid's energy must only
 fall over the second half. The bounds are printed with the measured values. Measured (22 Dec,
@@ -45,7 +45,7 @@ import regress  # noqa: E402
 
 INPUT = os.path.join(ROOT, "unittest", "lammps", "inputs", "in.bed64_fluid")
 D = 0.0127
-OVERLAP_MAX = 1e-3          # of the reduced radius (issue 12)
+OVERLAP_MAX = 1e-3          # of the reduced radius
 CREEP_MAX = 1e-6            # of d, over the last quarter of the run
 KE_FRACTION_MAX = 1e-6      # fluid kinetic energy at the end / its peak
 MASS_DRIFT_MAX = 1e-9

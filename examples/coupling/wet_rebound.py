@@ -26,7 +26,7 @@ and plots e_eff against the law curves (wet_rebound.png) and gap and speed aroun
 case (wet_rebound_trajectory.png).
   wet_rebound.py [--lmp LMP] [--np N] [--out DIR] [--set quick|full|test|reynolds] [--case NAME ...]
                  [--flow potential|rigid|forced] [--reuse] [--retraction 0.3|R|calibrated]
-The test set (ctest examples.wet_rebound) checks |e_eff/e_law - 1| <= 0.10 (the issue's 10 %; the
+The test set (ctest examples.wet_rebound) checks |e_eff/e_law - 1| <= 0.10 (the
 measured ratios of these cases are 0.94-0.97), the wall's approach loss within 20 % of Brenner +
 far field (measured 4-7 %), and below St_c no rebound with the gap held at 1 dx.
 """
@@ -39,7 +39,7 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 E_DRY, ST_C, K_LEGENDRE, V0 = 0.97, 10.0, 35.0, 0.05
-# tolerances of the test set: the issue's 10 % on e and 20 % on the approach loss
+# tolerances of the test set: 10 % on e and 20 % on the approach loss
 E_TOLERANCE, LOSS_TOLERANCE = 0.10, 0.20
 
 

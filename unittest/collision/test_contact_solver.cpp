@@ -32,8 +32,8 @@ SolverContact pair_contact(int i, int j, const Vec3 &xi, const Vec3 &xj, double 
 }
 
 // sphere i and a wall at rest; normal from the sphere to the wall
-SolverContact wall_contact(int i, const Vec3 &normal, double gap, double ri, double e_dry,
-                           double f, const ImpactModel &model)
+SolverContact wall_contact(int i, const Vec3 &normal, double gap, double ri, double e_dry, double f,
+                           const ImpactModel &model)
 {
   SolverContact c;
   c.body1 = i;
@@ -252,8 +252,7 @@ TEST(ContactSolver, RestingPyramidInABoxDoesNotSpin)
   // bed's every step; if their friction acts before the normal impulses of the other contacts of a
   // sphere have stopped it (sequential impacts), it leaves the top sphere and the base a spin of
   // order g dt / R each step that no contact takes back (a spin about a resting sphere's contact
-  // normals costs no slip), and in a fluid the spinning surfaces drive a steady flow (issue 12,
-  // item 4). Bounds: surface speed omega R and speed below 1e-4 of g dt over the last half (ten
+  // normals costs no slip), and in a fluid the spinning surfaces drive a steady flow. Bounds: surface speed omega R and speed below 1e-4 of g dt over the last half (ten
   // times the resting solve's convergence, 1e-5 of its first pass's change; impacts applied in
   // turn gave 0.07 g dt for both), no sphere displaced by more than 1e-9 R; each step's solve starts
   // from the last step's impulses (warm start, as fix wet/stereo does).
@@ -445,7 +444,8 @@ TEST(ReboundImpulse, UndoesTheNormalRelativeChangeAndConservesThePairsMomentum)
   const double p = rebound_impulse(1.0 / m1, 1.0 / m2, n, a1, a2, dt);
   const Vec3 w1 = u1 - p / m1 * n, w2 = u2 + p / m2 * n;
   EXPECT_NEAR((w2 - w1).dot(n), (v2 - v1).dot(n), 1e-15);
-  const Vec3 t_before = (u2 - u1) - (u2 - u1).dot(n) * n, t_after = (w2 - w1) - (w2 - w1).dot(n) * n;
+  const Vec3 t_before = (u2 - u1) - (u2 - u1).dot(n) * n,
+             t_after = (w2 - w1) - (w2 - w1).dot(n) * n;
   EXPECT_NEAR((t_after - t_before).norm(), 0.0, 1e-15);
   EXPECT_NEAR((m1 * w1 + m2 * w2 - m1 * u1 - m2 * u2).norm(), 0.0, 1e-15);
   // a wall (body 2, infinite mass, no acceleration): the sphere's normal velocity is restored

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Bad-input sweep of every WETLB style through the built lmp (issue 12, item 6).
+"""Bad-input sweep of every WETLB style through the built lmp.
 
 Each argument and keyword value of pair_style wet/stereo (and its pair_coeff), fix wall/wet/stereo,
 compute wet/stereo, compute wet/stereo/atom and fix lb/ibm, from the table SLOTS below, is replaced

@@ -114,7 +114,7 @@ def zick_homsy(lmp, full):
                 failures.append(f"phi {phi} d {2 * a:.2f}: force balance {row['v_balance']:.2e}")
         if RETRACTION["rd"] == "calibrated":
             # the calibrated retraction (fitted on phi 0.064 alone, bench/calibrate_radius.py):
-            # within 2 % at every resolution, the denser array included (issue 11's target)
+            # within 2 % at every resolution, the denser array included
             for d, e in errors:
                 if abs(e) > 0.02:
                     failures.append(f"phi {phi} d {d:.2f}: error {100 * e:+.2f} % with the "
