@@ -24,6 +24,11 @@ using namespace LAMMPS_NS::LbIbmDetail;
 
 FixLbIbm::~FixLbIbm()
 {
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+  memory->destroy(state_);
+  memory->destroy(ghost_);
+  memory->destroy(limbs_);
   memory->destroy(hydro_);
   memory->destroy(fluid_force_);
   release_ghost_cutoff();
@@ -138,9 +143,11 @@ void *FixLbIbm::extract(const char *name, int &dim)
 
 double FixLbIbm::memory_usage()
 {
-  // the block's populations and its force field (memory_bytes counts both), and the coupler's
+  // the block's populations and its force field (memory_bytes counts both), the coupler's
   // velocity window and markers
   double bytes = grid_ ? static_cast<double>(grid_->memory_bytes()) : 0.0;
   if (coupler_) bytes += static_cast<double>(coupler_->memory_bytes());
+  // the per-atom state, the forwarded values and the partial sums
+  bytes += static_cast<double>(nmax_) * (kAtomState + kGhostValues + comm_reverse) * sizeof(double);
   return bytes;
 }

@@ -41,6 +41,21 @@ class FixLbIbm : public Fix {
   void post_run() override;
   double compute_vector(int) override;
   void write_restart_file(const char *) override;
+  // per-atom state of the coupling (see state_), which migrates and is restarted with its atom
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  // owners to ghosts: the spheres' coupling inputs; ghosts to owners: their exact partial sums
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
   double memory_usage() override;
   void *extract(const char *, int &) override;
 
@@ -116,24 +131,25 @@ class FixLbIbm : public Fix {
   double reynolds_ = -1.0;    // reynolds keyword: every sphere's Re for the blend (< 0: umax's)
   double calibrated_tau_ = 0.0;    // the tau it was calibrated at
   std::unique_ptr<WETLB::IB::Coupler> coupler_;
+  // the spheres of the group that this rank holds, owned or ghost, one entry per atom ID in order
+  // of ID (the coupler makes its own periodic images), and the local index of each entry's atom
   std::vector<WETLB::IB::Sphere> spheres_;
-  // held by atom ID until the next lattice step: hydrodynamic force and torque, then the force and
-  // torque given to the integrator (LAMMPS units)
-  std::map<tagint, std::array<double, 12>> loads_;
-  // linear and angular acceleration of the last lattice step (virtual-mass scheme), by atom ID
-  std::map<tagint, std::array<double, 6>> acceleration_;
-  // velocity changes by the collision law's impulses read from a restart file, not yet seen
-  std::map<tagint, std::array<double, 6>> pending_jumps_;
-  std::vector<double> sphere_mass_;    // mass and group mask of spheres_[s]
-  std::vector<int> sphere_mask_;
+  std::vector<int> sphere_atom_;
+  // Per atom (LbIbmDetail::AtomState): the inner-fluid integrals of the last lattice step, the
+  // accelerations of the virtual-mass scheme, the loads held until the next lattice step, the
+  // impulses' velocity changes read from a restart file and not yet seen by a lattice step.
+  // Migrates with its atom (exchange) and is saved in LAMMPS's restart files; zero for a new atom.
+  double **state_ = nullptr;
+  // per atom, owned and ghost: what its owner forwards (LbIbmDetail::GhostValue), and the exact
+  // partial sums of the coupling (ExactSum limbs as ubuf) its ghosts reverse to it
+  double **ghost_ = nullptr;
+  double **limbs_ = nullptr;
+  int nmax_ = 0;
   double virtual_mass_;    // C_v of Schwarz, Kempe & Froehlich (2015); < 0: by density ratio
   double ratio_min_ = 0.0, ratio_max_ = 0.0;    // density ratios of the group at the set-up
   double impulse_min_ = -1.0;                // keyword impulse_min (velocity units), < 0: from umax
   WETLB::LB::HaloBuffers window_buffers_;    // of the velocity window exchange
-  std::vector<std::int64_t> limbs_, limbs_sum_;
   std::vector<class Fix *> gravity_;
-  // coupling state read with read_fluid, installed when the coupler is made
-  std::map<long, std::vector<double>> pending_inner_;
   double coupling_time_;    // seconds spent in the coupling, for the benchmark
   double lattice_time_;     // seconds spent in lattice steps (coupling included)
   double pass_time_;        // of which in Coupler::iterate (the direct-forcing passes)
@@ -147,13 +163,16 @@ class FixLbIbm : public Fix {
   bigint marker_passes_;    // markers times passes of this rank's iterate calls
 
   std::map<tagint, std::array<double, 6>> *collision_jumps() const;
-  // the communication cutoff this fix set (0: none), see set_ghost_cutoff()
-  double ghost_cutoff_ = 0.0;
-  double sort_binsize_ = 0.0;    // the atom sort's bin size this fix set (0: none)
+  // the communication cutoff this fix set (0: none) and the user's it replaced, see
+  // set_ghost_cutoff()
+  double ghost_cutoff_ = 0.0, user_cutoff_ = 0.0;
+  double coupling_reach() const;    // how far from a block a sphere acts on its nodes
+  double sort_binsize_ = 0.0;       // the atom sort's bin size this fix set (0: none)
   void set_ghost_cutoff();
   void release_ghost_cutoff();    // the cutoff and sort bin size back, if still this fix's
   void make_coupler();
   void gather_spheres();
+  void forward_spheres(const std::map<tagint, std::array<double, 6>> *jumps);
   void couple();
   void exchange_window();
   void apply_loads();

@@ -6,6 +6,7 @@
 #include "fix_lb_ibm_detail.h"
 #include "stability_map.h"
 
+#include "atom.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
@@ -257,6 +258,14 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
   size_peratom_cols = 6;
   peratom_freq = 1;
   for (double &d : diagnostics_) d = 0.0;
+  // the coupling's per-atom state (migrates, restarts, zero for created atoms) and its traffic
+  restart_peratom = 1;
+  create_attribute = 1;
+  comm_forward = kGhostValues;
+  comm_reverse = WETLB::IB::kSums * WETLB::IB::ExactSum::kLimbs;
+  grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
 }
 
 void FixLbIbm::init()
@@ -352,7 +361,7 @@ void FixLbIbm::init()
   gravity_.clear();
   for (int i = 0; i < modify->nfix; i++)
     if (utils::strmatch(modify->fix[i]->style, "^gravity")) gravity_.push_back(modify->fix[i]);
-  if (group->count(igroup) > 0 || !pending_inner_.empty()) make_coupler();
+  if (group->count(igroup) > 0) make_coupler();
   set_ghost_cutoff();
 }
 

@@ -19,9 +19,11 @@
 #include "neighbor.h"
 #include "pair.h"
 #include "utils.h"
+#include "wetlb_host.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <mpi.h>
 #include <string>
 #include <vector>
@@ -30,38 +32,81 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 using namespace LAMMPS_NS::LbIbmDetail;
 
-// Without a pair style (and a comm_modify cutoff) LAMMPS's communication cutoff is 0, and Comm warns
-// that no ghost atoms are made and atoms may get lost. This fix needs no ghost atoms (the coupling
-// gathers the owned spheres on every rank), and atoms still migrate to the neighbouring subdomains
-// when LAMMPS reneighbors. It sets the cutoff a pair style of touching spheres would have: the largest
-// sphere diameter plus the neighbor skin (one dx plus the skin without spheres). Its value is taken
-// back when a pair style or the user sets a cutoff, and when the fix is deleted; the same for the
-// bin size of the atom sort.
+// The communication cutoff. The coupling needs every sphere that acts on a rank's nodes as an
+// owned or ghost atom: its markers' kernels reach R + support from the centre, the halo exchange of
+// the velocity window is decided from spheres within R + support + halo of a face
+// (Coupler::begin), and a jump's impulsive flow reaches impulse_reach R (potential) or R + shell
+// (rigid); a block's nodes lie within one dx of its subdomain. The fix raises LAMMPS's ghost
+// cutoff to that reach plus the neighbor skin (atoms move up to half the skin between
+// reneighborings), and says so in the set-up report. Without spheres and without a pair style the
+// cutoff would be 0, and Comm warns that atoms may get lost: then it sets what a pair style of
+// touching spheres would have, the largest sphere diameter plus the skin (one dx plus the skin
+// without spheres). The user's value comes back when the fix is deleted or redefined; the same
+// for the bin size of the atom sort.
 void FixLbIbm::release_ghost_cutoff()
 {
-  if (ghost_cutoff_ > 0.0 && comm->cutghostuser == ghost_cutoff_) comm->cutghostuser = 0.0;
+  if (ghost_cutoff_ > 0.0 && comm->cutghostuser == ghost_cutoff_) comm->cutghostuser = user_cutoff_;
   if (sort_binsize_ > 0.0 && atom->userbinsize == sort_binsize_) atom->userbinsize = 0.0;
   ghost_cutoff_ = sort_binsize_ = 0.0;
+}
+
+// in lattice units, from the largest radius of the group (< 0 when the group is empty)
+double FixLbIbm::coupling_reach() const
+{
+  double rmax = 0.0, all_rmax = 0.0;
+  int any = 0, all_any = 0;
+  if (atom->radius_flag)
+    for (int i = 0; i < atom->nlocal; i++)
+      if (atom->mask[i] & groupbit) {
+        rmax = std::max(rmax, atom->radius[i]);
+        any = 1;
+      }
+  MPI_Allreduce(&rmax, &all_rmax, 1, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(&any, &all_any, 1, MPI_INT, MPI_MAX, world);
+  if (!all_any) return -1.0;
+  const double r = all_rmax / dx_;
+  const int halo = ib_options_.kernel == WETLB::IB::DeltaKernel::Roma3 ? 2 : 3;
+  double reach = r + WETLB::IB::kernel_support(ib_options_.kernel) + halo + 1.0;
+  if (ib_options_.impulse_flow == WETLB::IB::ImpulseFlow::Potential)
+    reach = std::max(reach, ib_options_.impulse_reach * r + 1.0);
+  else if (ib_options_.impulse_flow == WETLB::IB::ImpulseFlow::Rigid)
+    reach = std::max(reach, r + ib_options_.impulse_shell + 1.0);
+  return reach + 1.0;    // the nodes of a block lie within one dx of its subdomain
 }
 
 void FixLbIbm::set_ghost_cutoff()
 {
   release_ghost_cutoff();
-  if (force->pair && force->pair->cutforce > 0.0) return;
-  double rmax = 0.0, all_rmax = 0.0;
-  if (atom->radius_flag)
-    for (int i = 0; i < atom->nlocal; i++) rmax = std::max(rmax, atom->radius[i]);
-  MPI_Allreduce(&rmax, &all_rmax, 1, MPI_DOUBLE, MPI_MAX, world);
-  const double cutoff = std::max(2.0 * all_rmax, dx_) + neighbor->skin;
-  // nor has Atom a bin size for its spatial sort (it warns "No pairwise cutoff or binsize set"
-  // and stops sorting): half that cutoff, what a pair style of touching spheres would give
-  if (atom->userbinsize == 0.0 && atom->sortfreq > 0) {
-    sort_binsize_ = 0.5 * cutoff;
-    atom->userbinsize = sort_binsize_;
+  const double reach = coupling_reach();
+  double needed = reach > 0.0 ? reach * dx_ + neighbor->skin : 0.0;
+  if (!(force->pair && force->pair->cutforce > 0.0)) {
+    double rmax = 0.0, all_rmax = 0.0;
+    if (atom->radius_flag)
+      for (int i = 0; i < atom->nlocal; i++) rmax = std::max(rmax, atom->radius[i]);
+    MPI_Allreduce(&rmax, &all_rmax, 1, MPI_DOUBLE, MPI_MAX, world);
+    const double touching = std::max(2.0 * all_rmax, dx_) + neighbor->skin;
+    // nor has Atom a bin size for its spatial sort (it warns "No pairwise cutoff or binsize set"
+    // and stops sorting): half that cutoff, what a pair style of touching spheres would give
+    if (atom->userbinsize == 0.0 && atom->sortfreq > 0) {
+      sort_binsize_ = 0.5 * touching;
+      atom->userbinsize = sort_binsize_;
+    }
+    needed = std::max(needed, touching);
   }
-  if (comm->mode != Comm::SINGLE || comm->cutghostuser > 0.0) return;
-  ghost_cutoff_ = cutoff;
+  if (reach > 0.0 && comm->mode != Comm::SINGLE)
+    error->all(FLERR,
+               "{}: the coupled spheres need comm_modify mode single (their ghost cutoff is "
+               "{:.4g}, the same for every type)",
+               kStyle, needed);
+  if (comm->mode != Comm::SINGLE || !(needed > comm->cutghostuser)) return;
+  user_cutoff_ = comm->cutghostuser;
+  ghost_cutoff_ = needed;
   comm->cutghostuser = ghost_cutoff_;
+  if (reach > 0.0 && comm->me == 0)
+    utils::logmesg(lmp,
+                   "{}: ghost cutoff {:.4g} (the spheres act {:.4g} dx from their centres, plus "
+                   "the neighbor skin {:.4g})\n",
+                   kStyle, ghost_cutoff_, reach, neighbor->skin);
 }
 
 void FixLbIbm::make_coupler()
@@ -142,35 +187,34 @@ void FixLbIbm::make_coupler()
                             domain->periodicity[2] != 0};
   // jumps smaller than 2 % of umax (or 1e-3 in lattice units without umax) are the plastic
   // impulses of resting contact: no impulsive flow for them
-  ib_options_.impulse_min = impulse_min_ >= 0.0 ? impulse_min_ / velocity_scale_
+  ib_options_.impulse_min = impulse_min_ >= 0.0
+      ? impulse_min_ / velocity_scale_
       : (umax_ > 0.0 ? 0.02 * umax_ / velocity_scale_ : 1e-3);
-  coupler_ = std::make_unique<WETLB::IB::Coupler>(global_n_, periodic, offset_, local_n_,
-                                                  ib_options_);
-  if (!pending_inner_.empty()) coupler_->previous_inner() = pending_inner_;
-  pending_inner_.clear();
+  coupler_ =
+      std::make_unique<WETLB::IB::Coupler>(global_n_, periodic, offset_, local_n_, ib_options_);
   std::string cv;
   if (virtual_mass_ >= 0.0)
     cv = fmt::format("{}", virtual_mass_);
   else if (default_virtual_mass(ratio_min_) == default_virtual_mass(ratio_max_))
     cv = fmt::format("{:.4g} (from the density ratio)", default_virtual_mass(ratio_min_));
   else
-    cv = fmt::format("{:.4g} to {:.4g} (from the density ratios)",
-                     default_virtual_mass(ratio_max_), default_virtual_mass(ratio_min_));
+    cv = fmt::format("{:.4g} to {:.4g} (from the density ratios)", default_virtual_mass(ratio_max_),
+                     default_virtual_mass(ratio_min_));
   if (comm->me == 0)
-    utils::logmesg(lmp,
-                   "{}: immersed boundary on the spheres of group {}: kernel {}, {} direct-forcing "
-                   "pass(es), markers retracted by {}, virtual mass C_v = {}, impulse flow {}, "
-                   "buoyancy {}; sphere diameters {:.4g} to {:.4g} dx, density ratios {:.4g} to "
-                   "{:.4g}\n",
-                   kStyle, group->names[igroup],
-                   ib_options_.kernel == WETLB::IB::DeltaKernel::Roma3 ? "roma3" : "peskin4",
-                   ib_options_.iterations, retraction_note(all_min / dx_, all_max / dx_), cv,
-                   ib_options_.impulse_flow == WETLB::IB::ImpulseFlow::Potential
-                       ? fmt::format("potential (out to {} R)", ib_options_.impulse_reach)
-                       : (ib_options_.impulse_flow == WETLB::IB::ImpulseFlow::Rigid ? "rigid"
-                                                                                  : "forced"),
-                   buoyancy_ ? (gravity_.empty() ? "on (no fix gravity)" : "on") : "off",
-                   2.0 * all_min / dx_, 2.0 * all_max / dx_, ratio_min_, ratio_max_);
+    utils::logmesg(
+        lmp,
+        "{}: immersed boundary on the spheres of group {}: kernel {}, {} direct-forcing "
+        "pass(es), markers retracted by {}, virtual mass C_v = {}, impulse flow {}, "
+        "buoyancy {}; sphere diameters {:.4g} to {:.4g} dx, density ratios {:.4g} to "
+        "{:.4g}\n",
+        kStyle, group->names[igroup],
+        ib_options_.kernel == WETLB::IB::DeltaKernel::Roma3 ? "roma3" : "peskin4",
+        ib_options_.iterations, retraction_note(all_min / dx_, all_max / dx_), cv,
+        ib_options_.impulse_flow == WETLB::IB::ImpulseFlow::Potential
+            ? fmt::format("potential (out to {} R)", ib_options_.impulse_reach)
+            : (ib_options_.impulse_flow == WETLB::IB::ImpulseFlow::Rigid ? "rigid" : "forced"),
+        buoyancy_ ? (gravity_.empty() ? "on (no fix gravity)" : "on") : "off", 2.0 * all_min / dx_,
+        2.0 * all_max / dx_, ratio_min_, ratio_max_);
 }
 
 // The set-up report's verdict of the stability map (doc/stability.md) on the group's spheres: with
@@ -210,8 +254,8 @@ void FixLbIbm::coupling_map_note()
                    "{:.3g}, below the {:.3g} measured stable at that diameter: use operator "
                    "regularized or bgk (stable in every measured sphere case), virtual_mass {:.3g} "
                    "or a finer lattice",
-                   kStyle, tau_ - 0.5, which[0], which[1], which[2], which[0] + which[2],
-                   threshold, threshold - which[0]);
+                   kStyle, tau_ - 0.5, which[0], which[1], which[2], which[0] + which[2], threshold,
+                   threshold - which[0]);
   else if (tau_ - 0.5 < WETLB::LB::kCouplingStableTau)
     utils::logmesg(lmp,
                    "{}: stability map (doc/stability.md): a sphere of density ratio {:.3g}, d = "
@@ -221,34 +265,23 @@ void FixLbIbm::coupling_map_note()
                    kCouplingUnstableTau);
 }
 
-// One lattice step of the immersed boundary (see WETLB::IB::Coupler): the force field of this step
-// and the loads of every sphere, reduced exactly so that they are the same bits on any number of
-// ranks. Loads are converted to LAMMPS units and held until the next lattice step.
+// One lattice step of the immersed boundary (see WETLB::IB::Coupler) on the spheres this rank holds
+// (owned and ghost): the force field of this step, and each sphere's exact sums added up on its
+// owner, so that the loads are the same bits on any number of ranks. Loads are converted to LAMMPS
+// units and held (per atom) until the next lattice step.
 void FixLbIbm::couple()
 {
   const double start = MPI_Wtime();
+  // the owners' positions, velocities and impulses' changes to their ghosts; the changes the
+  // collision law's impulses made since the last lattice step are taken from its internal fix
+  // (every rank holds them all)
+  auto *collision = collision_jumps();
+  forward_spheres(collision);
+  if (collision) collision->clear();
   gather_spheres();
-  // the velocity changes the collision law's impulses made since the last lattice step (lattice
-  // units), taken from its internal fix (every rank holds them all)
-  std::map<tagint, std::array<double, 6>> taken;
-  taken.swap(pending_jumps_);
-  if (auto *collision_source = collision_jumps()) {
-    auto &source = *collision_source;
-    for (const auto &entry : source) {
-      std::array<double, 6> &t = taken[entry.first];
-      for (int d = 0; d < 6; d++) t[d] += entry.second[d];
-    }
-    source.clear();
-  }
-  std::vector<double> jumps(6 * spheres_.size(), 0.0);
-  for (std::size_t s = 0; s < spheres_.size(); s++) {
-    auto found = taken.find(spheres_[s].tag);
-    if (found == taken.end()) continue;
-    for (int d = 0; d < 3; d++) {
-      jumps[6 * s + d] = found->second[d] / velocity_scale_;
-      jumps[6 * s + 3 + d] = found->second[3 + d] * dt_lb_;
-    }
-  }
+  std::vector<double> jumps(6 * spheres_.size());
+  for (std::size_t s = 0; s < spheres_.size(); s++)
+    for (int c = 0; c < 6; c++) jumps[6 * s + c] = ghost_[sphere_atom_[s]][G_JUMP + c];
   coupler_->begin(spheres_, *grid_, force_lb_);
   coupler_->impulse_flow(jumps, *grid_);
   for (int it = 0; it < ib_options_.iterations; it++) {
@@ -259,37 +292,48 @@ void FixLbIbm::couple()
     marker_passes_ += static_cast<bigint>(coupler_->markers());
   }
   coupler_->accumulate();
-  auto &sums = coupler_->sums();
+  // each held sphere's partial sums to its owner (reverse communication of the ghosts)
   constexpr int L = WETLB::IB::ExactSum::kLimbs;
-  limbs_.resize(L * sums.size());
-  limbs_sum_.resize(limbs_.size());
-  for (std::size_t k = 0; k < sums.size(); k++) sums[k].to_limbs(&limbs_[L * k]);
-  MPI_Allreduce(limbs_.data(), limbs_sum_.data(), static_cast<int>(limbs_.size()), MPI_INT64_T,
-                MPI_SUM, world);
-  for (std::size_t k = 0; k < sums.size(); k++)
-    sums[k] = WETLB::IB::ExactSum::from_limbs(&limbs_sum_[L * k]);
-  std::vector<double> hforce, htorque;
-  coupler_->loads(hforce, htorque);
-  // lattice force (density x cell volume) to LAMMPS force; torque has one more length dx
+  const int nall = atom->nlocal + atom->nghost;
+  for (int i = 0; i < nall; i++)
+    for (int c = 0; c < comm_reverse; c++) limbs_[i][c] = ubuf(static_cast<std::int64_t>(0)).d;
+  auto &sums = coupler_->sums();
+  std::int64_t limbs[L];
+  for (std::size_t s = 0; s < spheres_.size(); s++)
+    for (int k = 0; k < WETLB::IB::kSums; k++) {
+      sums[WETLB::IB::kSums * s + k].to_limbs(limbs);
+      for (int l = 0; l < L; l++) limbs_[sphere_atom_[s]][L * k + l] = ubuf(limbs[l]).d;
+    }
+  host::reverse_comm(lmp, this);
+
+  // The loads of each owned sphere, and its equation of motion with the virtual-mass
+  // stabilization (see apply_loads). Lattice force (density x cell volume) to LAMMPS force; torque
+  // has one more length dx.
   const double fscale = dx_ * dx_ * dx_ / force_scale_, tscale = fscale * dx_;
-  // The equation of motion with the virtual-mass stabilization (see apply_loads), run for every
-  // sphere on every rank so that its state follows the sphere wherever it migrates.
-  loads_.clear();
   const double volume_factor = 4.0 / 3.0 * kPi;
-  for (std::size_t s = 0; s < spheres_.size(); s++) {
-    const WETLB::IB::Sphere &sp = spheres_[s];
-    const double r = sp.radius * dx_, m = sphere_mass_[s];
+  WETLB::IB::ExactSum complete[WETLB::IB::kSums];
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    double *st = state_[i];
+    for (int k = 0; k < WETLB::IB::kSums; k++) {
+      for (int l = 0; l < L; l++) limbs[l] = ubuf(limbs_[i][L * k + l]).i;
+      complete[k] = WETLB::IB::ExactSum::from_limbs(limbs);
+    }
+    double hforce[3], htorque[3], inner[WETLB::IB::kInnerValues];
+    WETLB::IB::sphere_load(complete, st[S_HAS_INNER] != 0.0 ? &st[S_INNER] : nullptr, hforce,
+                           htorque, inner);
+    for (int e = 0; e < WETLB::IB::kInnerValues; e++) st[S_INNER + e] = inner[e];
+    st[S_HAS_INNER] = 1.0;
+    const double r = atom->radius[i], m = atom->rmass[i];
     const double displaced = rho_f_ * volume_factor * r * r * r;
     const double cv = virtual_mass_ >= 0.0 ? virtual_mass_ : default_virtual_mass(m / displaced);
-    const double mv = cv * displaced, inertia = 0.4 * m * r * r,
-                 inertia_v = 0.4 * mv * r * r;
+    const double mv = cv * displaced, inertia = 0.4 * m * r * r, inertia_v = 0.4 * mv * r * r;
     double weight[3], buoyancy[3];
-    gravity_on(sphere_mask_[s], m, displaced, weight, buoyancy);
-    std::array<double, 12> &l = loads_[sp.tag];
-    std::array<double, 6> &a = acceleration_[sp.tag];    // zero for a new sphere
+    gravity_on(atom->mask[i], m, displaced, weight, buoyancy);
+    double *l = &st[S_LOADS], *a = &st[S_ACCELERATION];    // a: zero for a new sphere
     for (int d = 0; d < 3; d++) {
-      l[d] = hforce[3 * s + d] * fscale;
-      l[3 + d] = htorque[3 * s + d] * tscale;
+      l[d] = hforce[d] * fscale;
+      l[3 + d] = htorque[d] * tscale;
       // (m + m_v) a^n = F_hyd + F_g + m_v a^(n-1), in force units (a in velocity / time)
       a[d] = ((l[d] + weight[d] + buoyancy[d]) * force->ftm2v + mv * a[d]) / (m + mv);
       a[3 + d] = (l[3 + d] * force->ftm2v + inertia_v * a[3 + d]) / (inertia + inertia_v);
@@ -297,6 +341,7 @@ void FixLbIbm::couple()
       l[6 + d] = m * a[d] / force->ftm2v - weight[d];
       l[9 + d] = inertia * a[3 + d] / force->ftm2v;
     }
+    st[S_HAS_LOADS] = 1.0;
   }
   coupling_time_ += MPI_Wtime() - start;
   coupling_steps_++;
@@ -349,22 +394,16 @@ void FixLbIbm::apply_loads()
   const double volume_factor = 4.0 / 3.0 * kPi;
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(atom->mask[i] & groupbit)) continue;
-    auto found = loads_.find(atom->tag[i]);
-    if (found == loads_.end()) {
+    const double r = atom->radius[i];
+    double weight[3], buoyancy[3];
+    gravity_on(atom->mask[i], atom->rmass[i], rho_f_ * volume_factor * r * r * r, weight, buoyancy);
+    if (state_[i][S_HAS_LOADS] == 0.0) {
       // no lattice step yet: buoyancy alone
-      const double r = atom->radius[i];
-      double weight[3], buoyancy[3];
-      gravity_on(atom->mask[i], atom->rmass[i], rho_f_ * volume_factor * r * r * r, weight,
-                 buoyancy);
       for (int d = 0; d < 3; d++) atom->f[i][d] += buoyancy[d];
       continue;
     }
-    const std::array<double, 12> &l = found->second;
+    const double *l = &state_[i][S_LOADS];
     for (int c = 0; c < 6; c++) hydro_[i][c] = l[c];
-    const double r = atom->radius[i];
-    double weight[3], buoyancy[3];
-    gravity_on(atom->mask[i], atom->rmass[i], rho_f_ * volume_factor * r * r * r, weight,
-               buoyancy);
     for (int d = 0; d < 3; d++) {
       fluid_force_[i][d] = l[6 + d] - buoyancy[d];
       atom->f[i][d] += l[6 + d];
@@ -407,8 +446,8 @@ void FixLbIbm::calibrate_retraction(double d_min, double d_max)
   // else that of umax (the set-up report's largest expected speed) for each sphere's diameter;
   // with neither, the Stokes fit as measured
   ib_options_.reynolds = reynolds_ >= 0.0 ? reynolds_ : 0.0;
-  ib_options_.reynolds_per_diameter =
-      reynolds_ < 0.0 && umax_ > 0.0 ? umax_ * dx_ * rho_f_ / mu_ : 0.0;
+  ib_options_.reynolds_per_diameter = reynolds_ < 0.0 && umax_ > 0.0 ? umax_ * dx_ * rho_f_ / mu_
+                                                                     : 0.0;
   calibrated_tau_ = tau_;
   if (comm->me != 0) return;
   if (!fit.in_range)
@@ -435,9 +474,8 @@ void FixLbIbm::calibrate_retraction(double d_min, double d_max)
 std::string FixLbIbm::retraction_note(double r_min, double r_max) const
 {
   if (!retraction_calibrated_) return fmt::format("{} dx", ib_options_.retraction);
-  const std::string fit =
-      fmt::format("r_d = {:.4f} + {:.4f} dx/d (calibrated at tau {:.4g}", ib_options_.retraction,
-                  ib_options_.retraction_slope, tau_);
+  const std::string fit = fmt::format("r_d = {:.4f} + {:.4f} dx/d (calibrated at tau {:.4g}",
+                                      ib_options_.retraction, ib_options_.retraction_slope, tau_);
   // blended by the sphere Reynolds number: the weight of the Stokes fit for each end
   const double re_lo = ib_options_.reynolds + ib_options_.reynolds_per_diameter * 2.0 * r_min,
                re_hi = ib_options_.reynolds + ib_options_.reynolds_per_diameter * 2.0 * r_max;

@@ -34,9 +34,24 @@ namespace LbIbmDetail {
   inline constexpr double kWarnDiameter = 8.0;
   // the smallest radius of the markers' shell (dx): R - r_d for d = 4 dx and r_d = 0.5
   inline constexpr double kMinShellRadius = 1.5;
-  // per sphere in the restart companion file: ID, 7 inner-fluid sums, 12 held loads, 6 accelerations,
-  // 6 velocity changes by impulses not yet seen by a lattice step
-  inline constexpr int kRestartValues = 32;
+  // FixLbIbm::state_, per atom
+  enum AtomState {
+    S_INNER = 0,           // inner-fluid integrals of the last lattice step (kInnerValues)
+    S_HAS_INNER = 7,       // 1: S_INNER holds them (0: no lattice step has seen the sphere)
+    S_ACCELERATION = 8,    // linear and angular acceleration, virtual-mass scheme (6)
+    S_LOADS = 14,          // hydrodynamic force, torque, and what the integrator receives (12)
+    S_HAS_LOADS = 26,      // 1: S_LOADS holds a lattice step's loads
+    S_JUMP = 27,           // impulses' velocity and spin changes from a restart file (6)
+    kAtomState = 33
+  };
+  // FixLbIbm::ghost_, per atom: its owner's values, forwarded to the ghosts at each lattice step
+  enum GhostValue {
+    G_X = 0,        // centre in the box (wrapped as Domain::pbc does), lattice units (3)
+    G_V = 3,        // velocity per lattice step (3)
+    G_OMEGA = 6,    // angular velocity times dt_lb (3)
+    G_JUMP = 9,     // the impulses' changes since the last lattice step, lattice units (6)
+    kGhostValues = 15
+  };
 
   // The virtual-mass coefficient C_v of a sphere of density ratio r = rho_p / rho_f when the input
   // sets none. Measured (bench/stability_map.py, doc/stability.md): the explicit coupling is stable

@@ -32,9 +32,8 @@ using namespace LAMMPS_NS::LbIbmDetail;
 //            s N + (k ny + j) nx + i; what a slot holds is the grid's (the AA layout at the
 //            recorded parity);
 //   field    with the field flag, 3 arrays of N doubles: the immersed boundary's force density
-//            of the last lattice step, which the diagnostics of the next output read;
-//   spheres  the coupling state of each sphere, kRestartValues doubles (fix_lb_ibm_detail.h), in
-//            order of atom ID; every rank holds it all (global reductions), rank 0 writes it.
+//            of the last lattice step, which the diagnostics of the next output read.
+// The spheres' coupling state is per atom (FixLbIbm::state_), in LAMMPS's own restart file.
 // Native byte order. The ranks write and read their blocks with collective MPI-IO (BlockArray).
 // The halo needs no saving: both grids refill it (the
 // exchange before a step that streams from it) before they read it.
@@ -52,11 +51,11 @@ enum Header {
   H_NX,
   H_NY,
   H_NZ,
-  H_BYTES,            // bytes per population value: 8 (double) or 4 (single)
-  H_STREAMING,        // 1: aa, 0: ab
-  H_PARITY,           // where the AA layout is in its cycle
-  H_FIELD,            // 1: the force field follows the slots
-  H_SPHERES,          // number of spheres in the coupling section
+  H_BYTES,        // bytes per population value: 8 (double) or 4 (single)
+  H_STREAMING,    // 1: aa, 0: ab
+  H_PARITY,       // where the AA layout is in its cycle
+  H_FIELD,        // 1: the force field follows the slots
+  H_UNUSED,
   H_TIMESTEP,         // update->ntimestep when written
   H_LATTICE_STEPS,    // lattice steps taken since the fluid was made
   H_MASS0,            // the initial fluid mass, the bits of a double
@@ -165,15 +164,14 @@ class BlockArray {
 
 // the sections' sizes in bytes
 struct Sections {
-  MPI_Offset slots, field, spheres;
+  MPI_Offset slots, field;
   explicit Sections(const std::int64_t *h)
   {
     const MPI_Offset nodes = static_cast<MPI_Offset>(h[H_NX]) * h[H_NY] * h[H_NZ];
     slots = D3Q19::Q * nodes * h[H_BYTES];
     field = h[H_FIELD] ? 3 * nodes * static_cast<MPI_Offset>(sizeof(double)) : 0;
-    spheres = h[H_SPHERES] * kRestartValues * static_cast<MPI_Offset>(sizeof(double));
   }
-  MPI_Offset total() const { return kHeaderBytes + slots + field + spheres; }
+  MPI_Offset total() const { return kHeaderBytes + slots + field; }
 };
 }    // namespace
 
@@ -187,26 +185,6 @@ void FixLbIbm::write_restart_file(const char *file)
 {
   const double start = MPI_Wtime();
   const std::string name = fluid_file(file), part = name + ".part";
-  // the coupling state, per sphere in order of atom ID (std::map's order)
-  std::vector<double> spheres;
-  if (coupler_)
-    for (const auto &entry : coupler_->previous_inner()) {
-      spheres.push_back(static_cast<double>(entry.first));
-      for (double v : entry.second) spheres.push_back(v);
-      auto held = loads_.find(entry.first);
-      for (int d = 0; d < 12; d++) spheres.push_back(held == loads_.end() ? 0.0 : held->second[d]);
-      auto a = acceleration_.find(entry.first);
-      for (int d = 0; d < 6; d++) spheres.push_back(a == acceleration_.end() ? 0.0 : a->second[d]);
-      // impulses not yet seen by a lattice step
-      const std::array<double, 6> none{};
-      const std::array<double, 6> *jump = &none;
-      if (auto *collision_source = collision_jumps()) {
-        auto &source = *collision_source;
-        auto found = source.find(entry.first);
-        if (found != source.end()) jump = &found->second;
-      }
-      for (int d = 0; d < 6; d++) spheres.push_back((*jump)[d]);
-    }
   std::int64_t header[kHeader] = {0};
   header[H_MAGIC] = kMagic;
   header[H_VERSION] = kVersion;
@@ -215,7 +193,6 @@ void FixLbIbm::write_restart_file(const char *file)
   header[H_STREAMING] = streaming_aa_ ? 1 : 0;
   header[H_PARITY] = grid_->parity();
   header[H_FIELD] = grid_->has_force_field() ? 1 : 0;
-  header[H_SPHERES] = static_cast<std::int64_t>(spheres.size() / kRestartValues);
   header[H_TIMESTEP] = update->ntimestep;
   header[H_LATTICE_STEPS] = lattice_steps_;
   std::memcpy(&header[H_MASS0], &mass0_, sizeof(double));
@@ -251,11 +228,6 @@ void FixLbIbm::write_restart_file(const char *file)
       check(component.write(fh, kHeaderBytes + size.slots + c * nodes * 8, grid_->force_field(c)),
             "the force field");
   }
-  check(MPI_File_set_view(fh, 0, MPI_BYTE, MPI_BYTE, "native", MPI_INFO_NULL), "the spheres");
-  if (comm->me == 0 && !spheres.empty())
-    check(MPI_File_write_at(fh, kHeaderBytes + size.slots + size.field, spheres.data(),
-                            static_cast<int>(spheres.size()), MPI_DOUBLE, &status),
-          "the spheres");
   // on the disk before it takes the name: a crash after the rename finds it complete
   check(MPI_File_sync(fh), "syncing it");
   stop_on_first(lmp, fault, &fh);
@@ -348,15 +320,13 @@ void FixLbIbm::read_fluid_state()
                     "it belongs to another restart file (read_fluid takes the FILE of the "
                     "read_restart before it)",
                     name, header[H_TIMESTEP], update->ntimestep);
-  } else if (header[H_SPHERES] < 0 || header[H_FIELD] < 0 || header[H_FIELD] > 1) {
+  } else if (header[H_FIELD] < 0 || header[H_FIELD] > 1) {
     fault = fmt::format("{} is not a fluid state of fix lb/ibm (its header is damaged)", name);
   } else {
     const Sections size(header);
-    const MPI_Offset ends[3] = {kHeaderBytes + size.slots, kHeaderBytes + size.slots + size.field,
-                                size.total()};
-    const char *parts[3] = {"the populations", "the force field",
-                            "the coupling state of its spheres"};
-    for (int p = 0; p < 3 && fault.empty(); p++)
+    const MPI_Offset ends[2] = {kHeaderBytes + size.slots, size.total()};
+    const char *parts[2] = {"the populations", "the force field"};
+    for (int p = 0; p < 2 && fault.empty(); p++)
       if (bytes < ends[p])
         fault = fmt::format("the fluid state {} is truncated: it ends in {} ({} bytes)", name,
                             parts[p], static_cast<bigint>(bytes));
@@ -391,33 +361,9 @@ void FixLbIbm::read_fluid_state()
       check(component.read(fh, kHeaderBytes + size.slots + c * nodes * 8, grid_->force_field(c)),
             "the force field");
   }
-  std::vector<double> spheres(kRestartValues * static_cast<std::size_t>(header[H_SPHERES]));
-  check(MPI_File_set_view(fh, 0, MPI_BYTE, MPI_BYTE, "native", MPI_INFO_NULL), "the spheres");
-  check(MPI_File_read_at_all(fh, kHeaderBytes + size.slots + size.field, spheres.data(),
-                             static_cast<int>(spheres.size()), MPI_DOUBLE, &status),
-        "the spheres");
   stop_on_first(lmp, fault, &fh);
   MPI_File_close(&fh);
 
-  pending_inner_.clear();
-  loads_.clear();
-  acceleration_.clear();
-  pending_jumps_.clear();
-  for (std::int64_t s = 0; s < header[H_SPHERES]; s++) {
-    const double *v = &spheres[kRestartValues * s];
-    const tagint tag = static_cast<tagint>(v[0]);
-    pending_inner_[tag] = std::vector<double>(v + 1, v + 8);
-    std::array<double, 12> &held = loads_[tag];
-    for (int d = 0; d < 12; d++) held[d] = v[8 + d];
-    std::array<double, 6> &a = acceleration_[tag];
-    for (int d = 0; d < 6; d++) a[d] = v[20 + d];
-    bool any = false;
-    for (int d = 0; d < 6; d++) any |= v[26 + d] != 0.0;
-    if (any) {
-      std::array<double, 6> &jump = pending_jumps_[tag];
-      for (int d = 0; d < 6; d++) jump[d] = v[26 + d];
-    }
-  }
   grid_->set_parity(static_cast<int>(header[H_PARITY]));    // AA: where the layout is in its cycle
   lattice_steps_ = header[H_LATTICE_STEPS];
   std::memcpy(&mass0_, &header[H_MASS0], sizeof(double));

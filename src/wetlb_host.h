@@ -106,6 +106,17 @@ namespace host {
 #endif
   }
 
+  // the fix's pack_reverse_comm of every ghost to unpack_reverse_comm of its owner (renamed in the
+  // same LAMMPS release as the forward call)
+  inline void reverse_comm(LAMMPS *lmp, Fix *fix)
+  {
+#if WETLB_LAMMPS_FORWARD_COMM_FIX
+    lmp->comm->reverse_comm_fix(fix);
+#else
+    lmp->comm->reverse_comm(fix);
+#endif
+  }
+
 }    // namespace host
 }    // namespace LAMMPS_NS
 

@@ -97,8 +97,8 @@ namespace IB {
   bool Coupler::ball_range(const Box &b, double ball, int j, int k, int &i0, int &i1)
   {
     i0 = b.lo[0], i1 = b.hi[0];
-    const bool whole = !(std::isfinite(b.centre[0]) && std::isfinite(b.centre[1]) &&
-                         std::isfinite(b.centre[2]));
+    const bool whole =
+        !(std::isfinite(b.centre[0]) && std::isfinite(b.centre[1]) && std::isfinite(b.centre[2]));
     if (!whole) {
       const double dy = j + 0.5 - b.centre[1], dz = k + 0.5 - b.centre[2];
       const double left = ball * ball - dy * dy - dz * dz;
@@ -117,8 +117,8 @@ namespace IB {
   bool Coupler::load_range(const Box &b, double support, int j, int k, int &i0, int &i1)
   {
     i0 = b.lo[0], i1 = b.hi[0];
-    const bool whole = !(std::isfinite(b.centre[0]) && std::isfinite(b.centre[1]) &&
-                         std::isfinite(b.centre[2]));
+    const bool whole =
+        !(std::isfinite(b.centre[0]) && std::isfinite(b.centre[1]) && std::isfinite(b.centre[2]));
     if (whole) return i0 < i1;
     const double dy = j + 0.5 - b.centre[1], dz = k + 0.5 - b.centre[2];
     double half = -1.0;
@@ -151,17 +151,34 @@ namespace IB {
       add_boxes(static_cast<int>(s), spheres[s]);
       relevant[s] = boxes_.size() > before;
     }
-    // the faces whose halo a stencil may read: a sphere within R + support + halo of the plane
-    // (the plane's global index reduced to the period, so that both neighbours test the same one)
+    // The faces whose halo a stencil may read: a sphere within reach = R + support + halo + 1 of
+    // the face, along d of its plane and along each other dimension of the block's extent there.
+    // Both neighbours across the face test the same plane (its global index reduced to the period)
+    // and the same extents (a brick grid's neighbours across a face share the others), and both
+    // hold every sphere that passes (their owned and ghost spheres, the ghost cutoff covering the
+    // reach), so they decide alike: an exchange one side left out would deadlock the other.
     for (int d = 0; d < 3; d++)
       for (int side = 0; side < 2; side++) {
         long plane = lo_[d] + (side == 0 ? 0 : n_[d]);
         if (periodic_[d]) plane %= global_[d];
         bool needed = false;
         for (const Sphere &sp : spheres) {
-          double dist = sp.x[d] - static_cast<double>(plane);
-          if (periodic_[d]) dist -= global_[d] * std::round(dist / global_[d]);
-          if (std::fabs(dist) < sp.radius + kernel_support(options_.kernel) + halo_ + 1.0) {
+          const double reach = sp.radius + kernel_support(options_.kernel) + halo_ + 1.0;
+          bool near = true;
+          for (int e = 0; e < 3 && near; e++) {
+            // distance along e from the face's extent (the plane along d), the nearest image
+            const double from = e == d ? static_cast<double>(plane) : static_cast<double>(lo_[e]);
+            const double to = e == d ? from : static_cast<double>(lo_[e] + n_[e]);
+            double dist = sp.x[e] < from ? from - sp.x[e] : (sp.x[e] > to ? sp.x[e] - to : 0.0);
+            if (periodic_[e]) {
+              const double centre = 0.5 * (from + to), half = 0.5 * (to - from);
+              double off = sp.x[e] - centre;
+              off -= global_[e] * std::round(off / global_[e]);
+              dist = std::max(0.0, std::fabs(off) - half);
+            }
+            near = dist < reach;
+          }
+          if (near) {
             needed = true;
             break;
           }
@@ -278,7 +295,7 @@ namespace IB {
     // std::lround(x) (halves away from zero) without the library call, for |x| < 2^62
     inline long round_half_away(double x)
     {
-      const long t = static_cast<long>(x);    // toward zero, exact
+      const long t = static_cast<long>(x);               // toward zero, exact
       const double frac = x - static_cast<double>(t);    // exact
       return t + (frac >= 0.5 ? 1 : 0) - (frac <= -0.5 ? 1 : 0);
     }
@@ -377,8 +394,8 @@ namespace IB {
         mk.dforce[3] = 0.0;
       }
       // (a marker whose stencil has no own node was dropped: its stencil may read the halo)
-      contained_[s] = contained &&
-          markers_.size() - first_marker_[s] == static_cast<std::size_t>(count);
+      contained_[s] =
+          contained && markers_.size() - first_marker_[s] == static_cast<std::size_t>(count);
     }
     first_marker_[spheres_.size()] = markers_.size();
   }
@@ -848,7 +865,9 @@ namespace IB {
     for (const Row &r : rows_) flags[r.j + ny * r.k] = 1;
     // the rows of the spheres whose passes did not store them (store_sphere)
     constexpr std::size_t kAhead = 2;    // rows prefetched ahead
-    auto pending = [&](std::size_t n) { return !stored_[boxes_[rows_[n].box].sphere]; };
+    auto pending = [&](std::size_t n) {
+      return !stored_[boxes_[rows_[n].box].sphere];
+    };
     constexpr std::size_t kChunk = 32;
     chunk_.clear();
     for (std::size_t n = 0; n < rows_.size(); n++) {
@@ -896,42 +915,48 @@ namespace IB {
     }
   }
 
+  void sphere_load(const ExactSum *sums, const double *previous, double force[3], double torque[3],
+                   double inner[kInnerValues])
+  {
+    for (int e = 0; e < kInnerValues; e++) inner[e] = sums[kInnerMomentum + e].value();
+    double old[6];
+    for (int e = 0; e < 6; e++) old[e] = previous ? previous[e] : inner[e];
+    if (previous) {
+      // what impulse_flow put into this sphere's inner fluid (its own jump, or a neighbour's
+      // flow reaching into its cells) is not a hydrodynamic force
+      for (int d = 0; d < 3; d++) {
+        old[d] += sums[kJumpMomentum + d].value();
+        old[3 + d] += sums[kJumpAngular + d].value();
+      }
+    }
+    for (int d = 0; d < 3; d++) {
+      force[d] = sums[kMarkerForce + d].value() + (inner[d] - old[d]);
+      torque[d] = sums[kMarkerTorque + d].value() + (inner[3 + d] - old[3 + d]);
+    }
+  }
+
   void Coupler::loads(std::vector<double> &force, std::vector<double> &torque)
   {
     const std::size_t ns = spheres_.size();
     force.assign(3 * ns, 0.0);
     torque.assign(3 * ns, 0.0);
     for (std::size_t s = 0; s < ns; s++) {
-      const ExactSum *sum = &sums_[kSums * s];
-      std::vector<double> inner(7);
-      for (int e = 0; e < 7; e++) inner[e] = sum[kInnerMomentum + e].value();
       auto prev = previous_.find(spheres_[s].tag);
-      std::vector<double> old = prev == previous_.end() ? inner : prev->second;
-      if (prev != previous_.end()) {
-        // what impulse_flow put into this sphere's inner fluid (its own jump, or a neighbour's
-        // flow reaching into its cells) is not a hydrodynamic force
-        for (int d = 0; d < 3; d++) {
-          old[d] += sum[kJumpMomentum + d].value();
-          old[3 + d] += sum[kJumpAngular + d].value();
-        }
-      }
-      for (int d = 0; d < 3; d++) {
-        force[3 * s + d] = sum[kMarkerForce + d].value() + (inner[d] - old[d]);
-        torque[3 * s + d] = sum[kMarkerTorque + d].value() + (inner[3 + d] - old[3 + d]);
-      }
+      std::vector<double> inner(kInnerValues);
+      sphere_load(&sums_[kSums * s], prev == previous_.end() ? nullptr : prev->second.data(),
+                  &force[3 * s], &torque[3 * s], inner.data());
       previous_[spheres_[s].tag] = inner;
     }
   }
 
   std::size_t Coupler::memory_bytes() const
   {
-    return (window_.capacity() + span_rho_.capacity() + span_mom_.capacity() +
-            span_dx_.capacity() + shell_[0].capacity() + shell_[1].capacity() +
-            shell_[2].capacity() + shell_[3].capacity() + stencil_x_.capacity() +
-            stencil_r_.capacity() + stencil_w_.capacity()) *
+    return (window_.capacity() + span_rho_.capacity() + span_mom_.capacity() + span_dx_.capacity() +
+            shell_[0].capacity() + shell_[1].capacity() + shell_[2].capacity() +
+            shell_[3].capacity() + stencil_x_.capacity() + stencil_r_.capacity() +
+            stencil_w_.capacity()) *
         sizeof(double) +
-        stencil_first_.capacity() * sizeof(long) +
-        markers_.capacity() * sizeof(Marker) +
+        stencil_first_.capacity() * sizeof(long) + markers_.capacity() * sizeof(Marker) +
         boxes_.capacity() * sizeof(Box) +
         (rows_.capacity() + previous_rows_.capacity() + sorted_rows_.capacity()) * sizeof(Row) +
         (row_start_.capacity() + first_row_.capacity() + sphere_rows_.capacity() +

@@ -33,15 +33,15 @@ namespace IB {
   // What the fluid near a sphere does when the collision law changes the sphere's velocity by an
   // impulse (see Coupler::impulse_flow):
   enum class ImpulseFlow {
-    Forced,       // nothing at once: the direct forcing turns the fluid around over the next steps,
-                  // and the sphere pays for the inner fluid and a kernel-wide shell (the old scheme)
-    Rigid,        // the fluid inside the sphere takes the rigid-body jump at once, at no cost
-    Potential     // and the fluid outside the impulsive potential flow (a dipole, imaged in walls)
+    Forced,      // nothing at once: the direct forcing turns the fluid around over the next steps,
+                 // and the sphere pays for the inner fluid and a kernel-wide shell (the old scheme)
+    Rigid,       // the fluid inside the sphere takes the rigid-body jump at once, at no cost
+    Potential    // and the fluid outside the impulsive potential flow (a dipole, imaged in walls)
   };
 
   struct CouplingOptions {
     DeltaKernel kernel = DeltaKernel::Roma3;
-    int iterations = 2;         // direct-forcing passes per lattice step (Breugem 2012)
+    int iterations = 2;    // direct-forcing passes per lattice step (Breugem 2012)
     // markers at radius R - r_d, r_d = retraction + retraction_slope / d (dx; d in dx): a fixed
     // retraction (slope 0) or the calibrated one (retraction.h)
     double retraction = 0.3;
@@ -77,6 +77,24 @@ namespace IB {
     kJumpAngular = 16,     // sum_nodes alpha d x rho du               (3)
     kSums = 19
   };
+
+  // Inner integrals of a sphere kept from one lattice step to the next: momentum (3), angular
+  // momentum (3) and volume (1) of the fluid inside it (kInnerMomentum .. kInnerVolume).
+  constexpr int kInnerValues = 7;
+
+  // Force and torque of one sphere (lattice units) from its complete sums (kSums, reduced over
+  // every rank that holds a part of it): force = -sum F_m dV_m + d/dt sum alpha rho u, torque alike
+  // (the inner-fluid correction). previous: the inner integrals of the last lattice step, nullptr
+  // for a sphere seen for the first time (no inner-fluid term); inner gets this step's.
+  // The inner-fluid term counts every change of the inner fluid's momentum except what
+  // impulse_flow put there (kJumpMomentum, kJumpAngular): a jump the forcing is left to
+  // (ImpulseFlow::Forced, or below impulse_min) reaches the inner fluid through the markers,
+  // whose force and the inner change then cancel, so the sphere is not charged for turning its
+  // own inner fluid around. Shifting the last inner integral by V dU for such jumps as well
+  // would charge them twice (a sphere resting on a wall would feel rho_f V times its free
+  // acceleration, a feedback that drives its load towards -m g).
+  void sphere_load(const ExactSum *sums, const double *previous, double force[3], double torque[3],
+                   double inner[kInnerValues]);
 
   // One step of the coupling (Uhlmann 2005, Breugem 2012, in lattice-Boltzmann form):
   //  begin:      u*(x) = (sum_q c_q f_q + F_ext / 2) / rho at the nodes near the spheres, from the
@@ -145,15 +163,10 @@ namespace IB {
     void accumulate();
     // per-sphere sums, kSums per sphere in the order of the list given to begin
     std::vector<ExactSum> &sums() { return sums_; }
-    // force and torque of each sphere (lattice units) from the reduced sums; remembers the inner
-    // integrals for the next step (a sphere seen for the first time has no inner-fluid term).
-    // The inner-fluid term counts every change of the inner fluid's momentum except what
-    // impulse_flow put there (kJumpMomentum, kJumpAngular): a jump the forcing is left to
-    // (ImpulseFlow::Forced, or below impulse_min) reaches the inner fluid through the markers,
-    // whose force and the inner change then cancel, so the sphere is not charged for turning its
-    // own inner fluid around. Shifting the last inner integral by V dU for such jumps as well
-    // would charge them twice (a sphere resting on a wall would feel rho_f V times its free
-    // acceleration, a feedback that drives its load towards -m g).
+    // force and torque of each sphere of begin's list (lattice units) from the reduced sums
+    // (sphere_load), remembering each sphere's inner integrals by tag for the next step: for a
+    // caller that reduces every sphere's sums on every rank (the unit tests, the kernel benchmark);
+    // fix lb/ibm calls sphere_load for the spheres a rank owns, their state in per-atom arrays.
     void loads(std::vector<double> &force, std::vector<double> &torque);
 
     // velocity window halo exchange: faces of halo() layers, x then y then z (a face spans the
@@ -167,8 +180,6 @@ namespace IB {
     // spheres and plane, so the exchange of a face no stencil reads can be left out on both sides.
     bool face_needed(int dim, int side) const { return face_needed_[dim][side < 0 ? 0 : 1]; }
 
-    // inner integrals of the last step by tag, for restart files (7 values: momentum, angular, volume)
-    std::map<long, std::vector<double>> &previous_inner() { return previous_; }
     // largest |U_b - U_m| over the local markers at the start of their last pass (lattice velocity)
     double last_slip() const { return slip_; }
     // markers whose stencil touches a local node (this step)
@@ -191,18 +202,18 @@ namespace IB {
     // with a bit per point in wmask / omask where there is such a node (none beyond a wall, no
     // own node outside the block).
     struct Marker {
-      double dforce[4];                // this pass (the fourth lane zero: see Record)
-      double ub[3];                    // rigid-body velocity of the surface
-      double force[3];                 // accumulated force density
-      double weight[3][4];             // kernel weights per dimension
-      int window[3][4];                // window record offset per dimension
-      int own[3][4];                   // record offset of the own node per dimension
+      double dforce[4];       // this pass (the fourth lane zero: see Record)
+      double ub[3];           // rigid-body velocity of the surface
+      double force[3];        // accumulated force density
+      double weight[3][4];    // kernel weights per dimension
+      int window[3][4];       // window record offset per dimension
+      int own[3][4];          // record offset of the own node per dimension
       unsigned char wmask[3], omask[3];
       bool home;
-      bool full;                       // every mask full: a node at every point of both stencils
+      bool full;    // every mask full: a node at every point of both stencils
       int sphere;
-      double dv;                       // volume of the marker, 4 pi (R - r_d)^2 / N_m
-      double r[3];                     // offset from the centre
+      double dv;      // volume of the marker, 4 pi (R - r_d)^2 / N_m
+      double r[3];    // offset from the centre
     };
     // a row of a box's ball: nodes i0 .. i1 - 1 of row (j, k)
     struct Row {
@@ -212,13 +223,13 @@ namespace IB {
     CouplingOptions options_;
     int global_[3], lo_[3], n_[3], halo_, points_;
     bool periodic_[3];
-    int wn_[3];                        // window size per dimension
-    std::vector<double> window_;       // window records (Lane), kRecord per node
+    int wn_[3];                     // window size per dimension
+    std::vector<double> window_;    // window records (Lane), kRecord per node
     std::vector<Box> boxes_;
     // the balls' rows of this step, and those whose force the field holds (the last step's)
     std::vector<Row> rows_, previous_rows_;
-    std::vector<Row> sorted_rows_;              // begin's scratch for the counting sort
-    std::vector<std::size_t> row_start_;        // of rows_ by (j, k)
+    std::vector<Row> sorted_rows_;          // begin's scratch for the counting sort
+    std::vector<std::size_t> row_start_;    // of rows_ by (j, k)
     std::vector<Marker> markers_;
     std::vector<Sphere> spheres_;
     std::vector<ExactSum> sums_;
@@ -255,8 +266,8 @@ namespace IB {
     // and whether its passes stored them already (store_sphere)
     std::vector<std::size_t> first_row_, sphere_rows_;
     std::vector<char> stored_;
-    int pass_ = 0;                     // calls of iterate since begin
-    double slip_contained_ = 0.0;      // squared slip of the contained spheres' last pass
+    int pass_ = 0;                   // calls of iterate since begin
+    double slip_contained_ = 0.0;    // squared slip of the contained spheres' last pass
     // per window node: (step stamp << kClaimBits) | sphere of the last ball that loaded it in
     // the step of the stamp (8 bits, counted modulo 256: a stale claim can only make two spheres
     // share, which is always safe)
