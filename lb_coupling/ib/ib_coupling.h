@@ -23,8 +23,9 @@ namespace WETLB {
 namespace IB {
 
   // A sphere in lattice units: centre x in the global lattice frame (node g sits at g + 1/2), velocity
-  // per lattice step, angular velocity per lattice step, radius in dx. The same list, ordered by tag,
-  // must be given on every rank.
+  // per lattice step, angular velocity per lattice step, radius in dx. Each rank gives the spheres
+  // that reach its block (at least), once each, ordered by tag, with the same values on every rank
+  // that holds them.
   struct Sphere {
     long tag;
     double x[3], v[3], omega[3], radius;
@@ -117,9 +118,9 @@ namespace IB {
   //  loads:      after the reduction, force = -sum F_m dV_m + d/dt sum alpha rho u and torque alike
   //              (the inner-fluid correction: the fluid inside the sphere keeps its own momentum, which
   //              makes density ratios down to 1 stable).
-  // Every rank sees every sphere and computes the markers that touch its nodes in the same order,
-  // from the same data: the force field, and after the exact reduction the loads, are the same bits
-  // on any decomposition.
+  // Every rank that holds a sphere computes the markers that touch its nodes in the same order, from
+  // the same data: the force field, and after the exact reduction the loads, are the same bits on
+  // any decomposition.
   class Coupler {
    public:
     // One record of the velocity window per node, 8 doubles (a cache line): what a pass reads and
