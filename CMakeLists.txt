@@ -78,6 +78,19 @@ target_include_directories(wetlb_spectrum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lb_
 target_link_libraries(wetlb_spectrum PUBLIC PkgConfig::FFTW3)
 target_compile_options(wetlb_spectrum PRIVATE -Wall -Wextra -O3)
 
+# The same spectrum of a field spread over MPI ranks (FFTW's MPI interface, Debian's
+# libfftw3-mpi-dev: no pkg-config file, so found by name): MPI, no LAMMPS
+find_path(FFTW3_MPI_INCLUDE_DIR fftw3-mpi.h HINTS ${FFTW3_INCLUDE_DIRS})
+find_library(FFTW3_MPI_LIBRARY fftw3_mpi HINTS ${FFTW3_LIBRARY_DIRS})
+if(NOT FFTW3_MPI_INCLUDE_DIR OR NOT FFTW3_MPI_LIBRARY)
+  message(FATAL_ERROR "FFTW's MPI interface not found (fftw3-mpi.h, libfftw3_mpi): "
+                      "apt-get install libfftw3-mpi-dev")
+endif()
+add_library(wetlb_spectrum_mpi STATIC lb_coupling/lattice/spectrum_mpi.cpp)
+target_include_directories(wetlb_spectrum_mpi PUBLIC ${FFTW3_MPI_INCLUDE_DIR})
+target_link_libraries(wetlb_spectrum_mpi PUBLIC wetlb_spectrum ${FFTW3_MPI_LIBRARY} MPI::MPI_CXX)
+target_compile_options(wetlb_spectrum_mpi PRIVATE ${WETLB_WARNINGS} -O3)
+
 # LAMMPS styles (thin glue over the kernels)
 set(WETLB_STYLE_SOURCES
   src/pair_wet_stereo.cpp
@@ -96,7 +109,7 @@ set(WETLB_STYLE_SOURCES
 add_library(wetlb_styles STATIC ${WETLB_STYLE_SOURCES})
 target_include_directories(wetlb_styles PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src
                            ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling)
-target_link_libraries(wetlb_styles PUBLIC wetlb_kernels wetlb_lb wetlb_spectrum WETLB::lammps_headers
+target_link_libraries(wetlb_styles PUBLIC wetlb_kernels wetlb_lb wetlb_spectrum_mpi WETLB::lammps_headers
                       MPI::MPI_CXX)
 target_compile_options(wetlb_styles PRIVATE ${WETLB_WARNINGS})
 
@@ -109,7 +122,7 @@ target_compile_options(lmp PRIVATE ${WETLB_WARNINGS})
 add_library(wetlbplugin MODULE src/plugin.cpp ${WETLB_STYLE_SOURCES})
 target_include_directories(wetlbplugin PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
                            ${CMAKE_CURRENT_SOURCE_DIR}/lb_coupling)
-target_link_libraries(wetlbplugin PRIVATE wetlb_kernels wetlb_lb wetlb_spectrum WETLB::lammps_headers
+target_link_libraries(wetlbplugin PRIVATE wetlb_kernels wetlb_lb wetlb_spectrum_mpi WETLB::lammps_headers
                       MPI::MPI_CXX)
 set_target_properties(wetlbplugin PROPERTIES PREFIX "" SUFFIX ".so")
 target_compile_options(wetlbplugin PRIVATE ${WETLB_WARNINGS})

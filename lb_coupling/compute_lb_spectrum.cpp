@@ -5,7 +5,7 @@
 #include "compute_lb_spectrum.h"
 
 #include "fix_lb_ibm.h"
-#include "spectrum.h"
+#include "spectrum_mpi.h"
 
 #include "comm.h"
 #include "domain.h"
@@ -16,12 +16,12 @@
 #include "utils.h"
 
 #include <algorithm>
-#include <climits>
 #include <cmath>
 #include <cstring>
-#include <mpi.h>
+#include <stdexcept>
 
 using namespace LAMMPS_NS;
+using WETLB::LB::DistributedSpectrum;
 using WETLB::LB::EnergySpectrum;
 
 static const char *const kStyle = "Compute lb/spectrum";
@@ -30,9 +30,9 @@ namespace {
 // pile-up share above which the compute warns by default: a smooth field keeps round-off in its last
 // shell; BGK on its way to a divergence passes 0.01 a few hundred steps before it (lb_spectrum.py)
 constexpr double kDefaultThreshold = 0.01;
-// largest lattice transformed by default: 128^3 nodes, about 64 bytes each on the first rank
-// (the gathered field twice and FFTW's arrays), 134 MB
-constexpr double kDefaultMaxNodes = 128.0 * 128.0 * 128.0;
+// no limit on the lattice by default: each rank holds about 56 bytes per node of its block and
+// slab (its block's velocities, the planes it receives, FFTW's slab)
+constexpr double kDefaultMaxNodes = 1e300;
 }    // namespace
 
 // compute ID group lb/spectrum FIX-ID [pileup F|none] [max_nodes N]
@@ -111,6 +111,7 @@ void ComputeLbSpectrum::init()
   evaluated_ = -1;
   above_ = false;
   prepared_ = false;
+  spectrum_.reset();    // the blocks may differ in this run (balance, a new lattice)
 }
 
 // LAMMPS initializes the computes before the fixes: the fix builds its lattice after init()
@@ -135,26 +136,24 @@ void ComputeLbSpectrum::prepare()
                  kStyle, fix_id_, n[0], n[1], n[2], domain->prd[0], domain->prd[1], domain->prd[2],
                  n_[0], n_[1], n_[2], length_[0], length_[1], length_[2]);
   const double nodes = static_cast<double>(n_[0]) * n_[1] * n_[2];
-  if (3.0 * nodes > static_cast<double>(INT_MAX))
-    error->all(FLERR,
-               "{}: the lattice has {} nodes; the gather to one rank counts 3 values per node in "
-               "an int, at most {} nodes",
-               kStyle, static_cast<bigint>(nodes), INT_MAX / 3);
   if (nodes > max_nodes_)
-    error->all(FLERR,
-               "{}: the lattice has {} nodes, above max_nodes = {}: the field is gathered to one "
-               "rank (about 64 bytes per node there) and transformed serially; raise max_nodes "
-               "if that rank has the memory",
-               kStyle, static_cast<bigint>(nodes), static_cast<bigint>(max_nodes_));
+    error->all(FLERR, "{}: the lattice has {} nodes, above max_nodes = {}", kStyle,
+               static_cast<bigint>(nodes), static_cast<bigint>(max_nodes_));
 
-  if (comm->me == 0 && !spectrum_) {
-    spectrum_ = std::make_unique<EnergySpectrum>(n_, length_);
-    field_.assign(3 * spectrum_->nodes(), 0.0);
-    gathered_.assign(3 * spectrum_->nodes(), 0.0);
+  if (!spectrum_) {
+    const int *bn = fix_->block_n(), *bo = fix_->block_offset();
+    try {
+      spectrum_ = std::make_unique<DistributedSpectrum>(n_, length_, bo, bn, world);
+    } catch (const std::exception &e) {
+      error->all(FLERR, "{}: {}", kStyle, e.what());
+    }
+    field_.assign(3 * static_cast<std::size_t>(bn[0]) * bn[1] * bn[2], 0.0);
+    const int slabs = n_[2] < comm->nprocs ? n_[2] : comm->nprocs;
     std::string msg = fmt::format(
-        "{}: {} x {} x {} nodes gathered to rank 0, {} shells of width dk = {:.6g} up to "
-        "k = {:.6g}",
-        kStyle, n_[0], n_[1], n_[2], size_array_rows, dk_, (size_array_rows - 1) * dk_);
+        "{}: {} x {} x {} nodes transformed in slabs of z planes on {} of {} ranks (FFTW MPI), "
+        "{} shells of width dk = {:.6g} up to k = {:.6g}",
+        kStyle, n_[0], n_[1], n_[2], slabs, comm->nprocs, size_array_rows, dk_,
+        (size_array_rows - 1) * dk_);
     std::string walls;
     for (int d = 0; d < 3; d++)
       if (!domain->periodicity[d]) walls += "xyz"[d];
@@ -163,16 +162,11 @@ void ComputeLbSpectrum::prepare()
           "\n  the box is not periodic along {}: transformed as if it were (a flow that differs "
           "at opposite walls jumps there, which puts energy at every wavenumber)",
           walls);
-    utils::logmesg(lmp, msg + "\n");
+    if (comm->me == 0) utils::logmesg(lmp, msg + "\n");
   }
-  std::vector<double> modes(size_array_rows, 0.0);
-  if (spectrum_)
-    for (int s = 0; s < size_array_rows; s++) modes[s] = static_cast<double>(spectrum_->modes(s));
-  MPI_Bcast(modes.data(), size_array_rows, MPI_DOUBLE, 0, world);
-  for (int s = 0; s < size_array_rows; s++) array[s][3] = modes[s];
+  for (int s = 0; s < size_array_rows; s++) array[s][3] = static_cast<double>(spectrum_->modes(s));
   prepared_ = true;
 }
-
 double ComputeLbSpectrum::compute_scalar()
 {
   invoked_scalar = update->ntimestep;
@@ -186,45 +180,14 @@ void ComputeLbSpectrum::compute_array()
   evaluate();
 }
 
-// every rank's block of node velocities into field_ on the first rank, component-major, x fastest
-void ComputeLbSpectrum::gather_field()
+// this rank's block of node velocities, 3 components per node, x fastest
+void ComputeLbSpectrum::fill_field()
 {
-  const int *bn = fix_->block_n(), *bo = fix_->block_offset();
-  std::vector<double> mine(3 * static_cast<std::size_t>(bn[0]) * bn[1] * bn[2]);
+  const int *bn = fix_->block_n();
   std::size_t m = 0;
   for (int k = 0; k < bn[2]; k++)
     for (int j = 0; j < bn[1]; j++)
-      for (int i = 0; i < bn[0]; i++, m += 3) fix_->node_velocity(i, j, k, &mine[m]);
-  const int block[6] = {bo[0], bo[1], bo[2], bn[0], bn[1], bn[2]};
-  std::vector<int> blocks(comm->me == 0 ? 6 * comm->nprocs : 0);
-  MPI_Gather(block, 6, MPI_INT, blocks.data(), 6, MPI_INT, 0, world);
-  std::vector<int> counts, displs;
-  if (comm->me == 0) {
-    counts.resize(comm->nprocs);
-    displs.resize(comm->nprocs);
-    int at = 0;
-    for (int p = 0; p < comm->nprocs; p++) {
-      counts[p] = 3 * blocks[6 * p + 3] * blocks[6 * p + 4] * blocks[6 * p + 5];
-      displs[p] = at;
-      at += counts[p];
-    }
-  }
-  MPI_Gatherv(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, gathered_.data(),
-              counts.data(), displs.data(), MPI_DOUBLE, 0, world);
-  if (comm->me != 0) return;
-  const std::size_t nodes = spectrum_->nodes();
-  for (int p = 0; p < comm->nprocs; p++) {
-    const int *o = &blocks[6 * p], *b = &blocks[6 * p + 3];
-    const double *v = gathered_.data() + displs[p];
-    for (int k = 0; k < b[2]; k++)
-      for (int j = 0; j < b[1]; j++)
-        for (int i = 0; i < b[0]; i++, v += 3) {
-          const std::size_t node = (o[0] + i) +
-              static_cast<std::size_t>(n_[0]) *
-                  ((o[1] + j) + static_cast<std::size_t>(n_[1]) * (o[2] + k));
-          for (int c = 0; c < 3; c++) field_[c * nodes + node] = v[c];
-        }
-  }
+      for (int i = 0; i < bn[0]; i++, m += 3) fix_->node_velocity(i, j, k, &field_[m]);
 }
 
 void ComputeLbSpectrum::evaluate()
@@ -232,9 +195,8 @@ void ComputeLbSpectrum::evaluate()
   if (evaluated_ == update->ntimestep) return;
   prepare();
   evaluated_ = update->ntimestep;
-  gather_field();
-  if (comm->me == 0) spectrum_->compute(field_.data(), energy_.data());
-  MPI_Bcast(energy_.data(), size_array_rows, MPI_DOUBLE, 0, world);
+  fill_field();
+  spectrum_->compute(field_.data(), energy_.data());
   for (int s = 0; s < size_array_rows; s++) {
     array[s][1] = energy_[s];
     array[s][2] = energy_[s] / dk_;
@@ -255,7 +217,7 @@ void ComputeLbSpectrum::evaluate()
 double ComputeLbSpectrum::memory_usage()
 {
   double bytes = static_cast<double>(size_array_rows) * size_array_cols * sizeof(double);
-  bytes += static_cast<double>(field_.size() + gathered_.size()) * sizeof(double);
-  if (spectrum_) bytes += 2.0 * sizeof(double) * spectrum_->nodes();    // FFTW's arrays
+  bytes += static_cast<double>(field_.size()) * sizeof(double);
+  if (spectrum_) bytes += static_cast<double>(spectrum_->bytes());
   return bytes;
 }

@@ -19,7 +19,7 @@ ComputeStyle(lb/spectrum,ComputeLbSpectrum);
 
 namespace WETLB {
 namespace LB {
-  class EnergySpectrum;
+  class DistributedSpectrum;
 }
 }    // namespace WETLB
 
@@ -28,7 +28,8 @@ namespace LAMMPS_NS {
 // Shell-binned kinetic-energy spectrum E(k) of the velocity field of a fix lb/ibm (global array, one
 // row per wavenumber shell: k, E, E / dk, modes) and the share of the fluctuating energy in the last
 // shell (global scalar, the grid-scale pile-up indicator; a warning when it exceeds a threshold).
-// The field is gathered to the first rank and transformed there with FFTW (WETLB::LB::EnergySpectrum).
+// The transform runs where the fluid is, on FFTW's MPI interface (WETLB::LB::DistributedSpectrum):
+// each rank sends its block's z planes to the ranks whose slabs hold them.
 class ComputeLbSpectrum : public Compute {
  public:
   static constexpr int kColumns = 4;
@@ -48,16 +49,16 @@ class ComputeLbSpectrum : public Compute {
   double length_[3];    // box lengths
   double dk_;           // shell width
   double threshold_;    // pile-up share above which to warn (> 1: never)
-  double max_nodes_;    // lattice nodes above which the compute refuses to run
+  double max_nodes_;    // lattice nodes above which the compute refuses to run (default: none)
   bool above_;          // the share exceeded the threshold at the last evaluation
   bool prepared_;       // lattice checked and plan made since the last init()
   bigint evaluated_;    // step of the last evaluation, -1 for none
-  std::unique_ptr<WETLB::LB::EnergySpectrum> spectrum_;    // on the first rank only
-  std::vector<double> energy_, field_, gathered_;
+  std::unique_ptr<WETLB::LB::DistributedSpectrum> spectrum_;
+  std::vector<double> energy_, field_;    // the shells; this rank's block of node velocities
 
   void prepare();
   void evaluate();
-  void gather_field();
+  void fill_field();
 };
 
 }    // namespace LAMMPS_NS

@@ -13,7 +13,7 @@ export DEBIAN_FRONTEND=noninteractive
 
 # liggghts, libliggghts-dev: build/liggghts, the collision styles on Debian's LIGGGHTS 3.8.0
 packages=(lammps liblammps-dev liggghts libliggghts-dev libopenmpi-dev openmpi-bin libeigen3-dev
-  libgtest-dev cmake g++ make dpkg-dev pkg-config libfftw3-dev python3-numpy python3-matplotlib
+  libgtest-dev cmake g++ make dpkg-dev pkg-config libfftw3-dev libfftw3-mpi-dev python3-numpy python3-matplotlib
   python3-vtk9)
 
 missing=()

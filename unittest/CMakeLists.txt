@@ -23,6 +23,18 @@ add_executable(test_spectrum lb/test_spectrum.cpp)
 target_link_libraries(test_spectrum PRIVATE wetlb_spectrum GTest::gtest_main)
 gtest_add_tests(TARGET test_spectrum TEST_PREFIX "unit.")
 
+# the distributed spectrum (FFTW MPI) against the serial one, on 1, 2 and 3 ranks
+add_executable(test_spectrum_mpi lb/test_spectrum_mpi.cpp)
+target_link_libraries(test_spectrum_mpi PRIVATE wetlb_spectrum_mpi GTest::gtest)
+target_compile_options(test_spectrum_mpi PRIVATE ${WETLB_WARNINGS})
+foreach(_np 1 2 3)
+  add_test(NAME unit.DistributedSpectrum.np${_np}
+           COMMAND ${MPIEXEC_EXECUTABLE} -np ${_np} --oversubscribe $<TARGET_FILE:test_spectrum_mpi>)
+  # Open MPI refuses root unless told (CI runs as root)
+  set_tests_properties(unit.DistributedSpectrum.np${_np} PROPERTIES PROCESSORS ${_np} TIMEOUT 120
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endforeach()
+
 # the plugin: loaded with dlopen into a LAMMPS instance that does not link the styles
 add_executable(test_plugin plugin/test_plugin.cpp)
 target_link_libraries(test_plugin PRIVATE WETLB::lammps_headers WETLB::lammps_library GTest::gtest

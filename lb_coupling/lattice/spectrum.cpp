@@ -37,13 +37,24 @@ namespace LB {
       dk = kTwoPi / lmax;
       shells = static_cast<int>(std::floor(0.5 * kTwoPi / dxmax / dk + 0.5)) + 1;
     }
-
-    // signed Fourier index of FFT index j of n values
-    inline int signed_index(int j, int n)
-    {
-      return 2 * j <= n ? j : j - n;
-    }
   }    // namespace
+
+  ShellLayout::ShellLayout(const int n[3], const double length[3])
+  {
+    shell_layout(n, length, dk_, shells_);
+    for (int d = 0; d < 3; d++) length_[d] = length[d];
+  }
+
+  int ShellLayout::shell_of(const int m[3]) const
+  {
+    double kk = 0.0;
+    for (int d = 0; d < 3; d++) {
+      const double k = kTwoPi * m[d] / length_[d];
+      kk += k * k;
+    }
+    const int s = static_cast<int>(std::floor(std::sqrt(kk) / dk_ + 0.5));
+    return std::min(s, shells_ - 1);
+  }
 
   int EnergySpectrum::shell_count(const int n[3], const double length[3])
   {
@@ -62,13 +73,10 @@ namespace LB {
   }
 
   EnergySpectrum::EnergySpectrum(const int n[3], const double length[3]) :
-      in_(nullptr), out_(nullptr), plan_(nullptr)
+      layout_(n, length), shells_(layout_.shells()), dk_(layout_.dk()), in_(nullptr),
+      out_(nullptr), plan_(nullptr)
   {
-    shell_layout(n, length, dk_, shells_);
-    for (int d = 0; d < 3; d++) {
-      n_[d] = n[d];
-      length_[d] = length[d];
-    }
+    for (int d = 0; d < 3; d++) n_[d] = n[d];
     nodes_ = static_cast<std::size_t>(n[0]) * n[1] * n[2];
     const int hx = n[0] / 2 + 1;    // r2c keeps m_x = 0 .. n_x / 2 of the last (fastest) index
     half_ = static_cast<std::size_t>(hx) * n[1] * n[2];
@@ -79,13 +87,12 @@ namespace LB {
     for (int k = 0; k < n[2]; k++)
       for (int j = 0; j < n[1]; j++)
         for (int i = 0; i < hx; i++) {
-          const int m[3] = {i, signed_index(j, n[1]), signed_index(k, n[2])};
+          const int m[3] = {i, ShellLayout::signed_index(j, n[1]),
+                            ShellLayout::signed_index(k, n[2])};
           const std::size_t h =
               static_cast<std::size_t>(i) + hx * (j + static_cast<std::size_t>(n[1]) * k);
-          // the modes -m of the values with 0 < m_x < n_x / 2 are not stored: Hermitian symmetry
-          const bool paired = i == 0 || 2 * i == n[0];
-          shell_[h] = shell_of(m);
-          weight_[h] = paired ? 1 : 2;
+          shell_[h] = layout_.shell_of(m);
+          weight_[h] = ShellLayout::r2c_weight(i, n[0]);
           modes_[shell_[h]] += weight_[h];
         }
 
@@ -116,13 +123,7 @@ namespace LB {
 
   int EnergySpectrum::shell_of(const int m[3]) const
   {
-    double kk = 0.0;
-    for (int d = 0; d < 3; d++) {
-      const double k = kTwoPi * m[d] / length_[d];
-      kk += k * k;
-    }
-    const int s = static_cast<int>(std::floor(std::sqrt(kk) / dk_ + 0.5));
-    return std::min(s, shells_ - 1);
+    return layout_.shell_of(m);
   }
 
   void EnergySpectrum::compute(const double *u, double *energy)

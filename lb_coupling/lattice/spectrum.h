@@ -29,6 +29,27 @@ namespace LB {
   // Normalization (Parseval): E_s = sum_{m in s} |u_hat(m)|^2 / (2 N^2), N = n[0] n[1] n[2], so
   // sum_s E_s = (1/N) sum_x |u(x)|^2 / 2 = <|u|^2> / 2, the node-averaged kinetic energy per unit
   // mass, in the squared units of u.
+  // The shells of a lattice's modes (the layout described below, shared by the serial EnergySpectrum
+  // and the distributed one of spectrum_mpi.h): dk, the number of shells, the shell of a mode.
+  class ShellLayout {
+   public:
+    ShellLayout(const int n[3], const double length[3]);
+    int shells() const { return shells_; }
+    double dk() const { return dk_; }
+    // the shell of mode m (signed integer indices), clamped to the last shell
+    int shell_of(const int m[3]) const;
+    // the signed Fourier index of FFT index j of n values: j for 2 j <= n, else j - n
+    static int signed_index(int j, int n) { return 2 * j <= n ? j : j - n; }
+    // the weight of an r2c value with x index i of n_x: 1 on the planes m_x = 0 and m_x = n_x / 2
+    // (their conjugates are stored too), else 2 (the conjugate mode -m is not stored)
+    static unsigned char r2c_weight(int i, int nx) { return (i == 0 || 2 * i == nx) ? 1 : 2; }
+
+   private:
+    double length_[3];
+    double dk_;
+    int shells_;
+  };
+
   class EnergySpectrum {
    public:
     EnergySpectrum(const int n[3], const double length[3]);
@@ -57,7 +78,7 @@ namespace LB {
 
    private:
     int n_[3];
-    double length_[3];
+    ShellLayout layout_;
     std::size_t nodes_, half_;    // real nodes, complex values of the r2c half spectrum
     int shells_;
     double dk_;
