@@ -12,6 +12,7 @@ Each case in regression.json runs a LAMMPS input under mpirun and is judged by
   - with "forbid", strings (e.g. warnings) that must not appear in the output of the run, with
     "require", strings that must,
   - for error cases, the ERROR: message LAMMPS must stop with.
+A case's "files" are copied into the directory it runs in (files its input reads by name).
 
 Usage:
   regress.py --lmp build/lmp --case NAME [--np N]          run one case
@@ -281,6 +282,9 @@ def run_case(args, name, case):
     failures, notes = [], []
     try:
         case_in = host_input(case, args.host_config, workdir)
+        # files the input reads by a relative name (molecule files), next to it in workdir
+        for name_ in case.get("files", []):
+            shutil.copy(os.path.join(HERE, name_), workdir)
         extra = case.get("args", [])
         kind = case.get("kind", "thermo")
         start = time.time()
@@ -397,6 +401,8 @@ def run_case(args, name, case):
         writes = args.update and ref_np == np_ and ref_name == name
         if ref is None and "baseline" in case and "reference_case" not in case:
             pass    # judged by its baseline alone
+        elif ref is None and case.get("reference") is False:
+            pass    # judged by its own comparison alone (a restart case: straight against restarted)
         elif ref is None and not writes:
             failures.append(f"no reference log for {ref_name} on {ref_np} rank(s) in {REFERENCE_DIR}")
         elif ref is not None and not writes:
