@@ -60,7 +60,11 @@ add_library(wetlb_lb STATIC
   lb_coupling/lattice/halo_exchange.cpp
   lb_coupling/lattice/walls.cpp
   lb_coupling/ib/markers.cpp
-  lb_coupling/ib/ib_coupling.cpp
+  lb_coupling/ib/ib_window.cpp
+  lb_coupling/ib/ib_rasterize.cpp
+  lb_coupling/ib/ib_impulse.cpp
+  lb_coupling/ib/ib_forcing.cpp
+  lb_coupling/ib/ib_inner.cpp
   lb_coupling/ib/solid_fraction.cpp)
 # the same bits in a vectorized loop's body and remainder (see the file)
 set_source_files_properties(lb_coupling/ib/solid_fraction.cpp PROPERTIES COMPILE_OPTIONS
