@@ -131,6 +131,26 @@ void FixWetStereoCollide::init()
   if (utils::strmatch(update->integrate_style, "^respa"))
     host::all(error, FLERR, "Wet stereomechanical collisions do not support run_style respa");
 
+  // The impulses make the velocities that the next step's drift, by fix nve/sphere's velocity
+  // Verlet, must not close a contact with (drift_velocity): other integrators drift otherwise
+  for (int i = 0; i < modify->nfix; i++) {
+    Fix *fix = modify->fix[i];
+    if (fix->time_integrate && strcmp(fix->style, "nve/sphere") != 0)
+      host::all(error, FLERR,
+                "Wet stereomechanical collisions need fix nve/sphere as the time integrator: they "
+                "resolve the impacts for its drift of the next step; fix {} (style {}) "
+                "integrates otherwise (rigid bodies, thermostats and limited or other "
+                "integrators are not supported)",
+                fix->id, fix->style);
+    // fix freeze zeroes a sphere's force, not the impulses' velocity change: a frozen sphere
+    // would need the infinite mass of a wall in the impact law
+    if (strcmp(fix->style, "freeze") == 0)
+      host::all(error, FLERR,
+                "Wet stereomechanical collisions do not support fix freeze (fix {}): an impact "
+                "would move the frozen sphere; for a fixed plane use fix wall/wet/stereo",
+                fix->id);
+  }
+
   // This fix stays where the first wet style created it. Its end_of_step runs after every
   // post_force of the step, so the impulses see the complete force wherever it is; a fix that
   // changes velocities at the end of the step must come before it.
@@ -577,8 +597,22 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
     acc_local[3] = MAX(acc_local[3],
                        sqrt(f[i][0] * f[i][0] + f[i][1] * f[i][1] + f[i][2] * f[i][2]) / rmass[i]);
   }
+  // and the spheres against the radius the pair style's neighbor cutoff covers (fix adapt of
+  // the diameter, an inserting fix with larger spheres than it announced): the ratio's maximum
+  double most[2] = {acc_local[3], 0.0}, most_all[2];
+  if (pair_)
+    for (int i = 0; i < nlocal; i++)
+      most[1] = MAX(most[1], radius[i] / pair_->max_radius(atom->type[i]));
   MPI_Allreduce(acc_local, acc, 3, MPI_DOUBLE, MPI_SUM, world);
-  MPI_Allreduce(&acc_local[3], &acc[3], 1, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(most, most_all, 2, MPI_DOUBLE, MPI_MAX, world);
+  acc[3] = most_all[0];
+  if (most_all[1] > 1.0)
+    host::all(error, FLERR,
+              "Wet stereomechanical collisions: at step {} a sphere's radius is {:.6g} times the "
+              "largest of its type at the start of the run, which the neighbor cutoff of "
+              "pair_style wet/stereo covers; its contacts could be missed. A diameter that grows "
+              "(fix adapt) needs a new run after the change",
+              update->ntimestep, most_all[1]);
   resting_velocity_ = kRestingSteps * update->dt * force->ftm2v * acc[3];
   up_axis_ = 2;
   up_sign_ = 1.0;

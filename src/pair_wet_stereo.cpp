@@ -8,6 +8,7 @@
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
+#include "fix.h"
 #include "finite_numeric.h"
 #include "fix_wet_stereo_collide.h"
 #include "force.h"
@@ -153,6 +154,27 @@ void PairWetStereo::init_style()
     local[atom->type[i]] = MAX(local[atom->type[i]], atom->radius[i]);
   MPI_Allreduce(local, maxrad_, ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
   delete[] local;
+  // and of the spheres an inserting fix will add during the run (their largest radius per type,
+  // as LAMMPS's granular pair styles take it): a box that starts empty gets its cutoff from them
+  for (int k = 0; k < modify->nfix; k++) {
+    if (!utils::strmatch(modify->fix[k]->style, "^pour") &&
+        !utils::strmatch(modify->fix[k]->style, "^deposit"))
+      continue;
+    for (int t = 1; t <= ntypes; t++) {
+      int itype = t;
+      const auto *inserted = static_cast<const double *>(modify->fix[k]->extract("radius", itype));
+      if (inserted) maxrad_[t] = MAX(maxrad_[t], *inserted);
+    }
+  }
+
+  // the candidates come from the neighbor list: a list kept longer than one step without a check
+  // can miss the pairs that close in between (an overlap, which compute wet/stereo reports)
+  if ((neighbor->delay > 0 || neighbor->every > 1) && comm->me == 0)
+    host::warning(error, FLERR,
+                  "{}: the neighbor lists are rebuilt every {} steps after a delay of {}: a "
+                  "contact that closes before the next build can be missed (an overlap); use "
+                  "neigh_modify delay 0 every 1 check yes",
+                  kStyle, neighbor->every, neighbor->delay);
 
   // appended if missing (a pair style from a restart file): Force::init comes before Modify::init,
   // so the fix is initialised with the others and takes its state from the restart file

@@ -39,13 +39,16 @@ class PairWetStereo : public WetHostPair {
   const WetStereoSettings &user_settings() const { return settings_; }
   const WETLB::Collision::ImpactModel &impact_model() const { return model_; }
   double e_dry(int itype, int jtype) const { return e_dry_[itype][jtype]; }
+  // the largest radius of a type the neighbor cutoff covers in this run
+  double max_radius(int itype) const { return maxrad_[itype]; }
   double friction(int itype, int jtype) const { return friction_[itype][jtype]; }
 
  protected:
   WetStereoSettings settings_;
   WETLB::Collision::ImpactModel model_;
   double **e_dry_, **friction_;
-  double *maxrad_;    // largest radius of each type, for the neighbor cutoff
+  double *maxrad_;    // largest radius of each type, for the neighbor cutoff (present atoms and
+                      // those fix pour or fix deposit will insert)
 
   // pairs whose e_dry and f come from LIGGGHTS's material properties (pair_coeff I J), by
   // i * (ntypes + 1) + j; e_dry_ and friction_ hold kFromMaterial until a run resolves them
