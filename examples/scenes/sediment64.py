@@ -45,6 +45,55 @@ def central_and_outer(dump):
     return np.array(out)
 
 
+# break-up (doc/scenes.md, Sec. 3.3, "Expansion, swirls and break-up"): the cluster is wider by
+# this factor than at the start while its spheres circulate (K at least this) before any lands
+BREAKUP_EXPANSION = 1.25
+BREAKUP_CIRCULATION = 0.3
+
+
+def cluster_measures(dump):
+    """Per dump frame: the step, the centroid's fall Z(0) - Z(t), the rms horizontal distance s(t)
+    of the centres from the cluster's vertical axis, the circulation K = corr(r_i, w_i) (spheres
+    near the axis falling faster, w more negative, than those far from it: K > 0) and the expansion correlation
+    corr(r_i, u_r,i) (spheres far from the axis moving outwards: > 0)"""
+    frames = read_dump(dump)
+    out = []
+    z0 = None
+    for step in sorted(frames):
+        a = frames[step]
+        cx, cy, cz = a[:, 3].mean(), a[:, 4].mean(), a[:, 5].mean()
+        z0 = cz if z0 is None else z0
+        rx, ry = a[:, 3] - cx, a[:, 4] - cy
+        r = np.hypot(rx, ry)
+        ur = (rx * a[:, 6] + ry * a[:, 7]) / (r + 1e-300)
+        w = a[:, 8]
+
+        def corr(p, q):
+            sp, sq = p.std(), q.std()
+            return float(((p - p.mean()) * (q - q.mean())).mean() / (sp * sq)) if sp > 0 and sq > 0 \
+                else 0.0
+
+        out.append((step, z0 - cz, np.sqrt((r * r).mean()), corr(r, w), corr(r, ur)))
+    return np.array(out)
+
+
+def breakup(measures, dt, land):
+    """(break-up time, its fall per initial width 2 s(0), the fall per width at the landing): the
+    first frame before the landing with s / s(0) >= BREAKUP_EXPANSION and K >= BREAKUP_CIRCULATION;
+    nan for a break-up that did not come before the landing"""
+    t = measures[:, 0] * dt
+    width = 2.0 * measures[0, 2]
+    before = t < land if np.isfinite(land) else np.ones(len(t), bool)
+    hit = before & (measures[:, 2] >= BREAKUP_EXPANSION * measures[0, 2]) & \
+        (measures[:, 3] >= BREAKUP_CIRCULATION)
+    k_land = np.argmax(~before) - 1 if (~before).any() else len(t) - 1
+    fall_land = measures[max(k_land, 0), 1] / width
+    if not hit.any():
+        return np.nan, np.nan, fall_land
+    k = np.argmax(hit)
+    return t[k], measures[k, 1] / width, fall_land
+
+
 def main_run(log, dump):
     th = read_thermo(log)
     dt = timestep(log)
@@ -125,10 +174,26 @@ def main_run(log, dump):
            if inflow[k_in, 3] < 0 else "not seen (the outer spheres only move outwards)"),
         f"  - swirls: largest horizontal sphere velocity {swirl_fall:.3f} U_t before the landing, "
         f"{per[:, 4].max() / UT:.2f} U_t in the whole run",
+        breakup_line(dump, dt, land),
     ]
     text = "\n".join(line for line in lines if line)
     print(text)
     open(out_path("sediment64.txt"), "w").write(text + "\n")
+
+
+def breakup_line(dump, dt, land):
+    m = cluster_measures(dump)
+    t_b, fall_b, fall_land = breakup(m, dt, land)
+    before = m[:, 0] * dt < land if np.isfinite(land) else np.ones(len(m), bool)
+    e_max = (m[before, 2] / m[0, 2]).max() if before.any() else np.nan
+    k_max = m[before, 3].max() if before.any() else np.nan
+    head = (f"  - break-up (s / s(0) >= {BREAKUP_EXPANSION} with K >= {BREAKUP_CIRCULATION}, "
+            f"doc/scenes.md): ")
+    if np.isfinite(t_b):
+        return head + (f"at t = {t_b:.3f} s after a fall of {fall_b:.2f} initial widths "
+                       f"(2 s(0) = {200 * m[0, 2]:.2f} cm)")
+    return head + (f"not before the landing (fall {fall_land:.2f} initial widths; largest "
+                   f"s / s(0) {e_max:.3f}, largest K {k_max:.2f} before it)")
 
 
 def resolution(logs):
