@@ -3,6 +3,9 @@
 height and horizontal spread, the largest sphere speed, impacts per second and spheres on the floor
 over time (sediment64.png), and a summary against the paper's account (printed, sediment64.txt).
   sediment64.py [log.sediment64] [--dump spheres.sediment64.dump]
+  sediment64.py --measures LOG DUMP
+      the expansion, circulation and break-up measures (doc/scenes.md) every 0.03 s until the
+      landing, and the break-up line
   sediment64.py --resolution LOG_COARSE LOG_DEFAULT LOG_FINE
       the first 0.2 s at three resolutions: the differences of the default and the coarse run
       from the fine one (printed, sediment64_resolution.txt)"""
@@ -229,8 +232,29 @@ def resolution(logs):
     open(out_path("sediment64_resolution.txt"), "w").write(text + "\n")
 
 
+def measures(log, dump):
+    th = read_thermo(log)
+    dt = timestep(log)
+    t = th["v_t"]
+    land = t[np.argmax(th["c_nfloor"] > 0)] if (th["c_nfloor"] > 0).any() else np.nan
+    m = cluster_measures(dump)
+    print(f"first sphere within 2 dx of the floor at t = {land:.3f} s; initial width 2 s(0) = "
+          f"{200 * m[0, 2]:.2f} cm")
+    print("| t (s) | fall (initial widths) | s / s(0) | K = corr(r, w) | corr(r, u_r) |")
+    print("|---|---|---|---|---|")
+    for row in m[::3]:
+        if np.isfinite(land) and row[0] * dt > land:
+            break
+        print(f"| {row[0] * dt:.3f} | {row[1] / (2 * m[0, 2]):.2f} | {row[2] / m[0, 2]:.3f} | "
+              f"{row[3]:.2f} | {row[4]:.2f} |")
+    print(breakup_line(dump, dt, land).strip())
+
+
 def main():
     args = sys.argv[1:]
+    if args and args[0] == "--measures":
+        measures(args[1], args[2])
+        return
     if args and args[0] == "--resolution":
         resolution(args[1:])
         return
