@@ -52,7 +52,20 @@ resolve_contacts. The landmarks are printed.
                  [--perf-freq 1000] [--keep DIR] [--reuse DIR] [--out FILE]
 
 --keep DIR keeps the run directory (inputs, logs, restart, perf.data); --reuse DIR takes the
-settled bed (bed.restart, bed.dump) from such a directory instead of settling again.
+settled bed (bed.restart, log.settle) from such a directory instead of settling again.
+
+Measured (24 Dec, build/lmp of 20:24, --perf, bench/results/bed_profile.txt; another user's jobs
+on the second core, the process had 60-65 % of a CPU): landed by step 1000, no unresolved contact,
+overlap below 3e-13 R*, but still creeping at 3.3e-5 m/s (largest drift speed) after 8000 steps.
+Resting: 69 ms per step = 69 us per sphere and step wall (45 us of CPU time), all of it Modify,
+58x issue 28's 1.2 us. Every step: 1 round, 201 passes = 1 impact pass + 200 resting sweeps (the
+cap kRestingSweeps: the warm-started projected Gauss-Seidel never converges), 1 shock-propagation
+pass; 3065 contacts (2765 sphere-sphere, 300 sphere-wall). perf (9375 samples): resting sweeps
+85 %, shock propagation 5 %, building 2 %, packing/MPI 2 %, detection 1.5 %, applying 1.4 %,
+support test 1 %, maps 0.7 %, impact passes 0.2 %. One contact evaluation in a sweep: 96 ns wall
+(62 ns CPU); one sweep of the bed 0.3 ms, so a warm start that needs 1-2 sweeps would cost 1.3-1.6
+us per sphere and step with detection, the excess being the 199 further sweeps (85 % of the step).
+build-native/lmp: 65 ms per step at 66 % CPU, 5 % faster.
 """
 import argparse
 import collections
