@@ -4,6 +4,8 @@
 #   examples/scenes/run.sh settling [material ...]   Sec. 3.1: pvc teflon steel brass (default: all)
 #   examples/scenes/run.sh dkt                       Sec. 3.2: drafting, kissing, tumbling
 #   examples/scenes/run.sh sediment64                Sec. 3.3: 64 spheres settling in a closed box
+#   examples/scenes/run.sh sediment64-tall           the same in a box of 16 d x 16 d x 64 d: room for the
+#                                                    expansion and break-up (doc/scenes.md; 19 min)
 #   examples/scenes/run.sh sediment64-resolution     the 64-sphere scene's first 0.2 s at d = 6, 8, 10 dx
 #   examples/scenes/run.sh report                    doc/scenes.md from the outputs (scene table, texts,
 #                                                    plots and frames copied to doc/img/scenes/)
@@ -56,6 +58,14 @@ case "$scene" in
     echo "table: $out/sediment64.txt; plot: $out/sediment64.png; frames: $out/frames/;"
     echo "fluid for ParaView: $out/sediment64.*.pvti; spheres: $out/spheres.sediment64.dump"
     ;;
+  sediment64-tall)
+    # the cluster breaks up after a fall of about 4.7 of its initial widths (doc/scenes.md): the
+    # lowest layer starts 56 d above the floor, and the walls are 4.5 d from the outer spheres
+    run log.sediment64-tall in.sediment64 -var height 64 -var width 16 -var time 0.85 \
+      -var tag tall "$@"
+    /usr/bin/python3 "$here/sediment64.py" --measures log.sediment64-tall spheres.tall.dump |
+      tee "$out/sediment64_tall.txt"
+    ;;
   sediment64-resolution)
     for r in 6 8 10; do
       run "log.sediment64.res$r" in.sediment64 -var res "$r" -var time 0.2 -var tag "res$r"
@@ -70,7 +80,7 @@ case "$scene" in
     for s in settling dkt sediment64 sediment64-resolution report; do "$here/run.sh" "$s"; done
     ;;
   *)
-    echo "run.sh: unknown scene $scene (settling, dkt, sediment64, sediment64-resolution, report, all)" >&2
+    echo "run.sh: unknown scene $scene (settling, dkt, sediment64, sediment64-tall, sediment64-resolution, report, all)" >&2
     exit 2
     ;;
 esac

@@ -9,6 +9,7 @@ over time (sediment64.png), and a summary against the paper's account (printed, 
   sediment64.py --resolution LOG_COARSE LOG_DEFAULT LOG_FINE
       the first 0.2 s at three resolutions: the differences of the default and the coarse run
       from the fine one (printed, sediment64_resolution.txt)"""
+import os
 import sys
 
 import matplotlib
@@ -253,7 +254,8 @@ def measures(log, dump):
 def main():
     args = sys.argv[1:]
     if args and args[0] == "--measures":
-        measures(args[1], args[2])
+        # names as given where they exist (a run outside run.sh's output directory)
+        measures(*[os.path.abspath(a) if os.path.exists(a) else a for a in args[1:3]])
         return
     if args and args[0] == "--resolution":
         resolution(args[1:])
