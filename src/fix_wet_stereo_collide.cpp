@@ -132,10 +132,13 @@ void FixWetStereoCollide::init()
     host::all(error, FLERR, "Wet stereomechanical collisions do not support run_style respa");
 
   // The impulses make the velocities that the next step's drift, by fix nve/sphere's velocity
-  // Verlet, must not close a contact with (drift_velocity): other integrators drift otherwise
+  // Verlet, must not close a contact with (drift_velocity): other integrators drift otherwise.
+  // fix move prescribes the motion of its atoms (a sphere held on its approach): it is left to
+  // the user to release them before they collide
   for (int i = 0; i < modify->nfix; i++) {
     Fix *fix = modify->fix[i];
-    if (fix->time_integrate && strcmp(fix->style, "nve/sphere") != 0)
+    if (fix->time_integrate && strcmp(fix->style, "nve/sphere") != 0 &&
+        strcmp(fix->style, "move") != 0)
       host::all(error, FLERR,
                 "Wet stereomechanical collisions need fix nve/sphere as the time integrator: they "
                 "resolve the impacts for its drift of the next step; fix {} (style {}) "
