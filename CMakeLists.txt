@@ -46,7 +46,8 @@ add_library(wetlb_kernels STATIC
   src/collision/laws/restitution_dry.cpp
   src/collision/laws/restitution_table.cpp
   src/collision/stereo_impact.cpp
-  src/collision/contact_solver.cpp)
+  src/collision/contact_solver.cpp
+  src/collision/contact_coloring.cpp)
 target_include_directories(wetlb_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/collision)
 target_link_libraries(wetlb_kernels PUBLIC Eigen3::Eigen)
 target_compile_options(wetlb_kernels PRIVATE ${WETLB_WARNINGS})
@@ -143,6 +144,9 @@ endif()
 add_executable(lb_kernel_bench bench/lb_kernel_bench.cpp)
 target_link_libraries(lb_kernel_bench PRIVATE wetlb_lb)
 target_compile_options(lb_kernel_bench PRIVATE ${WETLB_WARNINGS} ${WETLB_OPT})
+add_executable(contact_colors bench/contact_colors.cpp)
+target_link_libraries(contact_colors PRIVATE wetlb_kernels)
+target_compile_options(contact_colors PRIVATE ${WETLB_WARNINGS})
 add_executable(ib_kernel_bench bench/ib_kernel_bench.cpp)
 target_link_libraries(ib_kernel_bench PRIVATE wetlb_lb)
 target_compile_options(ib_kernel_bench PRIVATE ${WETLB_WARNINGS} ${WETLB_OPT})
