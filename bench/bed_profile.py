@@ -12,14 +12,13 @@ is 10.5 x 10.5 spacings wide. Scenes (--scene):
                        which it rests in the hollows of the one below: the spheres land (by some
                        1000 steps) and come to rest.
   cubic                the layers straight above each other, 1.1 d apart (box 10 x 10 spacings):
-                       the array of issue 28 as first written. Measured (24 Dec, build/lmp): it
-                       does not rest in 2,500 steps; the columns topple, from step ~1400 on
-                       contacts stay approaching after the 50 rounds ("raise the iterations
-                       keyword"), a sphere crosses a wall by 9.6e-4 R* (so any later run stops
-                       with the start-of-run overlap ERROR) and at step 6000 the overlap is
-                       3.5e-2 R*, 16 contacts unresolved, the largest drift speed 0.1 m/s.
-                       (Staggered layers 1.1 d apart fail the same way at step 900, also with
-                       iterations 500.)
+                       the array of issue 28 as first written; its columns topple. Measured
+                       (24 Dec, build/lmp, --settle 6000 --settle-max 6000,
+                       bench/results/bed_profile_cubic.txt): still moving after 6000 steps
+                       (drift 0.13 m/s), no contact left approaching, largest overlap 7.1e-13
+                       R*, 53 s. Before the shock-propagation pass took its levels in the order
+                       of support (the same day), contacts stayed approaching after the 50
+                       rounds from step ~1400 on and the overlap reached 3.5e-2 R* by step 6000.
 
 Steps, each a separate LAMMPS process on 1 rank (copies of the binary are run, so that a rebuild
 meanwhile does not mix two binaries):

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <queue>
 
 namespace WETLB {
 namespace Collision {
@@ -155,6 +156,122 @@ namespace Collision {
       return parent;
     }
 
+    // The levels of shock propagation: the groups of bodies joined in parent (union-find), numbered
+    // in the order of their first body, with the lowest height of each
+    struct Levels {
+      std::vector<int> of;    // per body
+      std::vector<int> root;
+      std::vector<double> height;
+    };
+
+    Levels make_levels(std::vector<int> &parent, const std::vector<double> &heights)
+    {
+      const int nbodies = static_cast<int>(parent.size());
+      Levels levels;
+      levels.of.assign(nbodies, -1);
+      for (int b = 0; b < nbodies; b++) {
+        const int r = find_root(parent, b);
+        if (levels.of[r] < 0) {
+          levels.of[r] = static_cast<int>(levels.root.size());
+          levels.root.push_back(r);
+          levels.height.push_back(heights[b]);
+        }
+        levels.of[b] = levels.of[r];
+        levels.height[levels.of[b]] = std::min(levels.height[levels.of[b]], heights[b]);
+      }
+      return levels;
+    }
+
+    // The support graph of the levels (Guendelman, Bridson & Fedkiw 2003, Sec. 6, the contact
+    // graph): an edge from level a to level b for each contact that is not lateral between a body
+    // of a below it and a body of b above it (b rests on a)
+    std::vector<std::vector<int>> support_edges(const Levels &levels,
+                                                const std::vector<SolverContact> &contacts,
+                                                const Vec3 &up)
+    {
+      std::vector<std::vector<int>> out(levels.root.size());
+      for (const SolverContact &c : contacts) {
+        if (c.body2 < 0) continue;
+        const double rise = c.contact.normal.dot(up);    // n from body 1 to body 2
+        if (std::fabs(rise) < kLateralContact) continue;
+        const int lower = levels.of[rise > 0.0 ? c.body1 : c.body2];
+        const int upper = levels.of[rise > 0.0 ? c.body2 : c.body1];
+        if (lower != upper) out[lower].push_back(upper);
+      }
+      return out;
+    }
+
+    // Strongly connected components of a directed graph (Tarjan 1972, without recursion): the
+    // component of each node
+    std::vector<int> strong_components(const std::vector<std::vector<int>> &out)
+    {
+      const int n = static_cast<int>(out.size());
+      std::vector<int> index(n, -1), low(n, 0), component(n, -1), stack;
+      std::vector<char> on_stack(n, 0);
+      std::vector<std::pair<int, std::size_t>> calls;
+      int next = 0, ncomponents = 0;
+      auto visit = [&](int v) {
+        index[v] = low[v] = next++;
+        stack.push_back(v);
+        on_stack[v] = 1;
+        calls.emplace_back(v, 0);
+      };
+      for (int s = 0; s < n; s++) {
+        if (index[s] >= 0) continue;
+        visit(s);
+        while (!calls.empty()) {
+          const int v = calls.back().first;
+          if (calls.back().second < out[v].size()) {
+            const int w = out[v][calls.back().second++];
+            if (index[w] < 0)
+              visit(w);
+            else if (on_stack[w])
+              low[v] = std::min(low[v], index[w]);
+            continue;
+          }
+          if (low[v] == index[v]) {
+            int w;
+            do {
+              w = stack.back();
+              stack.pop_back();
+              on_stack[w] = 0;
+              component[w] = ncomponents;
+            } while (w != v);
+            ncomponents++;
+          }
+          calls.pop_back();
+          if (!calls.empty()) low[calls.back().first] = std::min(low[calls.back().first], low[v]);
+        }
+      }
+      return component;
+    }
+
+    // A topological order of the levels of an acyclic support graph (Kahn 1962): a level after
+    // every level it rests on; of the levels free to go next, the lowest first (then the first
+    // numbered)
+    std::vector<int> support_order(const Levels &levels, const std::vector<std::vector<int>> &out)
+    {
+      const int n = static_cast<int>(out.size());
+      std::vector<int> pending(n, 0), order;
+      for (const auto &edges : out)
+        for (int b : edges) pending[b]++;
+      auto later = [&](int a, int b) {
+        if (levels.height[a] != levels.height[b]) return levels.height[a] > levels.height[b];
+        return a > b;
+      };
+      std::priority_queue<int, std::vector<int>, decltype(later)> ready(later);
+      for (int l = 0; l < n; l++)
+        if (pending[l] == 0) ready.push(l);
+      while (!ready.empty()) {
+        const int l = ready.top();
+        ready.pop();
+        order.push_back(l);
+        for (int b : out[l])
+          if (--pending[b] == 0) ready.push(b);
+      }
+      return order;
+    }
+
     // The exact frictionless plastic projection of a level (shock_propagation, step 2): the
     // velocities of its bodies closest to the given ones in the metric of the masses (the least
     // kinetic energy of the change) at which no constraint a . (v_i - v_j) <= b is violated (j < 0:
@@ -280,28 +397,32 @@ namespace Collision {
       const int nbodies = static_cast<int>(bodies.size());
       const int ncontacts = static_cast<int>(contacts.size());
 
-      // levels: bodies joined by near-horizontal contacts, ordered by their lowest height
+      // levels: bodies joined by near-horizontal contacts, in the order of support
       std::vector<int> parent = join_bodies(nbodies, contacts, [&](const SolverContact &c) {
         return std::fabs(c.contact.normal.dot(up)) < kLateralContact;
       });
-      std::vector<int> level_of(nbodies, -1), level_root;
-      std::vector<double> level_height;
-      for (int b = 0; b < nbodies; b++) {
-        const int r = find_root(parent, b);
-        if (level_of[r] < 0) {
-          level_of[r] = static_cast<int>(level_root.size());
-          level_root.push_back(r);
-          level_height.push_back(heights[b]);
+      Levels levels = make_levels(parent, heights);
+      // Levels that hold each other up through a cycle of contacts are one level: the strongly
+      // connected components of the support graph
+      {
+        const std::vector<int> component =
+            strong_components(support_edges(levels, contacts, up));
+        std::vector<int> first(levels.root.size(), -1);
+        for (std::size_t l = 0; l < levels.root.size(); l++) {
+          int &f = first[component[l]];
+          if (f < 0) {
+            f = static_cast<int>(l);
+            continue;
+          }
+          const int r1 = find_root(parent, levels.root[f]), r2 = find_root(parent, levels.root[l]);
+          if (r1 != r2) parent[std::max(r1, r2)] = std::min(r1, r2);
         }
-        level_of[b] = level_of[r];
-        level_height[level_of[b]] = std::min(level_height[level_of[b]], heights[b]);
+        levels = make_levels(parent, heights);
       }
+      const std::vector<int> &level_of = levels.of, &level_root = levels.root;
       const int nlevels = static_cast<int>(level_root.size());
-      std::vector<int> order(nlevels), rank(nlevels);
-      for (int l = 0; l < nlevels; l++) order[l] = l;
-      std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-        return level_height[a] < level_height[b];
-      });
+      const std::vector<int> order = support_order(levels, support_edges(levels, contacts, up));
+      std::vector<int> rank(nlevels);
       for (int r = 0; r < nlevels; r++) rank[order[r]] = r;
 
       // each contact belongs to the later of the levels of its bodies (walls come first)

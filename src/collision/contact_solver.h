@@ -115,10 +115,15 @@ namespace Collision {
   // shock propagation, with frictionless plastic impacts.
   // Supported stacks (a bed resting on a floor under gravity) make these passes converge slowly: the
   // weight has to travel down the contact network one pass at a time. The shock-propagation pass
-  // (Guendelman, Bridson & Fedkiw 2003, SIGGRAPH, Sec. 6) takes the bodies in levels from the lowest
-  // up; each level is resolved against the walls and the levels below it, which are held fixed
-  // (infinite mass) and so stay resolved, with plastic impacts (e = 0). Bodies side by side (joined by
-  // contacts within 30 degrees of horizontal) form one level; a level still approaching after
+  // (Guendelman, Bridson & Fedkiw 2003, SIGGRAPH, Sec. 6) takes the bodies in levels in the order of
+  // support; each level is resolved against the walls and the levels it rests on, which are held
+  // fixed (infinite mass) and so stay resolved, with plastic impacts (e = 0). Bodies side by side
+  // (joined by contacts within 30 degrees of horizontal) form one level; a contact steeper than
+  // that holds the level of its upper body on the level of its lower one, and the levels are taken
+  // in a topological order of that support graph (of the levels free to go, the lowest first),
+  // levels that hold each other up through a cycle (its strongly connected components) merged
+  // into one. (By the lowest height alone, a level reaching down beside another would come before
+  // the one it rests on and, held fixed, press it into its supports.) A level still approaching after
   // shock_sweeps passes gets the velocities nearest to its own (in the metric of the masses) at
   // which no contact approaches, by an exact active-set projection started from the level moved
   // as one body (the frictionless plastic limit; spins kept). A level of more than 64 bodies, or

@@ -243,6 +243,68 @@ TEST(ContactSolver, ShockPropagationHoldsAPyramidUnderGravity)
   }
 }
 
+TEST(ContactSolver, ShockPropagationTakesALevelAfterTheLevelItRestsOn)
+{
+  // Sphere 0 on the floor carries sphere 1; from sphere 1 a chain of near-horizontal contacts
+  // (|n . up| < 0.5: one level) runs down to a small sphere 4 on the floor, lower than sphere 0.
+  // The chain's level rests on sphere 0's, so it must be resolved after it although its lowest
+  // body is lower: resolved first and held fixed, its sphere 1 (still falling: sphere 0 is not
+  // its support in that level) would press sphere 0 into the floor, which no velocity of sphere 0
+  // meets (the cubic array of bench/bed_profile.py, where this left contacts approaching for
+  // all 50 rounds of a step). Every sphere falling at g dt: after one solve no contact may
+  // approach.
+  const double g = 9.81, dt = 1e-3;
+  const std::vector<double> r = {0.5, 0.5, 0.5, 0.5, 0.25};
+  std::vector<Vec3> x(5);
+  x[0] = Vec3(0, 0, 0.5);
+  x[1] = Vec3(0, 0, 1.5);
+  // each link of the chain dropping by less than half its length
+  auto link = [&](int from, int to, double drop) {
+    const double length = r[from] + r[to];
+    x[to] = x[from] + Vec3(std::sqrt(length * length - drop * drop), 0, -drop);
+  };
+  link(1, 2, 0.45);
+  link(2, 3, 0.49);
+  link(3, 4, x[3].z() - r[4]);    // down to the floor
+  ASSERT_LT(std::fabs(x[4].z() - x[3].z()) / (r[3] + r[4]), 0.5);
+  ASSERT_GT(x[3].z() - r[3], 0.0);    // sphere 3 clear of the floor
+  ASSERT_LT(x[4].z(), x[0].z());
+  ImpactModel wet;
+  wet.law = RestitutionLaw::linear(10.0);
+  wet.mu = 1.0;
+  for (double f : {0.0, 0.3}) {
+    std::vector<Body> bodies;
+    std::vector<double> heights;
+    for (int i = 0; i < 5; i++) {
+      bodies.push_back(Body::sphere(Vec3(0, 0, -g * dt), Vec3::Zero(), 1.0, r[i]));
+      heights.push_back(x[i].z());
+    }
+    std::vector<SolverContact> contacts = {
+        floor_contact(0, x[0], r[0], 0.9, f, wet),
+        pair_contact(0, 1, x[0], x[1], r[0], r[1], 0.9, f, wet),
+        pair_contact(1, 2, x[1], x[2], r[1], r[2], 0.9, f, wet),
+        pair_contact(2, 3, x[2], x[3], r[2], r[3], 0.9, f, wet),
+        pair_contact(3, 4, x[3], x[4], r[3], r[4], 0.9, f, wet),
+        floor_contact(4, x[4], r[4], 0.9, f, wet)};
+    for (const SolverContact &c : contacts) ASSERT_NEAR(c.gap, 0.0, 1e-12);
+    SolverOptions options;
+    options.dt = dt;
+    options.max_sweeps = 50;
+    options.heights = &heights;
+    options.resting_velocity = 4 * g * dt;
+    const SolveResult res = resolve_contacts(bodies, contacts, options);
+    EXPECT_TRUE(res.converged()) << "f = " << f;
+    for (const SolverContact &c : contacts) {
+      const Body &b2 = c.body2 >= 0 ? bodies[c.body2] : c.wall;
+      const double c0 =
+          contact_velocity(bodies[c.body1], b2, c.contact.normal).dot(c.contact.normal);
+      EXPECT_LE(c0, kRestingVelocityTolerance * g * dt)
+          << "contact " << c.body1 << "-" << c.body2 << ", f = " << f;
+    }
+    EXPECT_GE(res.energy_dissipated, 0.0);
+  }
+}
+
 TEST(ContactSolver, RestingPyramidInABoxDoesNotSpin)
 {
   // a square pyramid of 5 spheres in a box that fits the base (4 spheres touching each other, the
