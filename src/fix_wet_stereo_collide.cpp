@@ -44,6 +44,9 @@ enum ContactField {
   C_FRIC,
   C_MODEL,
   C_APPROACH,
+  C_WARMX,
+  C_WARMY,
+  C_WARMZ,
   C_SIZE
 };
 enum BodyField { B_TAG, B_VX, B_VY, B_VZ, B_WX, B_WY, B_WZ, B_INVM, B_RAD, B_HEIGHT, B_SIZE };
@@ -93,8 +96,13 @@ FixWetStereoCollide::FixWetStereoCollide(LAMMPS *lmp, int narg, char **arg) :
   global_freq = 1;
   extvector = 0;
   restart_global = 1;
+  restart_peratom = 1;
+  create_attribute = 1;    // set_arrays for atoms created during a run (fix pour, deposit)
   comm_forward = 9;
   for (double &s : step_) s = 0.0;
+  grow_arrays(atom->nmax);
+  atom->add_callback(0);    // Atom::GROW
+  atom->add_callback(1);    // Atom::RESTART
 }
 
 FixWetStereoCollide::~FixWetStereoCollide()
@@ -102,6 +110,8 @@ FixWetStereoCollide::~FixWetStereoCollide()
   memory->destroy(vdrift_);
   memory->destroy(wdrift_);
   memory->destroy(afluid_);
+  atom->delete_callback(id, 0);
+  atom->delete_callback(id, 1);
 }
 
 void FixWetStereoCollide::ensure(LAMMPS *lmp)
@@ -218,7 +228,11 @@ void FixWetStereoCollide::setup(int /*vflag*/)
   iterations_ = iterations > 0 ? iterations : WetStereoSettings::kDefaultIterations;
   track_approach_ = false;
   for (const auto &m : models_) track_approach_ |= m.approach_gap != 0.0;
-  if (!track_approach_) approach_.clear();
+  if (!track_approach_)
+    for (int i = 0; i < atom->nlocal; i++) {
+      for (History &h : history_[i]) h.has_approach = false;
+      prune_history(i);
+    }
   // the velocity jumps are kept only for a fluid that takes them every lattice step: without one
   // the map would hold an entry for every sphere that ever had an impulse, for the whole run
   const int ifluid = host::find_fix_by_style_prefix(lmp, "lb/ibm");
@@ -227,7 +241,11 @@ void FixWetStereoCollide::setup(int /*vflag*/)
   bool window = false;
   for (const auto &m : models_) window |= m.rebound > 0.0;
   ifluid_ = window ? ifluid : -1;
-  if (ifluid_ < 0) rebound_.clear();
+  if (ifluid_ < 0)
+    for (int i = 0; i < atom->nlocal; i++) {
+      for (History &h : history_[i]) h.has_window = false;
+      prune_history(i);
+    }
   if (comm->me == 0) {
     auto describe = [](const WETLB::Collision::ImpactModel &m) {
       return host::format("restitution {}, mu = {}, detection gap = {}", m.law.describe(), m.mu,
@@ -261,7 +279,7 @@ void FixWetStereoCollide::end_of_step()
   resolve(false, update->ntimestep);
 }
 
-void FixWetStereoCollide::grow_arrays()
+void FixWetStereoCollide::grow_drift_arrays()
 {
   if (atom->nmax > nmax_) {
     nmax_ = atom->nmax;
@@ -371,14 +389,15 @@ int FixWetStereoCollide::find_contacts(double near_margin, std::vector<double> &
     active += needs;
     if (!needs && gap >= gap_threshold + near_margin) return;
     const double tag1 = static_cast<double>(tag[i]);
-    const auto found = approach_.find({tag1, key2});
-    const double approach = found == approach_.end() ? 0.0 : found->second;
+    const History *h = find_history(i, key2);
+    const double approach = h && h->has_approach ? h->approach : 0.0;
+    const std::array<double, 3> warm = h && h->has_warm ? h->warm : std::array<double, 3>{};
     const FixWallWetStereo *wall = j >= 0 ? nullptr : walls_[model - 1];
     const double e_dry = wall ? wall->e_dry() : pair_->e_dry(type[i], type[j]);
     const double friction = wall ? wall->friction() : pair_->friction(type[i], type[j]);
-    const double rec[C_SIZE] = {tag1,    key2,  n.x(), n.y(),    n.z(),
-                                gap,     rstar, e_dry, friction, static_cast<double>(model),
-                                approach};
+    const double rec[C_SIZE] = {tag1,     key2,  n.x(),   n.y(),    n.z(),
+                                gap,      rstar, e_dry,   friction, static_cast<double>(model),
+                                approach, warm[0], warm[1], warm[2]};
     contacts.insert(contacts.end(), rec, rec + C_SIZE);
     push_body(i);
     if (j >= 0) push_body(j);
@@ -407,33 +426,38 @@ double FixWetStereoCollide::approach_gap(const WETLB::Collision::ImpactModel &mo
   return model.approach_gap < 0.0 ? -model.approach_gap * std::min(r1, r2) : model.approach_gap;
 }
 
-// Follow the normal approach velocity of the pairs within their approach gap (see approach_): every
-// rank reports the pairs of its atoms (the candidates of find_contacts, from the drift velocities
-// before this step's impulses), and every rank keeps the velocity a pair had when it first came
-// within the gap approaching; pairs no longer reported (separated beyond the gap) are forgotten.
+// Follow the normal approach velocity of the pairs within their approach gap (History): the owner
+// of each pair's atom 1 sees it among the candidates of find_contacts (from the drift velocities
+// before this step's impulses) and keeps the velocity the pair had when it first came within the
+// gap approaching; a pair no longer seen there (separated beyond the gap) is forgotten.
 void FixWetStereoCollide::track_approaches()
 {
   double *radius = atom->radius;
-  tagint *tag = atom->tag;
-  std::vector<double> mine, all;
+  const int nlocal = atom->nlocal;
+  std::vector<std::vector<char>> seen(nlocal);
+  for (int i = 0; i < nlocal; i++) seen[i].assign(history_[i].size(), 0);
+  std::vector<std::pair<int, std::pair<double, double>>> fresh;    // atom 1, (key, velocity)
   for_each_contact([&](int i, int j, double key2, const Vec3 &n, double gap, int model) {
     if (models_[model].approach_gap == 0.0 ||
         gap >= approach_gap(models_[model], radius[i], j >= 0 ? radius[j] : radius[i]))
       return;
-    const double rec[3] = {static_cast<double>(tag[i]), key2, approach_velocity(i, j, n)};
-    mine.insert(mine.end(), rec, rec + 3);
+    for (std::size_t e = 0; e < history_[i].size(); e++)
+      if (history_[i][e].key2 == key2 && history_[i][e].has_approach) {
+        seen[i][e] = 1;
+        return;
+      }
+    const double velocity = approach_velocity(i, j, n);
+    if (velocity > 0.0) fresh.push_back({i, {key2, velocity}});
   });
-  allgather(world, comm->nprocs, mine, all);
-  std::map<std::pair<double, double>, double> next;
-  for (std::size_t r = 0; r < all.size(); r += 3) {
-    const std::pair<double, double> key(all[r], all[r + 1]);
-    const auto found = approach_.find(key);
-    if (found != approach_.end())
-      next.emplace(key, found->second);
-    else if (all[r + 2] > 0.0)
-      next.emplace(key, all[r + 2]);
+  for (int i = 0; i < nlocal; i++)
+    for (std::size_t e = 0; e < history_[i].size(); e++)
+      if (!seen[i][e]) history_[i][e].has_approach = false;
+  for (const auto &f : fresh) {
+    History &h = history(f.first, f.second.first);
+    h.has_approach = true;
+    h.approach = f.second.second;
   }
-  approach_.swap(next);
+  for (int i = 0; i < nlocal; i++) prune_history(i);
 }
 
 // the fluid's acceleration of each local atom in this step, from fix lb/ibm's "fluid_force"
@@ -455,18 +479,20 @@ void FixWetStereoCollide::fluid_accelerations()
 
 // The rebound window (see WETLB::Collision::rebound_impulse): every pair within its window gets the
 // impulse along n that undoes the normal part of this step's fluid acceleration of the pair. The
-// owner of atom 1 reports each such pair (gap, n, impulse, separation speed, inverse masses); every
-// rank applies the reports in the order of (atom ID, key) to the drift velocities of its atoms and
-// keeps the velocity jumps for the fluid (every rank holds them all). A window ends when the gap
-// reaches its end, the pair stops separating, or it is no longer a candidate contact.
-void FixWetStereoCollide::rebound_window()
+// owner of atom 1, which keeps the window (History), reports each such pair (gap, the gap at which
+// the window ends, n, impulse, separation speed, inverse masses); every rank applies the reports in
+// the order of (atom ID, key) to the drift velocities of its atoms and keeps the velocity jumps for
+// the fluid (every rank holds them all). A window ends when the gap reaches its end, the pair stops
+// separating, or it is no longer a candidate contact. any_window: whether any rank has a window.
+void FixWetStereoCollide::rebound_window(bool any_window)
 {
-  if (rebound_.empty()) return;
+  if (!any_window) return;
   enum {
     R_TAG1,
     R_KEY2,
     R_TAG2,
     R_GAP,
+    R_END,
     R_NX,
     R_NY,
     R_NZ,
@@ -479,17 +505,24 @@ void FixWetStereoCollide::rebound_window()
   const double dt = update->dt;
   double *rmass = atom->rmass;
   tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  std::vector<std::vector<char>> reported(nlocal);
+  for (int i = 0; i < nlocal; i++) reported[i].assign(history_[i].size(), 0);
   std::vector<double> mine, all;
   for_each_contact([&](int i, int j, double key2, const Vec3 &n, double gap, int) {
-    const double tag1 = static_cast<double>(tag[i]);
-    if (rebound_.find({tag1, key2}) == rebound_.end()) return;
+    std::size_t e = 0;
+    while (e < history_[i].size() && !(history_[i][e].key2 == key2 && history_[i][e].has_window))
+      e++;
+    if (e == history_[i].size()) return;
+    reported[i][e] = 1;
     const double inv1 = 1.0 / rmass[i], inv2 = j >= 0 ? 1.0 / rmass[j] : 0.0;
     const Vec3 a1(afluid_[i][0], afluid_[i][1], afluid_[i][2]);
     const Vec3 a2 = j >= 0 ? Vec3(afluid_[j][0], afluid_[j][1], afluid_[j][2]) : Vec3::Zero();
-    const double rec[R_SIZE] = {tag1,
+    const double rec[R_SIZE] = {static_cast<double>(tag[i]),
                                 key2,
                                 j >= 0 ? static_cast<double>(tag[j]) : 0.0,
                                 gap,
+                                history_[i][e].window_end,
                                 n.x(),
                                 n.y(),
                                 n.z(),
@@ -499,19 +532,23 @@ void FixWetStereoCollide::rebound_window()
                                 inv2};
     mine.insert(mine.end(), rec, rec + R_SIZE);
   });
+  // a window whose pair is no longer a candidate ends
+  for (int i = 0; i < nlocal; i++)
+    for (std::size_t e = 0; e < history_[i].size(); e++)
+      if (!reported[i][e]) history_[i][e].has_window = false;
   allgather(world, comm->nprocs, mine, all);
   std::map<std::pair<double, double>, const double *> reports;
   for (std::size_t r = 0; r < all.size(); r += R_SIZE)
     reports.emplace(std::make_pair(all[r + R_TAG1], all[r + R_KEY2]), &all[r]);
   std::unordered_map<tagint, int> owned;
-  for (int i = 0; i < atom->nlocal; i++) owned[tag[i]] = i;
-  std::map<std::pair<double, double>, double> next;
-  for (const auto &entry : rebound_) {
-    const auto found = reports.find(entry.first);
-    if (found == reports.end()) continue;
-    const double *r = found->second;
-    if (r[R_GAP] >= entry.second || !(r[R_SEPARATION] > 0.0)) continue;
-    next.emplace(entry.first, entry.second);
+  for (int i = 0; i < nlocal; i++) owned[tag[i]] = i;
+  for (const auto &entry : reports) {
+    const double *r = entry.second;
+    if (r[R_GAP] >= r[R_END] || !(r[R_SEPARATION] > 0.0)) {
+      const auto it = owned.find(static_cast<tagint>(r[R_TAG1]));
+      if (it != owned.end()) history(it->second, r[R_KEY2]).has_window = false;
+      continue;
+    }
     const double p = r[R_IMPULSE];
     if (p == 0.0) continue;
     const Vec3 n(r[R_NX], r[R_NY], r[R_NZ]);
@@ -529,7 +566,7 @@ void FixWetStereoCollide::rebound_window()
     give(r[R_TAG1], -r[R_INVM1]);
     if (r[R_TAG2] > 0.0) give(r[R_TAG2], r[R_INVM2]);
   }
-  rebound_.swap(next);
+  for (int i = 0; i < nlocal; i++) prune_history(i);
 }
 
 // After a round of impacts: a rebounding impact (the law gave e > 0, not a plastic impact of shock
@@ -538,17 +575,22 @@ void FixWetStereoCollide::rebound_window()
 void FixWetStereoCollide::open_rebound_windows(
     const std::vector<double> &contacts, const std::vector<int> &order,
     const std::vector<double> &bodies, const std::map<tagint, int> &index,
-    const std::vector<WETLB::Collision::ResolvedImpact> &impacts)
+    const std::vector<WETLB::Collision::ResolvedImpact> &impacts,
+    const std::unordered_map<tagint, int> &owned)
 {
   if (ifluid_ < 0) return;
   for (const auto &impact : impacts) {
     const double *r = &contacts[order[impact.contact] * C_SIZE];
     const double rise = models_[static_cast<int>(r[C_MODEL])].rebound;
     if (impact.shock || !(impact.impact.restitution > 0.0) || !(rise > 0.0)) continue;
+    const auto it = owned.find(static_cast<tagint>(r[C_TAG1]));
+    if (it == owned.end()) continue;    // kept by the owner of atom 1
     double radius = bodies[index.at(static_cast<tagint>(r[C_TAG1])) + B_RAD];
     if (r[C_KEY2] > 0.0)
       radius = std::min(radius, bodies[index.at(static_cast<tagint>(r[C_KEY2])) + B_RAD]);
-    rebound_[{r[C_TAG1], r[C_KEY2]}] = r[C_GAP] + rise * 2.0 * radius;
+    History &h = history(it->second, r[C_KEY2]);
+    h.has_window = true;
+    h.window_end = r[C_GAP] + rise * 2.0 * radius;
   }
 }
 
@@ -560,7 +602,7 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
   sphere_impacts_.assign(atom->nlocal, 0);
   if (!pair_ && walls_.empty()) return;
 
-  grow_arrays();
+  grow_drift_arrays();
   const int nlocal = atom->nlocal;
   double **v = atom->v;
   double **omega = atom->omega;
@@ -586,10 +628,6 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
                            wdrift_[i][2] * wdrift_[i][2]);
     vmax_local = MAX(vmax_local, vi + radius[i] * wi);
   }
-  MPI_Allreduce(&vmax_local, &vmax, 1, MPI_DOUBLE, MPI_MAX, world);
-  const double near_margin = kNearMargin * update->dt * vmax;
-  // one resting tolerance for the whole step, in detection and resolution alike
-  velocity_tolerance_ = WETLB::Collision::kRestingVelocityTolerance * vmax;
 
   // "up" for shock propagation: against the largest component of the mean acceleration (gravity);
   // an axis, not a direction, so that the order of heights is exact on any number of ranks
@@ -602,12 +640,25 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
   }
   // and the spheres against the radius the pair style's neighbor cutoff covers (fix adapt of
   // the diameter, an inserting fix with larger spheres than it announced): the ratio's maximum
-  double most[2] = {acc_local[3], 0.0}, most_all[2];
+  // and whether any rank keeps a rebound window
+  double most[4] = {acc_local[3], 0.0, 0.0, vmax_local}, most_all[4];
   if (pair_)
     for (int i = 0; i < nlocal; i++)
       most[1] = MAX(most[1], radius[i] / pair_->max_radius(atom->type[i]));
+  if (ifluid_ >= 0)
+    for (int i = 0; i < nlocal; i++)
+      for (const History &h : history_[i]) most[2] = MAX(most[2], h.has_window ? 1.0 : 0.0);
   MPI_Allreduce(acc_local, acc, 3, MPI_DOUBLE, MPI_SUM, world);
-  MPI_Allreduce(most, most_all, 2, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(most, most_all, 4, MPI_DOUBLE, MPI_MAX, world);
+  const bool any_window = most_all[2] > 0.0;
+  vmax = most_all[3];
+  // The scale of the step's speeds: the fastest surface speed, or what the forces add in a step if
+  // that is more (a bed at rest at the start of a run that continues the last: its impulses are in
+  // the velocities, and relative to their round-off every contact would approach). One resting
+  // tolerance for the whole step, in detection and resolution alike.
+  const double scale = std::max(vmax, update->dt * force->ftm2v * most_all[0]);
+  const double near_margin = kNearMargin * update->dt * scale;
+  velocity_tolerance_ = WETLB::Collision::kRestingVelocityTolerance * scale;
   acc[3] = most_all[0];
   if (most_all[1] > 1.0)
     host::all(error, FLERR,
@@ -628,17 +679,17 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
   }
 
   fluid_accelerations();
-  if (track_approach_ || !rebound_.empty()) host::forward_comm(lmp, this);
+  if (track_approach_ || any_window) host::forward_comm(lmp, this);
   if (track_approach_) track_approaches();
   // the windows take each step's fluid force once: not again at the start of a run, whose step
   // the end of the last one (or the run before a restart file) has already seen
-  if (!check_overlap) rebound_window();
+  if (!check_overlap) rebound_window(any_window);
 
-  std::unordered_map<tagint, int> owned;    // atom ID -> local index, built when first needed
+  std::unordered_map<tagint, int> owned;    // atom ID -> local index
+  for (int i = 0; i < nlocal; i++) owned[tag[i]] = i;
   std::vector<double> my_contacts, my_bodies, all_contacts, all_bodies;
   double max_overlap = -INFINITY;
 
-  std::map<std::pair<double, double>, std::array<double, 3>> warm_next;
   for (int round = 1;; round++) {
     host::forward_comm(lmp, this);
     my_contacts.clear();
@@ -667,6 +718,12 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
     }
     int ntotal = 0;
     MPI_Allreduce(&nfound, &ntotal, 1, MPI_INT, MPI_SUM, world);
+    // the resting impulses of the last step are in the contact records now; this step's replace
+    // them. At the start of a run that continues the last one (the impulses of its last step are
+    // in the velocities: nothing to resolve) they stay for its first step, as in one long run.
+    if (round == 1 && (ntotal > 0 || !check_overlap))
+      for (int i = 0; i < nlocal; i++)
+        for (History &h : history_[i]) h.has_warm = false;
     if (ntotal == 0) break;
     if (round > iterations_) {
       step_[UNRESOLVED_STEP] += ntotal;
@@ -718,11 +775,7 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
       sc.gap = r[C_GAP];
       sc.model = models_[static_cast<int>(r[C_MODEL])];
       sc.approach_velocity = r[C_APPROACH];
-      if (round == 1) {
-        const auto warm = warm_.find({r[C_TAG1], r[C_KEY2]});
-        if (warm != warm_.end())
-          sc.warm_impulse = Vec3(warm->second[0], warm->second[1], warm->second[2]);
-      }
+      if (round == 1) sc.warm_impulse = Vec3(r[C_WARMX], r[C_WARMY], r[C_WARMZ]);
     }
 
     WETLB::Collision::SolverOptions options;
@@ -737,22 +790,27 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
     step_[SHOCK_STEP] += result.shock_propagation;
     step_[ENERGY_STEP] += result.energy_dissipated * force->mvv2e;
     step_[SWEEPS_STEP] += result.sweeps + result.resting_sweeps;
+    // the resting impulses of this step, summed over its rounds, kept by the owner of atom 1
     for (std::size_t c = 0; c < result.resting_impulse.size(); c++) {
       const Vec3 &p = result.resting_impulse[c];
       if (p.isZero(0.0)) continue;
       const double *r = &all_contacts[order[c] * C_SIZE];
-      std::array<double, 3> &w = warm_next[{r[C_TAG1], r[C_KEY2]}];
-      for (int d = 0; d < 3; d++) w[d] += p[d];
+      const auto it = owned.find(static_cast<tagint>(r[C_TAG1]));
+      if (it == owned.end()) continue;
+      History &h = history(it->second, r[C_KEY2]);
+      if (!h.has_warm) h.warm = {0.0, 0.0, 0.0};
+      h.has_warm = true;
+      for (int d = 0; d < 3; d++) h.warm[d] += p[d];
     }
-    open_rebound_windows(all_contacts, order, all_bodies, index, result.impacts);
-
-    if (owned.empty())
-      for (int i = 0; i < nlocal; i++) owned[tag[i]] = i;
+    open_rebound_windows(all_contacts, order, all_bodies, index, result.impacts, owned);
 
     // a pair that had its impact approaches anew from the velocity it has then
     for (const auto &impact : result.impacts) {
       const double *r = &all_contacts[order[impact.contact] * C_SIZE];
-      approach_.erase({r[C_TAG1], r[C_KEY2]});
+      const auto it = owned.find(static_cast<tagint>(r[C_TAG1]));
+      if (it == owned.end()) continue;
+      History &h = history(it->second, r[C_KEY2]);
+      h.has_approach = false;
     }
     for (const auto &impact : result.impacts) {
       const double *r = &all_contacts[order[impact.contact] * C_SIZE];
@@ -792,7 +850,12 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
     if (result.impacts.empty()) break;    // only resting contacts within tolerance were left
   }
 
-  warm_.swap(warm_next);
+  int most_entries = 0;
+  for (int i = 0; i < nlocal; i++) {
+    prune_history(i);
+    most_entries = std::max(most_entries, static_cast<int>(history_[i].size()));
+  }
+  host::exchange_size(this, 1 + kHistoryValues * most_entries);
 
   // the impulses change v and omega by as much as they changed the drift velocities
   for (int i = 0; i < nlocal; i++)
@@ -840,72 +903,177 @@ double FixWetStereoCollide::compute_vector(int n)
   }
 }
 
-// kRestartLayout (files written before it start with the impact total, >= 0, and have no resting
-// impulses), the totals, then the approach velocities: count, (atom ID, key, velocity) each; the
-// open rebound windows: count, (atom ID, key, gap at which it ends) each; the resting impulses of
-// the last step: count, (atom ID, key, impulse x, y, z) each
-static constexpr double kRestartLayout = -2.0;
+// The global restart data: kRestartLayout, then the totals. The contact history is saved with the
+// atoms (pack_restart). Files of earlier layouts held it here, every rank's: the totals (the first
+// of them >= 0: no layout value), then the approach velocities: count, (atom ID, key, velocity)
+// each; the open rebound windows: count, (atom ID, key, gap at which it ends) each; and with
+// layout -2 the resting impulses of the last step: count, (atom ID, key, impulse x, y, z) each.
+static constexpr double kRestartLayout = -3.0;
 
 void FixWetStereoCollide::write_restart(FILE *fp)
 {
-  std::vector<double> list = {kRestartLayout,
-                              impacts_total_,
-                              energy_total_,
-                              unresolved_total_,
-                              max_overlap_total_,
-                              shock_total_,
-                              static_cast<double>(approach_.size())};
-  for (const auto &entry : approach_) {
-    list.push_back(entry.first.first);
-    list.push_back(entry.first.second);
-    list.push_back(entry.second);
-  }
-  list.push_back(static_cast<double>(rebound_.size()));
-  for (const auto &entry : rebound_) {
-    list.push_back(entry.first.first);
-    list.push_back(entry.first.second);
-    list.push_back(entry.second);
-  }
-  list.push_back(static_cast<double>(warm_.size()));
-  for (const auto &entry : warm_) {
-    list.push_back(entry.first.first);
-    list.push_back(entry.first.second);
-    for (int d = 0; d < 3; d++) list.push_back(entry.second[d]);
-  }
+  const double list[] = {kRestartLayout, impacts_total_,     energy_total_,
+                         unresolved_total_, max_overlap_total_, shock_total_};
   if (comm->me == 0) {
-    int size = static_cast<int>(list.size() * sizeof(double));
+    int size = static_cast<int>(sizeof(list));
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list.data(), sizeof(double), list.size(), fp);
+    fwrite(list, sizeof(double), sizeof(list) / sizeof(double), fp);
   }
 }
 
 void FixWetStereoCollide::restart(char *buf)
 {
   const auto *list = reinterpret_cast<const double *>(buf);
-  const bool with_resting = list[0] == kRestartLayout;
-  if (with_resting) list++;
+  const double layout = list[0] < 0.0 ? list[0] : 0.0;
+  if (layout < 0.0) list++;
   impacts_total_ = list[0];
   energy_total_ = list[1];
   unresolved_total_ = list[2];
   max_overlap_total_ = list[3];
   shock_total_ = list[4];
-  approach_.clear();
+  if (layout == kRestartLayout) return;
+  // an earlier layout: each entry goes to the history of its atom 1, where this rank owns it
+  std::unordered_map<tagint, int> owned;
+  for (int i = 0; i < atom->nlocal; i++) owned[atom->tag[i]] = i;
+  auto entry = [&](double tag1, double key2) -> History * {
+    const auto it = owned.find(static_cast<tagint>(tag1));
+    return it == owned.end() ? nullptr : &history(it->second, key2);
+  };
   const auto count = static_cast<std::size_t>(list[5]);
   for (std::size_t k = 0; k < count; k++)
-    approach_[{list[6 + 3 * k], list[7 + 3 * k]}] = list[8 + 3 * k];
-  rebound_.clear();
+    if (History *h = entry(list[6 + 3 * k], list[7 + 3 * k])) {
+      h->has_approach = true;
+      h->approach = list[8 + 3 * k];
+    }
   const double *windows = list + 6 + 3 * count;
   const auto nwindows = static_cast<std::size_t>(windows[0]);
   for (std::size_t k = 0; k < nwindows; k++)
-    rebound_[{windows[1 + 3 * k], windows[2 + 3 * k]}] = windows[3 + 3 * k];
-  warm_.clear();
-  if (!with_resting) return;
+    if (History *h = entry(windows[1 + 3 * k], windows[2 + 3 * k])) {
+      h->has_window = true;
+      h->window_end = windows[3 + 3 * k];
+    }
+  if (layout != -2.0) return;
   const double *resting = windows + 1 + 3 * nwindows;
   const auto nresting = static_cast<std::size_t>(resting[0]);
   for (std::size_t k = 0; k < nresting; k++) {
     const double *e = resting + 1 + 5 * k;
-    warm_[{e[0], e[1]}] = {e[2], e[3], e[4]};
+    if (History *h = entry(e[0], e[1])) {
+      h->has_warm = true;
+      h->warm = {e[2], e[3], e[4]};
+    }
   }
+}
+
+// ---- the contact history, per atom (History)
+
+const FixWetStereoCollide::History *FixWetStereoCollide::find_history(int i, double key2) const
+{
+  for (const History &h : history_[i])
+    if (h.key2 == key2) return &h;
+  return nullptr;
+}
+
+FixWetStereoCollide::History &FixWetStereoCollide::history(int i, double key2)
+{
+  for (History &h : history_[i])
+    if (h.key2 == key2) return h;
+  history_[i].emplace_back();
+  history_[i].back().key2 = key2;
+  return history_[i].back();
+}
+
+void FixWetStereoCollide::prune_history(int i)
+{
+  auto &list = history_[i];
+  list.erase(std::remove_if(list.begin(), list.end(), [](const History &h) { return h.empty(); }),
+             list.end());
+}
+
+// count, then kHistoryValues per entry: key, flags (1 approach, 2 window, 4 warm), approach,
+// window end, warm impulse
+int FixWetStereoCollide::pack_history(int i, double *buf) const
+{
+  int m = 0;
+  buf[m++] = static_cast<double>(history_[i].size());
+  for (const History &h : history_[i]) {
+    buf[m++] = h.key2;
+    buf[m++] = (h.has_approach ? 1 : 0) + (h.has_window ? 2 : 0) + (h.has_warm ? 4 : 0);
+    buf[m++] = h.approach;
+    buf[m++] = h.window_end;
+    for (int d = 0; d < 3; d++) buf[m++] = h.warm[d];
+  }
+  return m;
+}
+
+int FixWetStereoCollide::unpack_history(int i, const double *buf)
+{
+  int m = 0;
+  const int n = static_cast<int>(buf[m++]);
+  history_[i].assign(n, History());
+  for (History &h : history_[i]) {
+    h.key2 = buf[m++];
+    const int flags = static_cast<int>(buf[m++]);
+    h.has_approach = flags & 1;
+    h.has_window = flags & 2;
+    h.has_warm = flags & 4;
+    h.approach = buf[m++];
+    h.window_end = buf[m++];
+    for (int d = 0; d < 3; d++) h.warm[d] = buf[m++];
+  }
+  return m;
+}
+
+void FixWetStereoCollide::grow_arrays(int nmax)
+{
+  history_.resize(nmax);
+}
+
+void FixWetStereoCollide::copy_arrays(int i, int j, int /*delflag*/)
+{
+  history_[j] = history_[i];
+}
+
+void FixWetStereoCollide::set_arrays(int i)
+{
+  history_[i].clear();
+}
+
+int FixWetStereoCollide::pack_exchange(int i, double *buf)
+{
+  return pack_history(i, buf);
+}
+
+int FixWetStereoCollide::unpack_exchange(int nlocal, double *buf)
+{
+  return unpack_history(nlocal, buf);
+}
+
+int FixWetStereoCollide::pack_restart(int i, double *buf)
+{
+  buf[0] = 1 + pack_history(i, buf + 1);
+  return static_cast<int>(buf[0]);
+}
+
+void FixWetStereoCollide::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
+  unpack_history(nlocal, &extra[nlocal][m + 1]);
+}
+
+int FixWetStereoCollide::size_restart(int nlocal)
+{
+  return 2 + kHistoryValues * static_cast<int>(history_[nlocal].size());
+}
+
+// the largest size_restart of any atom on any rank (called on every rank by write_restart)
+int FixWetStereoCollide::maxsize_restart()
+{
+  int most = 2, most_all = 2;
+  for (int i = 0; i < atom->nlocal; i++) most = std::max(most, size_restart(i));
+  MPI_Allreduce(&most, &most_all, 1, MPI_INT, MPI_MAX, world);
+  return most_all;
 }
 
 int FixWetStereoCollide::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/,
@@ -935,7 +1103,10 @@ double FixWetStereoCollide::memory_usage()
 {
   // a map node: the key and value beside the tree's three pointers and colour
   constexpr double kJumpNode = sizeof(tagint) + sizeof(std::array<double, 6>) + 4 * sizeof(void *);
-  return 9.0 * nmax_ * sizeof(double) + kJumpNode * static_cast<double>(impulse_jumps.size());
+  double history = static_cast<double>(history_.capacity()) * sizeof(std::vector<History>);
+  for (const auto &list : history_) history += static_cast<double>(list.capacity()) * sizeof(History);
+  return 9.0 * nmax_ * sizeof(double) + kJumpNode * static_cast<double>(impulse_jumps.size()) +
+      history;
 }
 
 // "impulse_jumps": &impulse_jumps, a std::map<tagint, std::array<double, 6>> (dim 0), for fix

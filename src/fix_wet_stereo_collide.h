@@ -16,6 +16,7 @@ FixStyle(WET_STEREO_COLLIDE,FixWetStereoCollide);
 
 #include <array>
 #include <map>
+#include <unordered_map>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -71,6 +72,15 @@ class FixWetStereoCollide : public WetHostFix {
   void unpack_forward_comm(int, int, double *) override;
   double memory_usage() override;
   void *extract(const char *, int &) override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
 
   const std::vector<ImpactRow> &impacts() const { return rows_; }
   // impacts each owned atom (local index) took part in at the last resolution, and its step: valid
@@ -108,28 +118,43 @@ class FixWetStereoCollide : public WetHostFix {
   std::vector<int> sphere_impacts_;
   bigint resolved_step_ = -1;
 
-  // Normal approach velocity of each pair (atom ID, key of the second body as in the contact
-  // records) when its gap fell below the approach gap of its model, while it stays within it and
-  // has not had an impact since: stereomechanical_impact's approach_velocity. The same on every
-  // rank; saved in restart files.
-  std::map<std::pair<double, double>, double> approach_;
+  // The history of each contact, kept by its body 1 (the atom of the lower ID of a pair, the atom of
+  // a wall contact), whose owner finds and reports the contact: it moves with the atom between
+  // ranks and is saved with it in restart files, so that a run continues the same on any number
+  // of ranks. key2 is the second body's key as in the contact records.
+  struct History {
+    double key2 = 0.0;
+    // the normal approach velocity of the pair when its gap fell below the approach gap of its
+    // model, while it stays within it and has not had an impact since
+    // (stereomechanical_impact's approach_velocity)
+    bool has_approach = false;
+    double approach = 0.0;
+    // the rebound window (ImpactModel::rebound, WETLB::Collision::rebound_impulse) of a pair that
+    // rebounded from an impact: the gap at which it ends
+    bool has_window = false;
+    double window_end = 0.0;
+    // the impulse on body 2 of the resting contact in the last step, from which the next step's
+    // resting-contact solve starts (SolverContact::warm_impulse)
+    bool has_warm = false;
+    std::array<double, 3> warm = {0.0, 0.0, 0.0};
+    bool empty() const { return !has_approach && !has_window && !has_warm; }
+  };
+  static constexpr int kHistoryValues = 7;    // per entry in exchange and restart buffers
+  std::vector<std::vector<History>> history_;    // per local atom
+  const History *find_history(int i, double key2) const;
+  History &history(int i, double key2);    // found or added
+  void prune_history(int i);               // entries that hold nothing removed
+  int pack_history(int i, double *buf) const;
+  int unpack_history(int i, const double *buf);
   bool track_approach_ = false;
   bool record_jumps_ = false;    // a fix lb/ibm is defined (set at the start of each run)
-
-  // The rebound window (ImpactModel::rebound, WETLB::Collision::rebound_impulse): the pairs that
-  // rebounded from an impact and are within their window, (atom ID, key) -> the gap at which it
-  // ends. The same on every rank; saved in restart files.
-  std::map<std::pair<double, double>, double> rebound_;
-  // The impulse on body 2 of each resting contact in the last step ((atom ID, key) -> x, y, z),
-  // from which the next step's resting-contact solve starts (SolverContact::warm_impulse). The
-  // same on every rank; saved in restart files.
-  std::map<std::pair<double, double>, std::array<double, 3>> warm_;
   int ifluid_ = -1;    // the fix lb/ibm whose "fluid_force" the window undoes (-1: none)
   void fluid_accelerations();
-  void rebound_window();
+  void rebound_window(bool any_window);
   void open_rebound_windows(const std::vector<double> &contacts, const std::vector<int> &order,
                             const std::vector<double> &bodies, const std::map<tagint, int> &index,
-                            const std::vector<WETLB::Collision::ResolvedImpact> &impacts);
+                            const std::vector<WETLB::Collision::ResolvedImpact> &impacts,
+                            const std::unordered_map<tagint, int> &owned);
   double approach_gap(const WETLB::Collision::ImpactModel &model, double r1, double r2) const;
   void track_approaches();
   template <class Visit> void for_each_contact(Visit &&visit);
@@ -144,7 +169,7 @@ class FixWetStereoCollide : public WetHostFix {
   void resolve(bool check_overlap, bigint step);
   int find_contacts(double near_margin, std::vector<double> &contacts, std::vector<double> &bodies,
                     double &max_overlap);
-  void grow_arrays();
+  void grow_drift_arrays();
 };
 
 }    // namespace LAMMPS_NS

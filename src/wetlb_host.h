@@ -76,6 +76,12 @@ namespace host {
   {
     return lmp->modify->find_fix(id);
   }
+  // a fix whose per-atom values in Comm::exchange vary: at most n per atom from now on
+  inline void exchange_size(Fix *fix, int n)
+  {
+    fix->maxexchange_dynamic = 1;
+    fix->maxexchange = n;
+  }
   // LIGGGHTS's material properties (fix property/global NAME peratomtypepair ...): none in LAMMPS
   constexpr bool kMaterialProperties = false;
   inline bool material_coefficient(LAMMPS *, const char *, int, int, double &, const char *)
@@ -288,6 +294,9 @@ namespace host {
   {
     return lmp->modify->find_fix(id.c_str());
   }
+  // LIGGGHTS's Comm::exchange keeps a margin of BUFEXTRA (1000) values past the last atom packed
+  // instead of asking the fixes: nothing to declare
+  inline void exchange_size(Fix *, int) {}
   // the (itype, jtype) entry of fix property/global NAME peratomtypepair N ... (LIGGGHTS's material
   // properties, e.g. coefficientRestitution, coefficientFriction); false if there is none
   constexpr bool kMaterialProperties = true;

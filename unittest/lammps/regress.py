@@ -292,7 +292,9 @@ def run_case(args, name, case):
             """the input with mode full, first and second; returns the full and second logs"""
             logs = {}
             for mode in ("full", "first", "second"):
-                rc, text, screen = run_lammps(args.lmp, case_in, np_, workdir,
+                # restart_np: the ranks that read the restart file (default: the same)
+                ranks = case.get("restart_np", np_) if mode == "second" else np_
+                rc, text, screen = run_lammps(args.lmp, case_in, ranks, workdir,
                                               extra + ["-var", "mode", mode])
                 if rc != 0:
                     failures.append(f"lmp ({mode}) exited with {rc}:\n{screen[-3000:]}")
