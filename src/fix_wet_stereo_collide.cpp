@@ -685,8 +685,7 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
   // the end of the last one (or the run before a restart file) has already seen
   if (!check_overlap) rebound_window(any_window);
 
-  std::unordered_map<tagint, int> owned;    // atom ID -> local index
-  for (int i = 0; i < nlocal; i++) owned[tag[i]] = i;
+  std::unordered_map<tagint, int> owned;    // atom ID -> local index, built when first needed
   std::vector<double> my_contacts, my_bodies, all_contacts, all_bodies;
   double max_overlap = -INFINITY;
 
@@ -790,6 +789,9 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
     step_[SHOCK_STEP] += result.shock_propagation;
     step_[ENERGY_STEP] += result.energy_dissipated * force->mvv2e;
     step_[SWEEPS_STEP] += result.sweeps + result.resting_sweeps;
+    if (owned.empty())
+      for (int i = 0; i < nlocal; i++) owned[tag[i]] = i;
+
     // the resting impulses of this step, summed over its rounds, kept by the owner of atom 1
     for (std::size_t c = 0; c < result.resting_impulse.size(); c++) {
       const Vec3 &p = result.resting_impulse[c];
