@@ -111,8 +111,9 @@ class FixLbIbm : public Fix {
   bool lattice_step();
   void check_state();
   void coupling_map_note();    // the stability map's verdict on the group's spheres
-  // retraction calibrated, diameters in dx
-  void calibrate_retraction(double d_min, double d_max);
+  // retraction calibrated at this run's tau, and its warnings (diameters in dx)
+  void calibrate_retraction();
+  void calibration_warnings(double d_min, double d_max);
   std::string retraction_note(double r_min, double r_max) const;
   std::string taylor_green_map_note(std::string &msg) const;    // and on the fluid
   std::string time_step_advice() const;    // the time steps that fit tau and umax's Mach number
@@ -128,6 +129,7 @@ class FixLbIbm : public Fix {
   WETLB::IB::CouplingOptions ib_options_;
   bool buoyancy_;
   bool retraction_calibrated_ = false;    // retraction calibrated (ib/retraction.h)
+  bool retraction_given_ = false;         // the retraction keyword given (else the default)
   double reynolds_ = -1.0;    // reynolds keyword: every sphere's Re for the blend (< 0: umax's)
   double calibrated_tau_ = 0.0;    // the tau it was calibrated at
   std::unique_ptr<WETLB::IB::Coupler> coupler_;

@@ -157,6 +157,7 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
       iarg += 2;
     } else if (strcmp(key, "retraction") == 0) {
       need(1);
+      retraction_given_ = true;
       retraction_calibrated_ = strcmp(arg[iarg + 1], "calibrated") == 0;
       if (!retraction_calibrated_)
         ib_options_.retraction = WetlbInput::finite_numeric(FLERR, arg[iarg + 1], lmp);
@@ -242,11 +243,20 @@ FixLbIbm::FixLbIbm(LAMMPS *lmp, int narg, char **arg) :
       error->all(FLERR, "{}: unknown keyword {}", kStyle, key);
     }
   }
+  // the default retraction: calibrated where the calibration was measured (operators trt and
+  // regularized, kernel roma3, 2 direct-forcing passes), where it is closer to Zick & Homsy and
+  // to the settling spheres' references than 0.3 dx (doc/validation.md); 0.3 dx elsewhere
+  if (!retraction_given_)
+    retraction_calibrated_ = WETLB::IB::calibrated_retraction(op_, 1.0).available &&
+        ib_options_.kernel == WETLB::IB::DeltaKernel::Roma3 && ib_options_.iterations == 2;
   if (reynolds_ >= 0.0 && !retraction_calibrated_)
     error->all(FLERR,
                "{}: reynolds chooses the blend of retraction calibrated; it needs "
-               "retraction calibrated",
-               kStyle);
+               "retraction calibrated ({})",
+               kStyle,
+               retraction_given_ ? "the retraction is given in dx"
+                                 : "the default is 0.3 dx with this operator, kernel or number "
+                                   "of passes");
 
   vector_flag = 1;
   size_vector = 7;

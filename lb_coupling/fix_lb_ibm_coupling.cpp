@@ -153,7 +153,29 @@ void FixLbIbm::make_coupler()
     return;
   }
   coupling_map_note();
-  if (retraction_calibrated_) calibrate_retraction(2.0 * all_min / dx_, 2.0 * all_max / dx_);
+  if (retraction_calibrated_) {
+    calibrate_retraction();
+    const double r_min = all_min / dx_;
+    if (!retraction_given_ && std::isfinite(all_min) &&
+        r_min - ib_options_.retraction_of(r_min) < kMinShellRadius) {
+      // the default on spheres too coarse for the calibrated shell: 0.3 dx, as before the
+      // calibration (far below its measured diameters, 7.9-15.9 dx, anyway)
+      if (comm->me == 0)
+        error->warning(FLERR,
+                       "{}: the smallest sphere ({:.3g} dx across) is too coarse for the "
+                       "calibrated retraction ({:.3g} dx would leave its markers {:.3g} dx from "
+                       "the centre, below {} dx): the default retraction is 0.3 dx here",
+                       kStyle, 2.0 * r_min, ib_options_.retraction_of(r_min),
+                       r_min - ib_options_.retraction_of(r_min), kMinShellRadius);
+      retraction_calibrated_ = false;
+      retraction_given_ = true;    // the report states 0.3 dx, the reason is in the warning
+      ib_options_.retraction = 0.3;
+      ib_options_.retraction_slope = 0.0;
+      ib_options_.reynolds = ib_options_.reynolds_per_diameter = 0.0;
+    } else {
+      calibration_warnings(2.0 * all_min / dx_, 2.0 * all_max / dx_);
+    }
+  }
   // the markers across the centre at least a kernel width (3 dx) apart, as for the smallest sphere
   // with the default retraction
   const double shell = all_min / dx_ - ib_options_.retraction_of(all_min / dx_);
@@ -431,7 +453,7 @@ std::map<tagint, std::array<double, 6>> *FixLbIbm::collision_jumps() const
    the measured range
 ------------------------------------------------------------------------- */
 
-void FixLbIbm::calibrate_retraction(double d_min, double d_max)
+void FixLbIbm::calibrate_retraction()
 {
   const WETLB::IB::CalibratedRetraction fit = WETLB::IB::calibrated_retraction(op_, tau_);
   if (!fit.available)
@@ -449,8 +471,13 @@ void FixLbIbm::calibrate_retraction(double d_min, double d_max)
   ib_options_.reynolds_per_diameter = reynolds_ < 0.0 && umax_ > 0.0 ? umax_ * dx_ * rho_f_ / mu_
                                                                      : 0.0;
   calibrated_tau_ = tau_;
+}
+
+// the calibrated retraction's warnings: where it was not measured, and without a Reynolds number
+void FixLbIbm::calibration_warnings(double d_min, double d_max)
+{
   if (comm->me != 0) return;
-  if (!fit.in_range)
+  if (!WETLB::IB::calibrated_retraction(op_, tau_).in_range)
     error->warning(FLERR,
                    "{}: retraction calibrated: tau = {:.4g} is outside the measured taus of "
                    "operator {}; using the nearest measured one",
@@ -462,6 +489,12 @@ void FixLbIbm::calibrate_retraction(double d_min, double d_max)
                    "for {} to {} dx; extrapolated in dx / d",
                    kStyle, d_min, d_max, WETLB::IB::kCalibratedMinDiameter,
                    WETLB::IB::kCalibratedMaxDiameter);
+  if (std::isfinite(d_min) && reynolds_ < 0.0 && !(umax_ > 0.0))
+    error->warning(FLERR,
+                   "{}: retraction calibrated{} without umax or reynolds: the Stokes-flow fit "
+                   "for every sphere, which settles spheres 6-8 % fast above Re 200; give umax "
+                   "or the spheres' Reynolds number (reynolds)",
+                   kStyle, retraction_given_ ? "" : " (the default)");
   if (ib_options_.kernel != WETLB::IB::DeltaKernel::Roma3 || ib_options_.iterations != 2)
     error->warning(FLERR,
                    "{}: retraction calibrated is measured with kernel roma3 and 2 direct-forcing "
@@ -473,9 +506,14 @@ void FixLbIbm::calibrate_retraction(double d_min, double d_max)
 // the retraction as the set-up report states it (radii in dx)
 std::string FixLbIbm::retraction_note(double r_min, double r_max) const
 {
-  if (!retraction_calibrated_) return fmt::format("{} dx", ib_options_.retraction);
-  const std::string fit = fmt::format("r_d = {:.4f} + {:.4f} dx/d (calibrated at tau {:.4g}",
-                                      ib_options_.retraction, ib_options_.retraction_slope, tau_);
+  if (!retraction_calibrated_)
+    return fmt::format("{} dx{}", ib_options_.retraction,
+                       retraction_given_ ? ""
+                                         : " (the default where no calibration was measured: "
+                                           "operator bgk, kernel peskin4 or passes other than 2)");
+  const std::string fit =
+      fmt::format("r_d = {:.4f} + {:.4f} dx/d ({}calibrated at tau {:.4g}", ib_options_.retraction,
+                  ib_options_.retraction_slope, retraction_given_ ? "" : "the default: ", tau_);
   // blended by the sphere Reynolds number: the weight of the Stokes fit for each end
   const double re_lo = ib_options_.reynolds + ib_options_.reynolds_per_diameter * 2.0 * r_min,
                re_hi = ib_options_.reynolds + ib_options_.reynolds_per_diameter * 2.0 * r_max;

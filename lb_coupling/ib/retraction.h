@@ -27,13 +27,18 @@ namespace IB {
   // (Re = U d / nu about 0.006):
   //   regularized  tau 0.503: 0.741 (d = 7.94 only: 4.3e5 steps per point; the slope c is tau
   //                0.52's), tau 0.52: 0.628 / 0.537, tau 0.6: 0.570 / 0.498 / 0.462,
-  //                tau 1: 0.433 / 0.392 / 0.369;
-  //   trt          tau 0.6: 0.497 / 0.439, tau 1: 0.458 / 0.413 / 0.389 (magic 3/16).
-  // The sphere looks larger as tau approaches 1/2, by up to 0.74 dx at d = 8 dx.
+  //                tau 1: 0.433 / 0.392 / 0.369, tau 1.3: 0.356 / 0.324 / 0.306,
+  //                tau 1.7: 0.265 / 0.244 / 0.231;
+  //   trt          tau 0.6: 0.497 / 0.439, tau 1: 0.458 / 0.413 / 0.389, tau 1.3: 0.433 /
+  //                0.395 / 0.372, tau 1.7: 0.403 / 0.371 / 0.350 (magic 3/16).
+  // The sphere looks larger as tau approaches 1/2, by up to 0.74 dx at d = 8 dx. Linear in tau
+  // between the fits: tau 1.3, measured after the fits at 1 and 1.7, was within 0.005 dx of
+  // their interpolation (regularized; 0.3 % of the drag) and 0.001 dx (trt).
   inline constexpr RetractionFit kRetractionRegularized[] = {
-      {0.503, 0.4700, 2.1534}, {0.52, 0.3564, 2.1534},
-      {0.6, 0.3540, 1.7165},   {1.0, 0.3056, 1.0178}};
-  inline constexpr RetractionFit kRetractionTRT[] = {{0.6, 0.3231, 1.3789}, {1.0, 0.3207, 1.0907}};
+      {0.503, 0.4700, 2.1534}, {0.52, 0.3564, 2.1534}, {0.6, 0.3540, 1.7165},
+      {1.0, 0.3056, 1.0178},   {1.3, 0.2576, 0.7842},  {1.7, 0.1969, 0.5458}};
+  inline constexpr RetractionFit kRetractionTRT[] = {
+      {0.6, 0.3231, 1.3789}, {1.0, 0.3207, 1.0907}, {1.3, 0.3130, 0.9569}, {1.7, 0.2999, 0.8199}};
 
   // the measured range: diameters, and the fits' taus (above)
   inline constexpr double kCalibratedMinDiameter = 7.9, kCalibratedMaxDiameter = 15.9;

@@ -91,7 +91,9 @@ namespace LB {
   // one number for every r: it is the sum above which no measured sphere diverged. BGK and the
   // regularized operator kept every measured sphere stable (Ma 0.1, C_v by density ratio, tau - 1/2
   // down to 1e-4 for d >= 6), and so did TRT at tau - 1/2 = 1; kCouplingStableTau bounds the
-  // unmeasured range above 0.01.
+  // unmeasured range above 0.01. Measured with retraction 0.3: the calibrated retraction (fix
+  // lb/ibm's default; a smaller shell of dragged fluid) was stable one step of C_v lower in every
+  // case of ib_validation.py stability, so for it the thresholds err on the safe side.
   struct CouplingRow {
     double diameter, threshold;
   };

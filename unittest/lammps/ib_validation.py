@@ -36,7 +36,8 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 INPUTS = os.path.join(HERE, "inputs")
-# the markers' retraction (--retraction): 0.3 dx, fix lb/ibm's default, or calibrated
+# the markers' retraction (--retraction) of zick_homsy, torque and settling: 0.3 dx (the uncalibrated
+# interface, whose convergence in d/dx these cases measure) or calibrated (fix lb/ibm's default)
 RETRACTION = {"rd": "0.3"}
 SETTLING_OPERATOR = ["trt"]    # --op (settling): the run is at tau 0.55
 ZH_FLOW = {"op": "trt", "tau": 1.0}    # --op and --tau of zick_homsy
@@ -176,22 +177,37 @@ def shear(lmp, full):
 
 
 # Verdicts of the explicit coupling for in.ib_stability (doc/fix_lb_ibm.rst, "Motion and
-# stability"): True = runs its 300 steps, False = the Mach guard stops it. Measured: without the
-# virtual mass both densities diverge within 14 steps; neutrally buoyant spheres diverge with C_v 0.5
-# and 1 (steps 12, 37) and need the default 2; density ratio 2 diverges with 0.5 (step 42) and is
-# stable from 1.
-STABLE = {(2.0, 0.0): False, (2.0, 0.5): False, (2.0, 1.0): True, (2.0, 2.0): True,
-          (1.0, 0.0): False, (1.0, 0.5): False, (1.0, 1.0): False, (1.0, 2.0): True}
+# stability"): True = runs its 300 steps, False = the Mach guard stops it. Measured with 0.3 dx:
+# without the virtual mass both densities diverge within 14 steps; neutrally buoyant spheres
+# diverge with C_v 0.5 and 1 (steps 12, 37) and need the default 2; density ratio 2 diverges with
+# 0.5 (step 42) and is stable from 1. With the default, calibrated retraction (0.457 dx here: a
+# smaller shell of dragged fluid) one step less is needed: ratio 1 stable from C_v 1, ratio 2 from
+# 0.5 (both also over 3000 steps), and without it they diverge at steps 7 and 22.
+STABLE = {
+    "retraction 0.3": {(2.0, 0.0): False, (2.0, 0.5): False, (2.0, 1.0): True, (2.0, 2.0): True,
+                       (1.0, 0.0): False, (1.0, 0.5): False, (1.0, 1.0): False, (1.0, 2.0): True},
+    "": {(2.0, 0.0): False, (2.0, 0.5): True, (2.0, 1.0): True, (2.0, 2.0): True,
+         (1.0, 0.0): False, (1.0, 0.5): False, (1.0, 1.0): True, (1.0, 2.0): True}}
 MACH_GUARD = "lattice Mach number"
 
 
 def stability(lmp, full):
     failures = []
-    print("Two light spheres, d = 8 dx, set moving in fluid at rest (in.ib_stability), 300 steps:")
-    for (ratio, cv), expected in STABLE.items():
+    for rdarg, table in STABLE.items():
+        print("Two light spheres, d = 8 dx, set moving in fluid at rest (in.ib_stability), 300 "
+              f"steps, {rdarg or 'the default retraction (calibrated)'}:")
+        failures += stability_cases(lmp, rdarg, table)
+    return failures
+
+
+def stability_cases(lmp, rdarg, table):
+    failures = []
+    for (ratio, cv), expected in table.items():
         with tempfile.TemporaryDirectory() as work:
             cmd = mpirun(1) + [lmp, "-in", os.path.join(INPUTS, "in.ib_stability"), "-log",
                                "none", "-var", "ratio", str(ratio), "-var", "cv", str(cv)]
+            if rdarg:
+                cmd += ["-var", "rdarg", rdarg]
             out = subprocess.run(cmd, cwd=work, capture_output=True, text=True, timeout=300)
         error = [line for line in out.stdout.splitlines() if line.startswith("ERROR")]
         finished = "Total wall time" in out.stdout
@@ -209,8 +225,8 @@ def stability(lmp, full):
             continue
         print(f"  density ratio {ratio:g}, C_v = {cv:g}: {verdict}")
         if stable != expected:
-            failures.append(f"density ratio {ratio:g}, C_v = {cv:g}: {verdict}, documented as "
-                            + ("stable" if expected else "diverging"))
+            failures.append(f"density ratio {ratio:g}, C_v = {cv:g}, {rdarg or 'default'}: "
+                            f"{verdict}, documented as " + ("stable" if expected else "diverging"))
     return failures
 
 
@@ -305,7 +321,7 @@ def rise_to_lid(lmp, d, ratio, re, u, width, height, np_=1, start=1.5, rest_step
 # d = 8 dx, box 4 d x 4 d x 8 d, Re 30, u = 0.04: the terminal velocity measured in it, as a
 # fraction of Abraham's, and the tolerance (see rising())
 RISING = {"d": 8, "ratio": 0.3, "re": 30.0, "u": 0.04, "width": 4, "height": 8}
-RISING_MEASURED, RISING_TOLERANCE = 0.861, 0.03
+RISING_MEASURED, RISING_TOLERANCE = 0.9117, 0.01
 
 
 def rising(lmp, full):
@@ -321,11 +337,13 @@ def rising(lmp, full):
           f"from step {r['lid_step']}; at the end (step {end['Step']:.0f}): gap {end['v_gap']:.4f} "
           f"dx, its change over the last {r['rest_window']} steps {r['gap_change_last']:.2e} dx; "
           f"largest Mach {r['largest_mach']:.3f}")
-    # Measured 0.861 here (Re 30, d = 8 dx): the box 4 d wide hinders more than the 6 d of the PVC
-    # case (0.931 at d = 12). bench/light_heavy.py at Re 31.5 in the same box: density ratio 0.3
-    # and 0.5 at d = 8 give 0.868 and 0.867, at d = 12 0.893 and 0.891; the falling sphere of
-    # ratio 20 at d = 8 extrapolates to 0.865 (a drag law does not depend on the density). The
-    # tolerance, 0.03, is one step of resolution (d = 8 -> 12: +0.025).
+    # Measured 0.9117 here (Re 30, d = 8 dx, the default calibrated retraction; 0.861 with 0.3
+    # dx): the box 4 d wide hinders more than the 6 d of the PVC case. bench/light_heavy.py at Re
+    # 31.5 in the same box: density ratio 0.3 and 0.5 give 0.9165 and 0.9151 at d = 8, 0.9169 and
+    # 0.9153 at d = 12 (0.3 dx: 0.868 / 0.867 and 0.893 / 0.891); the falling sphere of ratio 20
+    # extrapolates to 0.913 (a drag law does not depend on the density). The tolerance, 0.01, is
+    # larger than the spread over resolution and density (0.0018) and than the step from Re 30 to
+    # 31.5 (0.005), and a fifth of what 0.3 dx would move (0.05).
     if abs(r["ratio_abraham"] - RISING_MEASURED) > RISING_TOLERANCE:
         failures.append(f"terminal velocity {r['ratio_abraham']:.4f} of Abraham's, outside "
                         f"{RISING_MEASURED} +- {RISING_TOLERANCE}")
