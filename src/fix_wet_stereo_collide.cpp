@@ -226,6 +226,7 @@ void FixWetStereoCollide::setup(int /*vflag*/)
     iterations = std::max(iterations, wall->user_settings().iterations);
   }
   iterations_ = iterations > 0 ? iterations : WetStereoSettings::kDefaultIterations;
+  drop_history_of_renumbered_atoms();
   track_approach_ = false;
   for (const auto &m : models_) track_approach_ |= m.approach_gap != 0.0;
   if (!track_approach_)
@@ -857,7 +858,7 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
     prune_history(i);
     most_entries = std::max(most_entries, static_cast<int>(history_[i].size()));
   }
-  host::exchange_size(this, 1 + kHistoryValues * most_entries);
+  host::exchange_size(this, kHistoryHeader + kHistoryValues * most_entries);
 
   // the impulses change v and omega by as much as they changed the drift velocities
   for (int i = 0; i < nlocal; i++)
@@ -991,12 +992,38 @@ void FixWetStereoCollide::prune_history(int i)
              list.end());
 }
 
-// count, then kHistoryValues per entry: key, flags (1 approach, 2 window, 4 warm), approach,
-// window end, warm impulse
+// The entries are keyed by atom IDs: if any ID was reassigned since the last setup
+// (delete_atoms compress yes, reset_atoms id), the keys name other atoms, so every rank drops the
+// whole history (a warm start, an approach velocity or a rebound window applied to another pair
+// would be wrong physics; dropping them only loses the approach velocity of a pair closing in at
+// that moment, which then counts from its next approach).
+// Any atom's ID counts, not only those of the atoms that keep entries: the keys name partners.
+// Each atom's ID is noted at every setup (0: an atom created since, which has no entries).
+void FixWetStereoCollide::drop_history_of_renumbered_atoms()
+{
+  int renumbered = 0, any = 0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    const double id = static_cast<double>(atom->tag[i]);
+    if (history_owner_[i] != 0.0 && history_owner_[i] != id) renumbered = 1;
+    history_owner_[i] = id;
+  }
+  MPI_Allreduce(&renumbered, &any, 1, MPI_INT, MPI_MAX, world);
+  if (!any) return;
+  for (int i = 0; i < atom->nlocal; i++) history_[i].clear();
+  if (comm->me == 0)
+    error->warning(FLERR,
+                   "wet/stereo: atom IDs changed since the contact history was recorded "
+                   "(delete_atoms compress yes, reset_atoms id); the history (approach "
+                   "velocities, rebound windows, warm starts) is dropped");
+}
+
+// count, the owner's atom ID, then kHistoryValues per entry: key, flags (1 approach, 2 window,
+// 4 warm), approach, window end, warm impulse
 int FixWetStereoCollide::pack_history(int i, double *buf) const
 {
   int m = 0;
   buf[m++] = static_cast<double>(history_[i].size());
+  buf[m++] = history_owner_[i];
   for (const History &h : history_[i]) {
     buf[m++] = h.key2;
     buf[m++] = (h.has_approach ? 1 : 0) + (h.has_window ? 2 : 0) + (h.has_warm ? 4 : 0);
@@ -1007,10 +1034,11 @@ int FixWetStereoCollide::pack_history(int i, double *buf) const
   return m;
 }
 
-int FixWetStereoCollide::unpack_history(int i, const double *buf)
+int FixWetStereoCollide::unpack_history(int i, const double *buf, bool with_owner)
 {
   int m = 0;
   const int n = static_cast<int>(buf[m++]);
+  history_owner_[i] = with_owner ? buf[m++] : static_cast<double>(atom->tag[i]);
   history_[i].assign(n, History());
   for (History &h : history_[i]) {
     h.key2 = buf[m++];
@@ -1028,16 +1056,19 @@ int FixWetStereoCollide::unpack_history(int i, const double *buf)
 void FixWetStereoCollide::grow_arrays(int nmax)
 {
   history_.resize(nmax);
+  history_owner_.resize(nmax, 0.0);
 }
 
 void FixWetStereoCollide::copy_arrays(int i, int j, int /*delflag*/)
 {
   history_[j] = history_[i];
+  history_owner_[j] = history_owner_[i];
 }
 
 void FixWetStereoCollide::set_arrays(int i)
 {
   history_[i].clear();
+  history_owner_[i] = 0.0;
 }
 
 int FixWetStereoCollide::pack_exchange(int i, double *buf)
@@ -1061,18 +1092,21 @@ void FixWetStereoCollide::unpack_restart(int nlocal, int nth)
   double **extra = atom->extra;
   int m = 0;
   for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
-  unpack_history(nlocal, &extra[nlocal][m + 1]);
+  // the layout of files written before the owner's ID was saved: 2 + kHistoryValues n values
+  const int size = static_cast<int>(extra[nlocal][m]);
+  const int n = static_cast<int>(extra[nlocal][m + 1]);
+  unpack_history(nlocal, &extra[nlocal][m + 1], size != 2 + kHistoryValues * n);
 }
 
 int FixWetStereoCollide::size_restart(int nlocal)
 {
-  return 2 + kHistoryValues * static_cast<int>(history_[nlocal].size());
+  return 1 + kHistoryHeader + kHistoryValues * static_cast<int>(history_[nlocal].size());
 }
 
 // the largest size_restart of any atom on any rank (called on every rank by write_restart)
 int FixWetStereoCollide::maxsize_restart()
 {
-  int most = 2, most_all = 2;
+  int most = 1 + kHistoryHeader, most_all = 1 + kHistoryHeader;
   for (int i = 0; i < atom->nlocal; i++) most = std::max(most, size_restart(i));
   MPI_Allreduce(&most, &most_all, 1, MPI_INT, MPI_MAX, world);
   return most_all;
@@ -1105,7 +1139,8 @@ double FixWetStereoCollide::memory_usage()
 {
   // a map node: the key and value beside the tree's three pointers and colour
   constexpr double kJumpNode = sizeof(tagint) + sizeof(std::array<double, 6>) + 4 * sizeof(void *);
-  double history = static_cast<double>(history_.capacity()) * sizeof(std::vector<History>);
+  double history = static_cast<double>(history_.capacity()) *
+      (sizeof(std::vector<History>) + sizeof(double));
   for (const auto &list : history_) history += static_cast<double>(list.capacity()) * sizeof(History);
   return 9.0 * nmax_ * sizeof(double) + kJumpNode * static_cast<double>(impulse_jumps.size()) +
       history;

@@ -140,12 +140,17 @@ class FixWetStereoCollide : public WetHostFix {
     bool empty() const { return !has_approach && !has_window && !has_warm; }
   };
   static constexpr int kHistoryValues = 7;    // per entry in exchange and restart buffers
+  static constexpr int kHistoryHeader = 2;    // before the entries: their count, the owner's ID
   std::vector<std::vector<History>> history_;    // per local atom
+  // per local atom, its atom ID at the last setup (0: created since): the keys of the entries are
+  // atom IDs, which delete_atoms compress yes and reset_atoms id change (checked in setup)
+  std::vector<double> history_owner_;
+  void drop_history_of_renumbered_atoms();
   const History *find_history(int i, double key2) const;
   History &history(int i, double key2);    // found or added
   void prune_history(int i);               // entries that hold nothing removed
   int pack_history(int i, double *buf) const;
-  int unpack_history(int i, const double *buf);
+  int unpack_history(int i, const double *buf, bool with_owner = true);
   bool track_approach_ = false;
   bool record_jumps_ = false;    // a fix lb/ibm is defined (set at the start of each run)
   int ifluid_ = -1;    // the fix lb/ibm whose "fluid_force" the window undoes (-1: none)
