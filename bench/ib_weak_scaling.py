@@ -21,14 +21,13 @@ at most 26 partners per rank.
 """
 import argparse
 import os
-import subprocess
 import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-sys.path.insert(0, os.path.join(ROOT, "unittest", "lammps"))
-import regress  # noqa: E402  (mpirun_command)
+sys.path.insert(0, HERE)
+import mpicount_runs  # noqa: E402
 
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 parser.add_argument("--lmp", required=True)
@@ -91,31 +90,11 @@ def counts(work, P, layout, steps, so):
         fh.write(INPUT.format(P=P, lx=BLOCK[0], ly=BLOCK[1], lz=BLOCK[2] * P, atoms=atoms, d=D,
                               steps=steps))
     out = os.path.join(work, f"counts.{P}.{layout}.{steps}.txt")
-    if os.path.exists(out):
-        os.remove(out)
-    cmd = regress.mpirun_command(P) + ["-x", f"LD_PRELOAD={so}", "-x", "MPICOUNT_OUT",
-                                       os.path.abspath(args.lmp), "-in", path, "-log", "none",
-                                       "-screen", "none"]
-    env = dict(os.environ, MPICOUNT_OUT=out)
-    env.setdefault("OMPI_MCA_btl_vader_single_copy_mechanism", "none")
-    proc = subprocess.run(cmd, cwd=work, env=env, stdout=subprocess.PIPE,
-                          stderr=subprocess.STDOUT)
-    if proc.returncode != 0:
-        sys.exit(f"lmp on {P} ranks failed:\n{proc.stdout.decode(errors='replace')[-3000:]}")
-    rows = {}
-    for line in open(out):
-        f = line.split()
-        rows[int(f[1])] = [float(v) for v in f[3:8]]
-    return rows
+    return mpicount_runs.run_counted(args.lmp, P, path, out, so, work)
 
 
 def main():
-    so = args.mpicount
-    if not so:
-        tool = os.path.join(os.path.dirname(ROOT), "shared", "tools", "mpicount")
-        built = os.path.join(tempfile.gettempdir(), "wetlb-mpicount")
-        so = subprocess.run([os.path.join(tool, "build.sh"), built], check=True,
-                            stdout=subprocess.PIPE).stdout.decode().strip().splitlines()[-1]
+    so = mpicount_runs.library(args.mpicount)
     layouts = ["spread", "dense"] if args.layout == "both" else [args.layout]
     ok = True
     n1, n2 = args.steps
@@ -131,9 +110,7 @@ def main():
             for P in args.ranks:
                 a = counts(work, P, layout, n1, so)
                 b = counts(work, P, layout, n2, so)
-                per = [[(b[r][c] - a[r][c]) / (n2 - n1) for c in range(4)] + [b[r][4]]
-                       for r in sorted(b)]
-                worst = [max(row[c] for row in per) for c in range(5)]
+                worst = mpicount_runs.per_step(a, b, n2 - n1)
                 table.append((P, worst))
                 print(f"| {P} | {8 * P} | {worst[0]:,.0f} | {worst[1]:,.0f} | "
                       f"{worst[2] + worst[3]:,.1f} | {worst[4]:.0f} |")
