@@ -34,7 +34,7 @@ create_box      1 box
 {atoms}
 timestep        1.0
 group           coupled {group}
-fix             fluid coupled lb/ibm 1.0 $(1/6) 1.0
+fix             fluid coupled lb/ibm 1.0 $(1/6) 1.0 retraction 0.3    # as bytes_per_marker_pass counts
 fix             grav all gravity 1e-5 vector 0 0 -1
 fix             integ all nve/sphere
 thermo          0

@@ -37,7 +37,7 @@ set             type 1 diameter {d} density 7.06
 set             type 2 diameter {d} density 7.06
 timestep        1.0
 group           coupled type {coupled}
-fix             fluid coupled lb/ibm 1.0 $(1/6) 1.0
+fix             fluid coupled lb/ibm 1.0 $(1/6) 1.0 retraction 0.3    # the markers of the figures in doc/performance.md
 fix             grav all gravity 1e-5 vector 0 0 -1
 fix             integ all nve/sphere
 thermo          0

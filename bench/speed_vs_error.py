@@ -332,7 +332,7 @@ def save(results):
 
 
 def material_settings(mode):
-    """the settings the four Table 1 spheres are settled with: the default retraction at the base
+    """the settings the four Table 1 spheres are settled with: 0.3 dx (BASE) at the base
     resolution, the calibrated one over d/dx; the finest is the reference"""
     out = [] if mode == "quick" else [("d8", dict(BASE))]
     for d in [6, 8, 10] + ([12] if mode == "full" else []):

@@ -164,9 +164,10 @@ void FixLbIbm::make_coupler()
         error->warning(FLERR,
                        "{}: the smallest sphere ({:.3g} dx across) is too coarse for the "
                        "calibrated retraction ({:.3g} dx would leave its markers {:.3g} dx from "
-                       "the centre, below {} dx): the default retraction is 0.3 dx here",
+                       "the centre, below {} dx): the default retraction is 0.3 dx here{}",
                        kStyle, 2.0 * r_min, ib_options_.retraction_of(r_min),
-                       r_min - ib_options_.retraction_of(r_min), kMinShellRadius);
+                       r_min - ib_options_.retraction_of(r_min), kMinShellRadius,
+                       reynolds_ >= 0.0 ? " (the reynolds keyword has no effect)" : "");
       retraction_calibrated_ = false;
       retraction_given_ = true;    // the report states 0.3 dx, the reason is in the warning
       ib_options_.retraction = 0.3;

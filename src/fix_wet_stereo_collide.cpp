@@ -998,7 +998,15 @@ void FixWetStereoCollide::prune_history(int i)
 // would be wrong physics; dropping them only loses the approach velocity of a pair closing in at
 // that moment, which then counts from its next approach).
 // Any atom's ID counts, not only those of the atoms that keep entries: the keys name partners.
-// Each atom's ID is noted at every setup (0: an atom created since, which has no entries).
+// Each atom's ID is noted at every setup and at the end of every run (IDs do not change within a
+// run), so that atoms inserted during a run (fix pour, fix deposit) are noted too; an atom created
+// between runs (0) has no entries, and no entry names it unless it took the ID of a deleted atom
+// whose partner still holds that atom's entry (not detected).
+void FixWetStereoCollide::post_run()
+{
+  for (int i = 0; i < atom->nlocal; i++) history_owner_[i] = static_cast<double>(atom->tag[i]);
+}
+
 void FixWetStereoCollide::drop_history_of_renumbered_atoms()
 {
   int renumbered = 0, any = 0;
@@ -1010,6 +1018,7 @@ void FixWetStereoCollide::drop_history_of_renumbered_atoms()
   MPI_Allreduce(&renumbered, &any, 1, MPI_INT, MPI_MAX, world);
   if (!any) return;
   for (int i = 0; i < atom->nlocal; i++) history_[i].clear();
+  impulse_jumps.clear();    // keyed by atom ID too: a fluid would give a jump to another sphere
   if (comm->me == 0)
     error->warning(FLERR,
                    "wet/stereo: atom IDs changed since the contact history was recorded "

@@ -65,6 +65,7 @@ class FixWetStereoCollide : public WetHostFix {
   void setup(int) override;
   void initial_integrate(int) override;
   void end_of_step() override;
+  void post_run() override;
   double compute_vector(int) override;
   void write_restart(FILE *) override;
   void restart(char *) override;
@@ -142,8 +143,9 @@ class FixWetStereoCollide : public WetHostFix {
   static constexpr int kHistoryValues = 7;    // per entry in exchange and restart buffers
   static constexpr int kHistoryHeader = 2;    // before the entries: their count, the owner's ID
   std::vector<std::vector<History>> history_;    // per local atom
-  // per local atom, its atom ID at the last setup (0: created since): the keys of the entries are
-  // atom IDs, which delete_atoms compress yes and reset_atoms id change (checked in setup)
+  // per local atom, its atom ID at the last setup or end of a run (0: created since, within a run
+  // or between runs): the keys of the entries are atom IDs, which delete_atoms compress yes and
+  // reset_atoms id change between runs (checked in setup)
   std::vector<double> history_owner_;
   void drop_history_of_renumbered_atoms();
   const History *find_history(int i, double key2) const;

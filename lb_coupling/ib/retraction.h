@@ -32,8 +32,8 @@ namespace IB {
   //   trt          tau 0.6: 0.497 / 0.439, tau 1: 0.458 / 0.413 / 0.389, tau 1.3: 0.433 /
   //                0.395 / 0.372, tau 1.7: 0.403 / 0.371 / 0.350 (magic 3/16).
   // The sphere looks larger as tau approaches 1/2, by up to 0.74 dx at d = 8 dx. Linear in tau
-  // between the fits: tau 1.3, measured after the fits at 1 and 1.7, was within 0.005 dx of
-  // their interpolation (regularized; 0.3 % of the drag) and 0.001 dx (trt).
+  // between the fits: tau 1.3, measured after the fits at 1 and 1.7, was within 0.0055 dx of
+  // their interpolation (0.0054 at d = 7.9, regularized; 0.3 % of the drag) and 0.001 dx (trt).
   inline constexpr RetractionFit kRetractionRegularized[] = {
       {0.503, 0.4700, 2.1534}, {0.52, 0.3564, 2.1534}, {0.6, 0.3540, 1.7165},
       {1.0, 0.3056, 1.0178},   {1.3, 0.2576, 0.7842},  {1.7, 0.1969, 0.5458}};
