@@ -130,6 +130,9 @@ class FixLbIbm : public Fix {
   bool buoyancy_;
   bool retraction_calibrated_ = false;    // retraction calibrated (ib/retraction.h)
   bool retraction_given_ = false;         // the retraction keyword given (else the default)
+  // why the default is 0.3 dx where it is (the set-up report)
+  std::string retraction_default_reason_ =
+      "no calibration measured for operator bgk, kernel peskin4 or passes other than 2";
   double reynolds_ = -1.0;    // reynolds keyword: every sphere's Re for the blend (< 0: umax's)
   double calibrated_tau_ = 0.0;    // the tau it was calibrated at
   std::unique_ptr<WETLB::IB::Coupler> coupler_;

@@ -169,7 +169,7 @@ void FixLbIbm::make_coupler()
                        r_min - ib_options_.retraction_of(r_min), kMinShellRadius,
                        reynolds_ >= 0.0 ? " (the reynolds keyword has no effect)" : "");
       retraction_calibrated_ = false;
-      retraction_given_ = true;    // the report states 0.3 dx, the reason is in the warning
+      retraction_default_reason_ = "spheres too coarse for the calibrated one";
       ib_options_.retraction = 0.3;
       ib_options_.retraction_slope = 0.0;
       ib_options_.reynolds = ib_options_.reynolds_per_diameter = 0.0;
@@ -508,10 +508,9 @@ void FixLbIbm::calibration_warnings(double d_min, double d_max)
 std::string FixLbIbm::retraction_note(double r_min, double r_max) const
 {
   if (!retraction_calibrated_)
-    return fmt::format("{} dx{}", ib_options_.retraction,
-                       retraction_given_ ? ""
-                                         : " (the default where no calibration was measured: "
-                                           "operator bgk, kernel peskin4 or passes other than 2)");
+    return retraction_given_ ? fmt::format("{} dx", ib_options_.retraction)
+                             : fmt::format("{} dx (the default: {})", ib_options_.retraction,
+                                           retraction_default_reason_);
   const std::string fit =
       fmt::format("r_d = {:.4f} + {:.4f} dx/d ({}calibrated at tau {:.4g}", ib_options_.retraction,
                   ib_options_.retraction_slope, retraction_given_ ? "" : "the default: ", tau_);

@@ -546,8 +546,7 @@ void FixWetStereoCollide::rebound_window(bool any_window)
   for (const auto &entry : reports) {
     const double *r = entry.second;
     if (r[R_GAP] >= r[R_END] || !(r[R_SEPARATION] > 0.0)) {
-      const auto it = owned.find(static_cast<tagint>(r[R_TAG1]));
-      if (it != owned.end()) history(it->second, r[R_KEY2]).has_window = false;
+      if (History *h = owned_history(owned, r[R_TAG1], r[R_KEY2], false)) h->has_window = false;
       continue;
     }
     const double p = r[R_IMPULSE];
@@ -584,14 +583,13 @@ void FixWetStereoCollide::open_rebound_windows(
     const double *r = &contacts[order[impact.contact] * C_SIZE];
     const double rise = models_[static_cast<int>(r[C_MODEL])].rebound;
     if (impact.shock || !(impact.impact.restitution > 0.0) || !(rise > 0.0)) continue;
-    const auto it = owned.find(static_cast<tagint>(r[C_TAG1]));
-    if (it == owned.end()) continue;    // kept by the owner of atom 1
+    History *h = owned_history(owned, r[C_TAG1], r[C_KEY2], true);
+    if (!h) continue;    // kept by the owner of atom 1
     double radius = bodies[index.at(static_cast<tagint>(r[C_TAG1])) + B_RAD];
     if (r[C_KEY2] > 0.0)
       radius = std::min(radius, bodies[index.at(static_cast<tagint>(r[C_KEY2])) + B_RAD]);
-    History &h = history(it->second, r[C_KEY2]);
-    h.has_window = true;
-    h.window_end = r[C_GAP] + rise * 2.0 * radius;
+    h->has_window = true;
+    h->window_end = r[C_GAP] + rise * 2.0 * radius;
   }
 }
 
@@ -798,22 +796,18 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
       const Vec3 &p = result.resting_impulse[c];
       if (p.isZero(0.0)) continue;
       const double *r = &all_contacts[order[c] * C_SIZE];
-      const auto it = owned.find(static_cast<tagint>(r[C_TAG1]));
-      if (it == owned.end()) continue;
-      History &h = history(it->second, r[C_KEY2]);
-      if (!h.has_warm) h.warm = {0.0, 0.0, 0.0};
-      h.has_warm = true;
-      for (int d = 0; d < 3; d++) h.warm[d] += p[d];
+      History *h = owned_history(owned, r[C_TAG1], r[C_KEY2], true);
+      if (!h) continue;
+      if (!h->has_warm) h->warm = {0.0, 0.0, 0.0};
+      h->has_warm = true;
+      for (int d = 0; d < 3; d++) h->warm[d] += p[d];
     }
     open_rebound_windows(all_contacts, order, all_bodies, index, result.impacts, owned);
 
     // a pair that had its impact approaches anew from the velocity it has then
     for (const auto &impact : result.impacts) {
       const double *r = &all_contacts[order[impact.contact] * C_SIZE];
-      const auto it = owned.find(static_cast<tagint>(r[C_TAG1]));
-      if (it == owned.end()) continue;
-      History &h = history(it->second, r[C_KEY2]);
-      h.has_approach = false;
+      if (History *h = owned_history(owned, r[C_TAG1], r[C_KEY2], false)) h->has_approach = false;
     }
     for (const auto &impact : result.impacts) {
       const double *r = &all_contacts[order[impact.contact] * C_SIZE];
@@ -938,10 +932,7 @@ void FixWetStereoCollide::restart(char *buf)
   // an earlier layout: each entry goes to the history of its atom 1, where this rank owns it
   std::unordered_map<tagint, int> owned;
   for (int i = 0; i < atom->nlocal; i++) owned[atom->tag[i]] = i;
-  auto entry = [&](double tag1, double key2) -> History * {
-    const auto it = owned.find(static_cast<tagint>(tag1));
-    return it == owned.end() ? nullptr : &history(it->second, key2);
-  };
+  auto entry = [&](double tag1, double key2) { return owned_history(owned, tag1, key2, true); };
   const auto count = static_cast<std::size_t>(list[5]);
   for (std::size_t k = 0; k < count; k++)
     if (History *h = entry(list[6 + 3 * k], list[7 + 3 * k])) {
@@ -985,6 +976,17 @@ FixWetStereoCollide::History &FixWetStereoCollide::history(int i, double key2)
   return history_[i].back();
 }
 
+FixWetStereoCollide::History *FixWetStereoCollide::owned_history(
+    const std::unordered_map<tagint, int> &owned, double tag1, double key2, bool add)
+{
+  const auto it = owned.find(static_cast<tagint>(tag1));
+  if (it == owned.end()) return nullptr;
+  if (add) return &history(it->second, key2);
+  for (History &h : history_[it->second])
+    if (h.key2 == key2) return &h;
+  return nullptr;
+}
+
 void FixWetStereoCollide::prune_history(int i)
 {
   auto &list = history_[i];
@@ -992,21 +994,21 @@ void FixWetStereoCollide::prune_history(int i)
              list.end());
 }
 
-// The entries are keyed by atom IDs: if any ID was reassigned since the last setup
-// (delete_atoms compress yes, reset_atoms id), the keys name other atoms, so every rank drops the
-// whole history (a warm start, an approach velocity or a rebound window applied to another pair
-// would be wrong physics; dropping them only loses the approach velocity of a pair closing in at
-// that moment, which then counts from its next approach).
-// Any atom's ID counts, not only those of the atoms that keep entries: the keys name partners.
-// Each atom's ID is noted at every setup and at the end of every run (IDs do not change within a
-// run), so that atoms inserted during a run (fix pour, fix deposit) are noted too; an atom created
-// between runs (0) has no entries, and no entry names it unless it took the ID of a deleted atom
-// whose partner still holds that atom's entry (not detected).
+// Each atom's ID at the end of a run (IDs do not change within one), so that atoms inserted during
+// a run (fix pour, fix deposit) are noted too
 void FixWetStereoCollide::post_run()
 {
   for (int i = 0; i < atom->nlocal; i++) history_owner_[i] = static_cast<double>(atom->tag[i]);
 }
 
+// The entries are keyed by atom IDs: if any ID was reassigned since the last setup or run
+// (delete_atoms compress yes, reset_atoms id), the keys name other atoms, so every rank drops the
+// whole history (a warm start, an approach velocity or a rebound window applied to another pair
+// would be wrong physics; dropping them only loses the approach velocity of a pair closing in at
+// that moment, which then counts from its next approach). Any atom's ID counts, not only those of
+// the atoms that keep entries: the keys name partners. An atom created between runs (0) has no
+// entries, and no entry names it unless it took the ID of a deleted atom whose partner still holds
+// that atom's entry (not detected).
 void FixWetStereoCollide::drop_history_of_renumbered_atoms()
 {
   int renumbered = 0, any = 0;

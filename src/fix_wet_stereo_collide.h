@@ -150,6 +150,9 @@ class FixWetStereoCollide : public WetHostFix {
   void drop_history_of_renumbered_atoms();
   const History *find_history(int i, double key2) const;
   History &history(int i, double key2);    // found or added
+  // the entry (tag1, key2) where this rank owns atom tag1 (else nullptr): found, or added if add
+  History *owned_history(const std::unordered_map<tagint, int> &owned, double tag1, double key2,
+                         bool add);
   void prune_history(int i);               // entries that hold nothing removed
   int pack_history(int i, double *buf) const;
   int unpack_history(int i, const double *buf, bool with_owner = true);
