@@ -1,0 +1,204 @@
+#!/usr/bin/python3
+"""Seed paper, Sec. 3.3: "The higher the density of the particles with respect to the fluid, the
+sooner the cluster breaks into swirls", as a measured statement. The tall box of in.sediment64
+(16 d x 16 d x 64 d, d = 8 dx) is run for each density ratio rho_p / rho_f and jitter seed, the
+same spheres and fluid; the break-up is the measure of doc/scenes.md (s / s(0) >= 1.25 with
+K = corr(r, w) >= 0.3, before the first sphere reaches the floor), reported as the fall of the
+cluster's centroid in initial widths (in time, denser spheres win trivially). Printed: one line a
+run, the mean and standard deviation over the seeds a ratio, and the statement True or False.
+
+  sediment64_density.py [--ratios 4 7.0612 10] [--seeds 7061 7062 7063] [--np 2] [--lmp LMP]
+                        [--analyse]
+Runs whose log ends are kept (the study resumes); --analyse runs nothing. Output (in
+WETLB_OUTPUT_DIR/density, default examples/scenes/output/density): log.TAG, spheres.TAG.dump,
+sediment64_density.txt, sediment64_density.png.
+
+Per ratio the input's speed scales follow one isolated sphere's terminal speed U_t (Abraham's
+drag law, as scripts/plan-scene): umax, the calibrated retraction's Reynolds number and the rest
+threshold are the brass defaults of in.sediment64 times U_t / U_t(brass), so the lattice Mach
+number is the same in every run, and so is the number of steps per fallen width; the run stops
+once a sphere reaches the floor (-var landing 1), at the latest after 0.85 s x U_t(brass) / U_t."""
+import argparse
+import math
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, HERE)
+os.environ.setdefault("WETLB_OUTPUT_DIR", os.path.join(HERE, "output"))
+OUT = os.path.join(os.environ["WETLB_OUTPUT_DIR"], "density")
+os.environ["WETLB_OUTPUT_DIR"] = OUT    # scene_tools reads it at import
+from scene_tools import read_thermo, timestep  # noqa: E402
+from sediment64 import (BREAKUP_CIRCULATION, BREAKUP_EXPANSION, breakup,  # noqa: E402
+                        cluster_measures)
+
+D, RHO_F, MU, G = 0.0127, 1208.0, 0.05748, 9.81    # in.sediment64's spheres and fluid
+RHO_BRASS = 8530.0
+# in.sediment64's defaults for brass: umax, the terminal Reynolds number, the rest threshold
+UMAX_BRASS, RE_BRASS, UREST_BRASS, TIME_BRASS = 1.6, 330.5544, 0.0124, 0.85
+
+
+def terminal_velocity(rho_p):
+    """Abraham (1970): C_d = (24 / 9.06^2) (1 + 9.06 / sqrt(Re))^2, the buoyant weight balanced
+    by the drag (the same as scripts/plan-scene's)"""
+    u = (rho_p - RHO_F) * G * D * D / (18 * MU)
+    for _ in range(400):
+        re = max(RHO_F * u * D / MU, 1e-12)
+        cd = 24.0 / 9.06 ** 2 * (1.0 + 9.06 / math.sqrt(re)) ** 2
+        u_new = math.sqrt(4.0 / 3.0 * (rho_p - RHO_F) / RHO_F * G * D / cd)
+        if abs(u_new - u) < 1e-13 * u_new:
+            break
+        u = 0.5 * (u + u_new)
+    return u_new
+
+
+def settings(ratio):
+    """in.sediment64 variables of one density ratio"""
+    rho_p = ratio * RHO_F
+    scale = terminal_velocity(rho_p) / terminal_velocity(RHO_BRASS)
+    return {"rho_p": f"{rho_p:.10g}", "umax": f"{UMAX_BRASS * scale:.10g}",
+            "reynolds": f"{RE_BRASS * scale:.10g}", "urest": f"{UREST_BRASS * scale:.10g}",
+            "time": f"{TIME_BRASS / scale:.4g}"}
+
+
+def tag(ratio, seed):
+    return f"density{ratio:g}_s{seed}"
+
+
+def finished(log):
+    return os.path.exists(log) and any(l.startswith("sediment64: end at") for l in open(log))
+
+
+def run(ratio, seed, np_, lmp):
+    t = tag(ratio, seed)
+    log = os.path.join(OUT, f"log.{t}")
+    if finished(log):
+        return
+    args = ["-var", "height", "64", "-var", "width", "16", "-var", "seed", str(seed),
+            "-var", "landing", "1", "-var", "tag", t]
+    for k, v in settings(ratio).items():
+        args += ["-var", k, v]
+    cmd = ["mpirun"] + (["--allow-run-as-root"] if os.getuid() == 0 else []) + \
+        ["-np", str(np_), lmp, "-in", os.path.join(HERE, "in.sediment64"), "-log", log] + args
+    print("sediment64_density:", " ".join(cmd[cmd.index("-np"):]), flush=True)
+    t0 = time.time()
+    with open(os.path.join(OUT, f"out.{t}"), "w") as fp:
+        subprocess.run(cmd, cwd=OUT, stdout=fp, stderr=subprocess.STDOUT, check=True)
+    with open(os.path.join(OUT, "walltimes.txt"), "a") as fp:
+        fp.write(f"log.{t} {np_} {round(time.time() - t0)}\n")
+
+
+def analyse_run(ratio, seed):
+    """(break-up time, its fall in initial widths, fall at the landing, landing time, wall s)"""
+    t = tag(ratio, seed)
+    log = f"log.{t}"
+    th = read_thermo(log)
+    dt = timestep(log)
+    land = th["v_t"][np.argmax(th["c_nfloor"] > 0)] if (th["c_nfloor"] > 0).any() else np.nan
+    t_b, fall_b, fall_land = breakup(cluster_measures(f"spheres.{t}.dump"), dt, land)
+    wall = None
+    path = os.path.join(OUT, "walltimes.txt")
+    if os.path.exists(path):
+        for line in open(path):
+            w = line.split()
+            if w and w[0] == log:
+                wall = int(w[2])
+    return t_b, fall_b, fall_land, land, wall
+
+
+def analyse(ratios, seeds):
+    lines = [f"sediment64 density study: box 16 d x 16 d x 64 d, d = 8 dx, break-up = s / s(0) >= "
+             f"{BREAKUP_EXPANSION} with K >= {BREAKUP_CIRCULATION} before the landing "
+             "(doc/scenes.md)",
+             "ratio  U_t (m/s)  seed  break-up t (s)  fall (widths)  landing t (s)  "
+             "fall at landing  wall (s)"]
+    per_ratio = []
+    curves = {}
+    for r in ratios:
+        u_t = terminal_velocity(r * RHO_F)
+        falls = []
+        for s in seeds:
+            t_b, fall_b, fall_land, land, wall = analyse_run(r, s)
+            falls.append(fall_b if np.isfinite(fall_b) else np.inf)
+            lines.append(f"{r:5g}  {u_t:9.4f}  {s}  " +
+                         (f"{t_b:14.3f}  {fall_b:13.2f}" if np.isfinite(t_b)
+                          else f"{'not before':>14s}  {'> ' + format(fall_land, '.2f'):>13s}") +
+                         f"  {land:13.3f}  {fall_land:15.2f}  {wall if wall else '-':>8}")
+            m = cluster_measures(f"spheres.{tag(r, s)}.dump")
+            tt = m[:, 0] * timestep(f"log.{tag(r, s)}")
+            keep = tt <= land if np.isfinite(land) else np.ones(len(tt), bool)
+            curves[(r, s)] = (m[keep, 1] / (2 * m[0, 2]), m[keep, 2] / m[0, 2], m[keep, 3])
+        f = np.array(falls)
+        per_ratio.append((r, f.mean() if np.isfinite(f).all() else np.inf,
+                          f.std(ddof=1) if np.isfinite(f).all() and len(f) > 1 else np.nan))
+    lines.append("ratio  break-up fall, mean +- standard deviation over the seeds (initial widths)")
+    for r, mean, sd in per_ratio:
+        lines.append(f"{r:5g}  " + (f"{mean:.2f} +- {sd:.2f}" if np.isfinite(mean)
+                                    else "not before the landing in every seed"))
+    means = [m for _, m, _ in per_ratio]
+    sooner = all(b < a for a, b in zip(means, means[1:]))
+    apart = []
+    for (r1, m1, s1), (r2, m2, s2) in zip(per_ratio, per_ratio[1:]):
+        if np.isfinite(m1) and np.isfinite(m2):
+            apart.append(f"{r1:g} -> {r2:g}: {m1 - m2:+.2f} widths sooner, "
+                         f"{abs(m1 - m2) / math.hypot(s1, s2):.1f} x the seeds' combined spread")
+    lines.append("the higher the density ratio, the sooner (in widths fallen) the cluster breaks "
+                 f"into swirls: {sooner}" + (" (" + "; ".join(apart) + ")" if apart else ""))
+    text = "\n".join(lines)
+    print(text)
+    open(os.path.join(OUT, "sediment64_density.txt"), "w").write(text + "\n")
+    plot(ratios, seeds, per_ratio, curves)
+
+
+def plot(ratios, seeds, per_ratio, curves):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axs = plt.subplots(1, 3, figsize=(14, 4.2))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for k, r in enumerate(ratios):
+        for j, s in enumerate(seeds):
+            fall, ex, circ = curves[(r, s)]
+            lab = f"ratio {r:g}" if j == 0 else None
+            axs[0].plot(fall, ex, color=colours[k], lw=1, label=lab)
+            axs[1].plot(fall, circ, color=colours[k], lw=1, label=lab)
+    axs[0].axhline(BREAKUP_EXPANSION, color="k", ls=":", lw=0.8)
+    axs[1].axhline(BREAKUP_CIRCULATION, color="k", ls=":", lw=0.8)
+    axs[0].set(xlabel="fall (initial widths)", ylabel="s / s(0)", title="expansion")
+    axs[1].set(xlabel="fall (initial widths)", ylabel="K = corr(r, w)", title="circulation")
+    fin = [(r, m, sd) for r, m, sd in per_ratio if np.isfinite(m)]
+    if fin:
+        axs[2].errorbar([f[0] for f in fin], [f[1] for f in fin], yerr=[f[2] for f in fin],
+                        fmt="o-", capsize=4)
+    axs[2].set(xlabel="density ratio rho_p / rho_f", ylabel="break-up fall (initial widths)",
+               title="break-up (mean +- sd of the seeds)")
+    axs[0].legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(OUT, "sediment64_density.png"), dpi=110)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--ratios", type=float, nargs="+", default=[4.0, RHO_BRASS / RHO_F, 10.0])
+    p.add_argument("--seeds", type=int, nargs="+", default=[7061, 7062, 7063])
+    p.add_argument("--np", type=int, default=2)
+    p.add_argument("--lmp", default=os.environ.get("LMP", os.path.join(ROOT, "build", "lmp")))
+    p.add_argument("--analyse", action="store_true", help="run nothing, analyse what is there")
+    a = p.parse_args()
+    ratios = sorted(a.ratios)
+    os.makedirs(OUT, exist_ok=True)
+    if not a.analyse:
+        for s in a.seeds:
+            for r in ratios:
+                run(r, s, a.np, os.path.abspath(a.lmp))
+    analyse(ratios, a.seeds)
+
+
+if __name__ == "__main__":
+    main()
