@@ -783,6 +783,7 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
     options.heights = &heights;
     options.up = up;
     options.resting_velocity = resting_velocity_;
+    options.closed_gap = resting_velocity_ * update->dt;
     const auto result = WETLB::Collision::resolve_contacts(bodies, contacts, options);
     step_[IMPACTS_STEP] += result.impacts.size();
     step_[SHOCK_STEP] += result.shock_propagation;

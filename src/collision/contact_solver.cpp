@@ -571,8 +571,8 @@ namespace Collision {
     // Resting contacts: the simultaneous perfectly plastic impact with Coulomb friction of all
     // contacts at once, by projected Gauss-Seidel on accumulated impulses (Moreau 1988; Jean 1999,
     // Comput. Methods Appl. Mech. Eng. 177; Erleben 2007). Contact k has the normal impulse
-    // P_n >= 0 that leaves its normal approach C0 at the Sec. 2.3 bound (0 below the detection gap,
-    // gap / dt above it: no overlap at the next step) and a tangential impulse |P_t| <= f P_n that
+    // P_n >= 0 that leaves its normal approach C0 at the Sec. 2.3 bound (0 below the detection gap
+    // or closed_gap, gap / dt above them: no overlap at the next step) and a tangential impulse |P_t| <= f P_n that
     // stops its slip. Unlike impacts applied in turn, an accumulated impulse can be taken back
     // when the other contacts of a body have done its work: a sphere falling into a hollow by g dt
     // ends at rest (the projection of its velocity onto the set where no contact approaches, in the
@@ -593,7 +593,7 @@ namespace Collision {
     constexpr int kRestingSweeps = 200;
 
     bool resting_contacts(std::vector<Body> &bodies, const std::vector<SolverContact> &contacts,
-                          double dt, double tolerance, SolveResult &result)
+                          double dt, double tolerance, double closed_gap, SolveResult &result)
     {
       const int ncontacts = static_cast<int>(contacts.size());
       std::vector<double> normal(ncontacts, 0.0), approach(ncontacts, 0.0);
@@ -643,7 +643,7 @@ namespace Collision {
           if (!(inv_sum > 0.0)) continue;
           const Vec3 &n = c.contact.normal;
           const double bound =
-              c.gap >= c.model.gap_threshold ? std::max(0.0, c.gap) / dt : 0.0;
+              c.gap >= c.model.gap_threshold && c.gap > closed_gap ? c.gap / dt : 0.0;
           Vec3 g = contact_velocity(b1, b2, n);
           // normal: C0 changes by -(1/m1 + 1/m2) dP_n
           const double next =
@@ -777,7 +777,7 @@ namespace Collision {
     }
     if (shock && count_active() > 0) {
       const double shock_tolerance = kShockTolerance * tolerance;
-      resting_contacts(bodies, contacts, dt, tolerance, result);
+      resting_contacts(bodies, contacts, dt, tolerance, options.closed_gap, result);
       // what the passes left approaching faster than kShockTolerance of the tolerance (they end
       // at 1e-5 of the approach) goes to shock propagation, whose plastic impacts leave a column
       // or a sphere on a wall at rest. Only for bodies that rest on a wall through the network

@@ -101,6 +101,15 @@ namespace Collision {
     const std::vector<double> *heights = nullptr;    // heights[b] = x_b . up
     Vec3 up = Vec3::UnitZ();                         // against the load (gravity)
     double resting_velocity = 0.0;
+    // The resting-contact solve takes a contact whose gap is below this as closed: its normal
+    // approach is held at 0, not allowed up to gap / dt. What the forces add in a few steps
+    // (resting_velocity dt) is the scale: a pair that close would close the gap within those
+    // steps anyway, and the targets gap / dt of such nearly touching contacts (1e-10 to 1e-3 m/s
+    // in a bed, of the order of g dt) are not those of any rigid motion of the bodies, so that
+    // the projected Gauss-Seidel passes cycle between them instead of converging: a resting bed
+    // of 1000 spheres needed the 200 sweeps of the cap every step with gap / dt, 1 with this
+    // (bench/bed_profile.py). 0: every gap above the detection threshold bounds the approach.
+    double closed_gap = 0.0;
     int shock_sweeps = 4;    // plastic passes per level before it moves as one body
   };
 

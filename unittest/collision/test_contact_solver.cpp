@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 using namespace WETLB::Collision;
 
@@ -464,6 +465,90 @@ TEST(ContactSolver, ARowTheShockPassTakesComesToRestWithoutSpinOrHanging)
     EXPECT_LT(spin, 1e-9 * g * dt) << "f " << f;
     EXPECT_LT(moved, 1e-9 * r) << "f " << f;
   }
+}
+
+TEST(ContactSolver, NearlyTouchingContactsOfARestingPileAreHeldClosed)
+{
+  // A pile in a box, stepped under gravity with warm starts as fix wet/stereo does: a base of
+  // 3 x 3 spheres on the floor, 2 x 2 in its hollows, 1 on top, each sphere started a small
+  // pseudo-random gap (up to 1e-9 R) above where it touches. Such nearly touching contacts let
+  // the resting solve's approach up to gap / dt, targets of order 1e-9 to 1e-6 of g dt that no
+  // rigid motion of the bodies meets; with closed_gap (what gravity adds in 4 steps, times dt,
+  // as the fix sets it) they are held at 0 and, from the second step on, the solve started
+  // from the last step's impulses confirms them in one pass or two. Expected over the last
+  // half of 400 steps: at most 2 resting sweeps a step, no sphere moving faster than 1e-6 g dt
+  // or spinning (R |omega| below 1e-6 g dt), none moved by more than 2e-9 R, no overlap beyond
+  // round-off (1e-12 R). Measured: 1 sweep, 2e-16 g dt, 2e-16 g dt, 4e-10 R, 4e-16 R; with
+  // closed_gap 0: 4 sweeps, speed 7.6e-6 g dt and spin 8.0e-5 g dt (creeping and spinning).
+  const double r = 0.5, g = 9.81, dt = 1e-3, f = 0.3;
+  std::vector<Vec3> x;
+  unsigned seed = 12345;
+  auto jitter = [&]() {
+    seed = seed * 1103515245u + 12345u;
+    return 1e-9 * r * ((seed >> 8) % 1000) / 1000.0;
+  };
+  const double lift = std::sqrt(2.0) * r;    // a layer in the hollows of the one below
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) x.emplace_back(r + 2 * r * i, r + 2 * r * j, r + jitter());
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++)
+      x.emplace_back(2 * r + 2 * r * i, 2 * r + 2 * r * j, r + lift + 1e-9 * r + jitter());
+  x.emplace_back(3 * r, 3 * r, r + 2 * lift + 2e-9 * r + jitter());
+  const std::vector<Vec3> x0 = x;
+  const int n = static_cast<int>(x.size());
+  const double side = 6 * r;
+  ImpactModel wet;
+  wet.law = RestitutionLaw::linear(10.0);
+  wet.mu = 1.0;
+  std::vector<Body> bodies(n, Body::sphere(Vec3::Zero(), Vec3::Zero(), 1.0, r));
+  std::vector<Vec3> warm;
+  double speed = 0.0, spin = 0.0, moved = 0.0, overlap = 0.0;
+  int most_sweeps = 0;
+  const int steps = 400;
+  for (int step = 0; step < steps; step++) {
+    for (Body &b : bodies) b.v.z() -= g * dt;
+    std::vector<double> heights;
+    std::vector<SolverContact> contacts;
+    for (int i = 0; i < n; i++) {
+      heights.push_back(x[i].z());
+      const double margin = 1e-3 * r;
+      if (x[i].z() - r < margin) contacts.push_back(wall_contact(i, Vec3(0, 0, -1), x[i].z() - r, r, 0.9, f, wet));
+      if (x[i].x() - r < margin) contacts.push_back(wall_contact(i, Vec3(-1, 0, 0), x[i].x() - r, r, 0.9, f, wet));
+      if (side - r - x[i].x() < margin) contacts.push_back(wall_contact(i, Vec3(1, 0, 0), side - r - x[i].x(), r, 0.9, f, wet));
+      if (x[i].y() - r < margin) contacts.push_back(wall_contact(i, Vec3(0, -1, 0), x[i].y() - r, r, 0.9, f, wet));
+      if (side - r - x[i].y() < margin) contacts.push_back(wall_contact(i, Vec3(0, 1, 0), side - r - x[i].y(), r, 0.9, f, wet));
+      for (int j = i + 1; j < n; j++)
+        if ((x[j] - x[i]).norm() < 2 * r + margin)
+          contacts.push_back(pair_contact(i, j, x[i], x[j], r, r, 0.9, f, wet));
+    }
+    for (const SolverContact &c : contacts) overlap = std::max(overlap, -c.gap / r);
+    SolverOptions options;
+    options.dt = dt;
+    options.heights = &heights;
+    options.resting_velocity = 4 * g * dt;
+    options.closed_gap = options.resting_velocity * dt;
+    if (warm.size() == contacts.size())
+      for (std::size_t k = 0; k < contacts.size(); k++) contacts[k].warm_impulse = warm[k];
+    const SolveResult res = resolve_contacts(bodies, contacts, options);
+    ASSERT_TRUE(res.converged()) << "step " << step;
+    warm = res.resting_impulse;
+    for (int i = 0; i < n; i++) x[i] += dt * bodies[i].v;
+    if (step >= steps / 2) {
+      most_sweeps = std::max(most_sweeps, res.resting_sweeps);
+      for (int i = 0; i < n; i++) {
+        speed = std::max(speed, bodies[i].v.norm());
+        spin = std::max(spin, r * bodies[i].omega.norm());
+        moved = std::max(moved, (x[i] - x0[i]).norm());
+      }
+    }
+  }
+  std::printf("closed gap: most sweeps %d, speed %.3g g dt, spin %.3g g dt, moved %.3g R, "
+              "overlap %.3g R\n", most_sweeps, speed / (g * dt), spin / (g * dt), moved / r, overlap);
+  EXPECT_LE(most_sweeps, 2);
+  EXPECT_LT(speed, 1e-6 * g * dt);
+  EXPECT_LT(spin, 1e-6 * g * dt);
+  EXPECT_LT(moved, 2e-9 * r);
+  EXPECT_LT(overlap, 1e-12);
 }
 
 TEST(ContactSolver, FastImpactsAreNotLeftToShockPropagation)
