@@ -2,7 +2,10 @@
 """Frame sequences of the scenes like the seed paper's Figs. 3, 5 and 7: the fluid speed in a
 vertical slice (from the run's own VTK output, read with Debian's VTK, python3-vtk9, off-screen)
 and the spheres cut by the slice (from the run's sphere dump), rendered with matplotlib to
-frames/SCENE.png (one panel per frame) and frames/SCENE.STEP.png (each frame on its own).
+frames/SCENE.png (one panel per frame) and frames/SCENE.STEP.png (each frame on its own). For
+sediment64 a row of 3D views of all the spheres above the slices (Fig. 7): a window of one box
+width around the cluster's centroid, the spheres coloured by the layer of the array they
+started in, so that the mixing of the layers shows the swirls.
   frames.py settling [material ...] | dkt | sediment64 [TAG]   [--frames N]   (default N = 8)"""
 import glob
 import os
@@ -45,7 +48,36 @@ def series(prefix):
     return sorted(found)
 
 
-def render(scene, prefix, dump, log, y_slice, nframes, label):
+def sphere_mesh(n=10):
+    """unit sphere surface, (x, y, z) of an n x n mesh"""
+    u, v = np.meshgrid(np.linspace(0, 2 * np.pi, n), np.linspace(0, np.pi, n))
+    return np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)
+
+
+def draw_spheres3d(ax, rows, layer_of, box_xy, title):
+    """the spheres of one dump frame in a 3D view: a window of one box width in height around
+    their centroid, each sphere coloured by layer_of[id]"""
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    mx, my, mz = sphere_mesh()
+    zc = rows[:, 5].mean()
+    half = 0.5 * box_xy
+    for row in rows:
+        r = row[2]
+        ax.plot_surface(100 * (row[3] + r * mx), 100 * (row[4] + r * my), 100 * (row[5] + r * mz),
+                        color=colours[layer_of[int(row[0])] % len(colours)], linewidth=0,
+                        shade=True, rstride=1, cstride=1)
+    ax.set_xlim(0, 100 * box_xy)
+    ax.set_ylim(0, 100 * box_xy)
+    ax.set_zlim(100 * (zc - half), 100 * (zc + half))
+    ax.set_box_aspect((1, 1, 1))
+    ax.view_init(elev=15, azim=-60)
+    ax.set_title(title, fontsize=9)
+    ax.tick_params(labelsize=6)
+    ax.set_xlabel("x (cm)", fontsize=7)
+    ax.set_zlabel("z (cm)", fontsize=7)
+
+
+def render(scene, prefix, dump, log, y_slice, nframes, label, views3d=False):
     files = series(prefix)
     if not files:
         print(f"frames: no {prefix}.*.pvti in {out_path('')} (run with -var frames 0.1)")
@@ -62,8 +94,23 @@ def render(scene, prefix, dump, log, y_slice, nframes, label):
     ncol = min(8 if tall else 4, len(chosen))
     nrow = (len(chosen) + ncol - 1) // ncol
     pw = 1.5 if tall else 3.0    # panel width (inches)
-    fig, axs = plt.subplots(nrow, ncol, figsize=(ncol * pw + 1.5, nrow * (pw * aspect + 0.7) + 0.6),
-                            squeeze=False)
+    if views3d:    # a row of 3D views above each row of slices
+        pw = max(pw, 2.0)
+        fig = plt.figure(figsize=(ncol * pw + 1.5, nrow * (pw * aspect + 0.7 + pw + 0.4) + 0.6))
+        grid = fig.add_gridspec(2 * nrow, ncol, height_ratios=[pw + 0.4, pw * aspect + 0.7] * nrow)
+        axs = np.array([[fig.add_subplot(grid[2 * i + 1, k]) for k in range(ncol)]
+                        for i in range(nrow)])
+        axs3d = [fig.add_subplot(grid[2 * i, k], projection="3d")
+                 for i in range(nrow) for k in range(ncol)]
+        first = spheres[min(spheres)]
+        heights = np.sort(np.unique(np.round(first[:, 5] / (2 * first[0, 2]))))
+        layer_of = {int(row[0]): int(np.searchsorted(heights, round(row[5] / (2 * first[0, 2]))))
+                    for row in first}
+        box_xy = 2 * origin[0] + speed0.shape[2] * spacing[0]
+    else:
+        fig, axs = plt.subplots(nrow, ncol,
+                                figsize=(ncol * pw + 1.5, nrow * (pw * aspect + 0.7) + 0.6),
+                                squeeze=False)
     os.makedirs(out_path("frames"), exist_ok=True)
     for ax, (step, _), (speed, origin, spacing) in zip(axs.flat, chosen, speeds):
         j = int(round((y_slice - origin[1]) / spacing[1] - 0.5))
@@ -92,11 +139,17 @@ def render(scene, prefix, dump, log, y_slice, nframes, label):
                 f1.tight_layout()
                 f1.savefig(out_path(f"frames/{scene}.{step}.png"), dpi=100)
                 plt.close(f1)
+    if views3d:
+        for ax3, (step, _) in zip(axs3d, chosen):
+            sstep = min(spheres, key=lambda s: abs(s - step))
+            draw_spheres3d(ax3, spheres[sstep], layer_of, box_xy, f"t = {step * dt:.2f} s")
+        for ax3 in axs3d[len(chosen):]:
+            ax3.axis("off")
     for ax in list(axs.flat)[len(chosen):]:
         ax.axis("off")
     fig.colorbar(im, ax=axs, label="fluid speed (m/s)", shrink=0.8)
     fig.suptitle(f"{label}: fluid speed in the plane y = {100 * y_slice:.2f} cm, spheres cut by it",
-                 fontsize=10)
+                 fontsize=10, wrap=True)
     path = out_path(f"frames/{scene}.png")
     fig.savefig(path, dpi=100)
     plt.close(fig)
@@ -128,7 +181,8 @@ def main():
         spheres = read_dump(f"spheres.{tag}.dump")
         ys = np.sort(spheres[min(spheres)][:, 4])
         render(tag, tag, f"spheres.{tag}.dump", f"log.{tag}", ys[16:32].mean(), nframes,
-               "Sec. 3.3, 64 brass spheres")
+               "Sec. 3.3, 64 brass spheres (above: all of them, coloured by starting layer)",
+               views3d=True)
     else:
         raise SystemExit(f"frames: unknown scene {scene}")
 

@@ -117,14 +117,15 @@ def analyse(ratios, seeds):
              "(doc/scenes.md)",
              "ratio  U_t (m/s)  seed  break-up t (s)  fall (widths)  landing t (s)  "
              "fall at landing  wall (s)"]
-    per_ratio = []
+    per_ratio, per_time = [], []
     curves = {}
     for r in ratios:
         u_t = terminal_velocity(r * RHO_F)
-        falls = []
+        falls, times = [], []
         for s in seeds:
             t_b, fall_b, fall_land, land, wall = analyse_run(r, s)
             falls.append(fall_b if np.isfinite(fall_b) else np.inf)
+            times.append(t_b if np.isfinite(t_b) else np.inf)
             lines.append(f"{r:5g}  {u_t:9.4f}  {s}  " +
                          (f"{t_b:14.3f}  {fall_b:13.2f}" if np.isfinite(t_b)
                           else f"{'not before':>14s}  {'> ' + format(fall_land, '.2f'):>13s}") +
@@ -136,6 +137,7 @@ def analyse(ratios, seeds):
         f = np.array(falls)
         per_ratio.append((r, f.mean() if np.isfinite(f).all() else np.inf,
                           f.std(ddof=1) if np.isfinite(f).all() and len(f) > 1 else np.nan))
+        per_time.append((r, float(np.mean(times))))
     lines.append("ratio  break-up fall, mean +- standard deviation over the seeds (initial widths)")
     for r, mean, sd in per_ratio:
         lines.append(f"{r:5g}  " + (f"{mean:.2f} +- {sd:.2f}" if np.isfinite(mean)
@@ -149,6 +151,10 @@ def analyse(ratios, seeds):
                          f"{abs(m1 - m2) / math.hypot(s1, s2):.1f} x the seeds' combined spread")
     lines.append("the higher the density ratio, the sooner (in widths fallen) the cluster breaks "
                  f"into swirls: {sooner}" + (" (" + "; ".join(apart) + ")" if apart else ""))
+    t_means = [t for _, t in per_time]
+    lines.append("for comparison, in time (mean break-up time " +
+                 ", ".join(f"{t:.3f} s at {r:g}" for r, t in per_time) + "): sooner for the higher "
+                 f"ratio: {all(b < a for a, b in zip(t_means, t_means[1:]))}")
     text = "\n".join(lines)
     print(text)
     open(os.path.join(OUT, "sediment64_density.txt"), "w").write(text + "\n")
@@ -173,7 +179,8 @@ def plot(ratios, seeds, per_ratio, curves):
     axs[1].set(xlabel="fall (initial widths)", ylabel="K = corr(r, w)", title="circulation")
     fin = [(r, m, sd) for r, m, sd in per_ratio if np.isfinite(m)]
     if fin:
-        axs[2].errorbar([f[0] for f in fin], [f[1] for f in fin], yerr=[f[2] for f in fin],
+        axs[2].errorbar([f[0] for f in fin], [f[1] for f in fin],
+                        yerr=[f[2] if np.isfinite(f[2]) else 0.0 for f in fin],
                         fmt="o-", capsize=4)
     axs[2].set(xlabel="density ratio rho_p / rho_f", ylabel="break-up fall (initial widths)",
                title="break-up (mean +- sd of the seeds)")
