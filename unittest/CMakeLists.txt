@@ -73,7 +73,7 @@ math(EXPR _last "${_nerr} - 1")
 foreach(i RANGE ${_last})
   string(JSON _err MEMBER "${_config}" errors ${i})
   add_test(NAME error.${_err} COMMAND ${WETLB_PYTHON} ${_regress} --lmp $<TARGET_FILE:lmp> --error ${_err})
-  set_tests_properties(error.${_err} PROPERTIES TIMEOUT 120)
+  set_tests_properties(error.${_err} PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 endforeach()
 
 # the collision cases on LIGGGHTS (build/liggghts), against the same reference logs; registered

@@ -434,6 +434,10 @@ def run_error(args, name, case):
                                      case.get("args", []), timeout=120)
         failures, notes = [], []
         text = screen + log
+        if "style" in case:    # a style of an optional LAMMPS package: skipped where it is absent
+            kind, style = case["style"].split()
+            if f"Unrecognized {kind} style '{style}'" in text:
+                return None, [f"SKIP: this LAMMPS has no {case['style']}"]
         if rc == 0:
             failures.append("lmp finished normally; an ERROR was expected")
         if "ERROR" not in text:
@@ -509,6 +513,9 @@ def main():
         errors = dict(config["errors"], **config.get("plugin_errors", {}))
         failures, notes = run_error(args, args.error, errors[args.error])
         label = f"bad input {args.error}"
+        if failures is None:
+            print(notes[0])
+            return SKIP
     else:
         parser.error("give --case or --error")
     for note in notes:
