@@ -126,7 +126,7 @@ def analyse(ratios, seeds):
             t_b, fall_b, fall_land, land, wall = analyse_run(r, s)
             falls.append(fall_b if np.isfinite(fall_b) else np.inf)
             times.append(t_b if np.isfinite(t_b) else np.inf)
-            lines.append(f"{r:5g}  {u_t:9.4f}  {s}  " +
+            lines.append(f"{r:5.3g}  {u_t:9.4f}  {s}  " +
                          (f"{t_b:14.3f}  {fall_b:13.2f}" if np.isfinite(t_b)
                           else f"{'not before':>14s}  {'> ' + format(fall_land, '.2f'):>13s}") +
                          f"  {land:13.3f}  {fall_land:15.2f}  {wall if wall else '-':>8}")
@@ -140,20 +140,20 @@ def analyse(ratios, seeds):
         per_time.append((r, float(np.mean(times))))
     lines.append("ratio  break-up fall, mean +- standard deviation over the seeds (initial widths)")
     for r, mean, sd in per_ratio:
-        lines.append(f"{r:5g}  " + (f"{mean:.2f} +- {sd:.2f}" if np.isfinite(mean)
+        lines.append(f"{r:5.3g}  " + (f"{mean:.2f} +- {sd:.2f}" if np.isfinite(mean)
                                     else "not before the landing in every seed"))
     means = [m for _, m, _ in per_ratio]
     sooner = all(b < a for a, b in zip(means, means[1:]))
     apart = []
     for (r1, m1, s1), (r2, m2, s2) in zip(per_ratio, per_ratio[1:]):
         if np.isfinite(m1) and np.isfinite(m2):
-            apart.append(f"{r1:g} -> {r2:g}: {m1 - m2:+.2f} widths sooner, "
+            apart.append(f"{r1:.3g} -> {r2:.3g}: {m1 - m2:+.2f} widths sooner, "
                          f"{abs(m1 - m2) / math.hypot(s1, s2):.1f} x the seeds' combined spread")
     lines.append("the higher the density ratio, the sooner (in widths fallen) the cluster breaks "
                  f"into swirls: {sooner}" + (" (" + "; ".join(apart) + ")" if apart else ""))
     t_means = [t for _, t in per_time]
     lines.append("for comparison, in time (mean break-up time " +
-                 ", ".join(f"{t:.3f} s at {r:g}" for r, t in per_time) + "): sooner for the higher "
+                 ", ".join(f"{t:.3f} s at {r:.3g}" for r, t in per_time) + "): sooner for the higher "
                  f"ratio: {all(b < a for a, b in zip(t_means, t_means[1:]))}")
     text = "\n".join(lines)
     print(text)
@@ -170,7 +170,7 @@ def plot(ratios, seeds, per_ratio, curves):
     for k, r in enumerate(ratios):
         for j, s in enumerate(seeds):
             fall, ex, circ = curves[(r, s)]
-            lab = f"ratio {r:g}" if j == 0 else None
+            lab = f"ratio {r:.3g}" if j == 0 else None
             axs[0].plot(fall, ex, color=colours[k], lw=1, label=lab)
             axs[1].plot(fall, circ, color=colours[k], lw=1, label=lab)
     axs[0].axhline(BREAKUP_EXPANSION, color="k", ls=":", lw=0.8)
