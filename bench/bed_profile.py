@@ -65,6 +65,11 @@ support test 1 %, maps 0.7 %, impact passes 0.2 %. One contact evaluation in a s
 (62 ns CPU); one sweep of the bed 0.3 ms, so a warm start that needs 1-2 sweeps would cost 1.3-1.6
 us per sphere and step with detection, the excess being the 199 further sweeps (85 % of the step).
 build-native/lmp: 65 ms per step at 66 % CPU, 5 % faster.
+After the resting solve held nearly touching contacts closed (25 Dec; --perf --reuse of a bed
+settled 3000 steps, bench/results/bed_profile_closed.txt, the process at 50 % of a core beside
+other jobs): 1 resting sweep and no shock-propagation pass a step, 4.8 us per sphere and step
+(2.4 us of CPU time); detection 28 %, building the network 20 %, applying the results 15 %,
+the resting solve 14 %, packing and the gather 8 %.
 """
 import argparse
 import collections
