@@ -106,7 +106,7 @@ def render(scene, prefix, dump, log, y_slice, nframes, label, views3d=False):
         heights = np.sort(np.unique(np.round(first[:, 5] / (2 * first[0, 2]))))
         layer_of = {int(row[0]): int(np.searchsorted(heights, round(row[5] / (2 * first[0, 2]))))
                     for row in first}
-        box_xy = 2 * origin[0] + speed0.shape[2] * spacing[0]
+        box_xy = origin[0] + speed0.shape[2] * spacing[0]    # the far wall of the cells
     else:
         fig, axs = plt.subplots(nrow, ncol,
                                 figsize=(ncol * pw + 1.5, nrow * (pw * aspect + 0.7) + 0.6),

@@ -572,8 +572,8 @@ namespace Collision {
     // contacts at once, by projected Gauss-Seidel on accumulated impulses (Moreau 1988; Jean 1999,
     // Comput. Methods Appl. Mech. Eng. 177; Erleben 2007). Contact k has the normal impulse
     // P_n >= 0 that leaves its normal approach C0 at the Sec. 2.3 bound (0 below the detection gap
-    // or closed_gap, gap / dt above them: no overlap at the next step) and a tangential impulse |P_t| <= f P_n that
-    // stops its slip. Unlike impacts applied in turn, an accumulated impulse can be taken back
+    // or closed_gap, gap / dt above them: no overlap at the next step) and a tangential impulse
+    // |P_t| <= f P_n that stops its slip. Unlike impacts applied in turn, an accumulated impulse can be taken back
     // when the other contacts of a body have done its work: a sphere falling into a hollow by g dt
     // ends at rest (the projection of its velocity onto the set where no contact approaches, in the
     // metric of the masses), where applying each contact's impact in turn leaves it separating from
