@@ -8,8 +8,10 @@ cluster's centroid in initial widths (in time, denser spheres win trivially). Pr
 run, the mean and standard deviation over the seeds a ratio, and the statement True or False.
 
   sediment64_density.py [--ratios 4 7.0612 10] [--seeds 7061 7062 7063] [--np 2] [--lmp LMP]
-                        [--analyse]
-Runs whose log ends are kept (the study resumes); --analyse runs nothing. Output (in
+                        [--res 8] [--time T] [--analyse]
+Runs whose log ends are kept (the study resumes); --analyse runs nothing. --res 10 runs the same
+at d = 10 dx (tags and tables with _r10; the resolution check of doc/scenes.md is
+--res 10 --ratios 7.06 --time 0.62: the break-up at d = 8 dx is at 0.44 s, the landing 0.7 s). Output (in
 WETLB_OUTPUT_DIR/density, default examples/scenes/output/density): log.TAG, spheres.TAG.dump,
 sediment64_density.txt, sediment64_density.png.
 
@@ -66,22 +68,32 @@ def settings(ratio):
             "time": f"{TIME_BRASS / scale:.4g}"}
 
 
+RES = 8      # d / dx; --res
+
+
+def SUFFIX():
+    return "" if RES == 8 else f"_r{RES}"
+
+
 def tag(ratio, seed):
-    return f"density{ratio:g}_s{seed}"
+    return f"density{ratio:g}_s{seed}" + ("" if RES == 8 else f"_r{RES}")
 
 
 def finished(log):
     return os.path.exists(log) and any(l.startswith("sediment64: end at") for l in open(log))
 
 
-def run(ratio, seed, np_, lmp):
+def run(ratio, seed, np_, lmp, time_=None):
     t = tag(ratio, seed)
     log = os.path.join(OUT, f"log.{t}")
     if finished(log):
         return
     args = ["-var", "height", "64", "-var", "width", "16", "-var", "seed", str(seed),
-            "-var", "landing", "1", "-var", "tag", t]
-    for k, v in settings(ratio).items():
+            "-var", "landing", "1", "-var", "tag", t, "-var", "res", str(RES)]
+    opts = settings(ratio)
+    if time_ is not None:
+        opts["time"] = f"{time_:.4g}"
+    for k, v in opts.items():
         args += ["-var", k, v]
     cmd = ["mpirun"] + (["--allow-run-as-root"] if os.getuid() == 0 else []) + \
         ["-np", str(np_), lmp, "-in", os.path.join(HERE, "in.sediment64"), "-log", log] + args
@@ -112,9 +124,9 @@ def analyse_run(ratio, seed):
 
 
 def analyse(ratios, seeds):
-    lines = [f"sediment64 density study: box 16 d x 16 d x 64 d, d = 8 dx, break-up = s / s(0) >= "
-             f"{BREAKUP_EXPANSION} with K >= {BREAKUP_CIRCULATION} before the landing "
-             "(doc/scenes.md)",
+    lines = [f"sediment64 density study: box 16 d x 16 d x 64 d, d = {RES} dx, "
+             f"break-up = s / s(0) >= {BREAKUP_EXPANSION} with K >= {BREAKUP_CIRCULATION} "
+             "before the landing (doc/scenes.md)",
              "ratio  U_t (m/s)  seed  break-up t (s)  fall (widths)  landing t (s)  "
              "fall at landing  wall (s)"]
     per_ratio, per_time = [], []
@@ -157,7 +169,7 @@ def analyse(ratios, seeds):
                  f"ratio: {all(b < a for a, b in zip(t_means, t_means[1:]))}")
     text = "\n".join(lines)
     print(text)
-    open(os.path.join(OUT, "sediment64_density.txt"), "w").write(text + "\n")
+    open(os.path.join(OUT, f"sediment64_density{SUFFIX()}.txt"), "w").write(text + "\n")
     plot(ratios, seeds, per_ratio, curves)
 
 
@@ -186,7 +198,7 @@ def plot(ratios, seeds, per_ratio, curves):
                title="break-up (mean +- sd of the seeds)")
     axs[0].legend()
     fig.tight_layout()
-    fig.savefig(os.path.join(OUT, "sediment64_density.png"), dpi=110)
+    fig.savefig(os.path.join(OUT, f"sediment64_density{SUFFIX()}.png"), dpi=110)
 
 
 def main():
@@ -196,14 +208,20 @@ def main():
     p.add_argument("--seeds", type=int, nargs="+", default=[7061, 7062, 7063])
     p.add_argument("--np", type=int, default=2)
     p.add_argument("--lmp", default=os.environ.get("LMP", os.path.join(ROOT, "build", "lmp")))
+    p.add_argument("--res", type=int, default=8, help="d / dx")
+    p.add_argument("--time", type=float, default=None, help="stop at this time at the latest (s)")
     p.add_argument("--analyse", action="store_true", help="run nothing, analyse what is there")
     a = p.parse_args()
-    ratios = sorted(a.ratios)
+    global RES
+    RES = a.res
+    # 7.06 or 7.0612 on the command line is the brass ratio 8530 / 1208, exactly
+    ratios = sorted(RHO_BRASS / RHO_F if abs(r - RHO_BRASS / RHO_F) < 2e-3 else r
+                    for r in a.ratios)
     os.makedirs(OUT, exist_ok=True)
     if not a.analyse:
         for s in a.seeds:
             for r in ratios:
-                run(r, s, a.np, os.path.abspath(a.lmp))
+                run(r, s, a.np, os.path.abspath(a.lmp), a.time)
     analyse(ratios, a.seeds)
 
 
