@@ -5,6 +5,8 @@
 
 #include "fix_wet_stereo_collide.h"
 
+#include "contact_coloring.h"
+
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
@@ -776,7 +778,20 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
       if (round == 1) sc.warm_impulse = Vec3(r[C_WARMX], r[C_WARMY], r[C_WARMZ]);
     }
 
+    // the passes in the colour order of the contacts' keys (contact_coloring.h), which does not
+    // depend on how the bodies are distributed over the ranks
+    std::vector<WETLB::Collision::ContactKey> keys(ncontacts);
+    std::vector<std::array<int, 2>> ends(ncontacts);
+    for (int c = 0; c < ncontacts; c++) {
+      const double *r = &all_contacts[order[c] * C_SIZE];
+      keys[c] = {static_cast<std::int64_t>(r[C_TAG1]), static_cast<std::int64_t>(r[C_KEY2])};
+      ends[c] = {contacts[c].body1, contacts[c].body2};
+    }
+    const std::vector<int> pass_order = WETLB::Collision::colored_order(
+        WETLB::Collision::color_contacts(keys, ends, static_cast<int>(bodies.size())), keys);
+
     WETLB::Collision::SolverOptions options;
+    options.order = &pass_order;
     options.dt = update->dt;
     options.max_sweeps = iterations_;
     options.velocity_tolerance = velocity_tolerance_;

@@ -593,7 +593,8 @@ namespace Collision {
     constexpr int kRestingSweeps = 200;
 
     bool resting_contacts(std::vector<Body> &bodies, const std::vector<SolverContact> &contacts,
-                          double dt, double tolerance, double closed_gap, SolveResult &result)
+                          const std::vector<int> &order, double dt, double tolerance,
+                          double closed_gap, SolveResult &result)
     {
       const int ncontacts = static_cast<int>(contacts.size());
       std::vector<double> normal(ncontacts, 0.0), approach(ncontacts, 0.0);
@@ -618,7 +619,7 @@ namespace Collision {
       double scale = 0.0;
       for (int k = 0; k < ncontacts; k++) scale = std::max(scale, approach[k]);
       // warm start: the last step's impulses, within the Coulomb cone
-      for (int k = 0; k < ncontacts; k++) {
+      for (int k : order) {
         const SolverContact &c = contacts[k];
         if (c.warm_impulse.isZero(0.0)) continue;
         Body &b1 = bodies[c.body1];
@@ -635,7 +636,7 @@ namespace Collision {
       bool converged = false;
       for (int sweep = 0; sweep < kRestingSweeps && !converged; sweep++) {
         double change = 0.0;
-        for (int k = 0; k < ncontacts; k++) {
+        for (int k : order) {
           const SolverContact &c = contacts[k];
           Body &b1 = bodies[c.body1];
           Body &b2 = c.body2 >= 0 ? bodies[c.body2] : (wall = c.wall);
@@ -728,6 +729,15 @@ namespace Collision {
       return needs_correction(c.gap, approach(c, b1, b2), dt, c.model.gap_threshold, tolerance);
     };
 
+    // the pass order
+    std::vector<int> order;
+    if (options.order) {
+      order = *options.order;
+    } else {
+      order.resize(contacts.size());
+      for (std::size_t k = 0; k < contacts.size(); ++k) order[k] = static_cast<int>(k);
+    }
+
     // the approach velocity of Sec. 2.3's film is that of the first impact of a contact
     std::vector<double> approach_velocity(contacts.size());
     for (std::size_t k = 0; k < contacts.size(); ++k)
@@ -738,7 +748,7 @@ namespace Collision {
     while (fast && result.sweeps < options.max_sweeps) {
       fast = false;
       ++result.sweeps;
-      for (int k = 0; k < static_cast<int>(contacts.size()); ++k) {
+      for (int k : order) {
         const SolverContact &c = contacts[k];
         Body &b1 = bodies[c.body1];
         Body &b2 = c.body2 >= 0 ? bodies[c.body2] : (wall = c.wall);
@@ -777,7 +787,7 @@ namespace Collision {
     }
     if (shock && count_active() > 0) {
       const double shock_tolerance = kShockTolerance * tolerance;
-      resting_contacts(bodies, contacts, dt, tolerance, options.closed_gap, result);
+      resting_contacts(bodies, contacts, order, dt, tolerance, options.closed_gap, result);
       // what the passes left approaching faster than kShockTolerance of the tolerance (they end
       // at 1e-5 of the approach) goes to shock propagation, whose plastic impacts leave a column
       // or a sphere on a wall at rest. Only for bodies that rest on a wall through the network

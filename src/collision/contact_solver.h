@@ -111,6 +111,13 @@ namespace Collision {
     // (bench/bed_profile.py). 0: every gap above the detection threshold bounds the approach.
     double closed_gap = 0.0;
     int shock_sweeps = 4;    // plastic passes per level before it moves as one body
+    // The order of the Gauss-Seidel passes and of the resting-contact solve: every contact once
+    // (a permutation of the contact indices); null: the list order. The collision styles give
+    // the colour order of the contacts' keys (contact_coloring.h: colored_order): contacts of one
+    // colour share no body, so a pass is the same whatever order each colour's contacts take,
+    // as when each rank applies its own contacts of the colour and the ranks then exchange the
+    // velocities of the bodies they share.
+    const std::vector<int> *order = nullptr;
   };
 
   // Resolve all contacts by repeated impacts in the given (deterministic) order, Gauss-Seidel style:

@@ -1,11 +1,14 @@
 // Unit tests of the repeated resolution of simultaneous contacts (seed paper Sec. 2.3), no LAMMPS.
 
+#include "contact_coloring.h"
 #include "contact_solver.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 using namespace WETLB::Collision;
 
@@ -601,4 +604,130 @@ TEST(ReboundImpulse, UndoesTheNormalRelativeChangeAndConservesThePairsMomentum)
   EXPECT_NEAR(s.dot(n), v1.dot(n), 1e-15);
   EXPECT_NEAR((s - s.dot(n) * n - (u1 - u1.dot(n) * n)).norm(), 0.0, 1e-15);
   EXPECT_EQ(rebound_impulse(0.0, 0.0, n, a1, a2, dt), 0.0);
+}
+
+namespace {
+
+// A jittered cubic cluster of spheres (d = 1) with gaps of 0 to 0.02 d on a floor, random
+// velocities of size `speed` (and spins of speed / R), e_dry 0.8, f 0.3: the contacts a sweep
+// meets in a dense collision-rich box or, at small speeds, in a bed.
+struct Cluster {
+  std::vector<Body> bodies;
+  std::vector<double> heights;
+  std::vector<SolverContact> contacts;
+  std::vector<ContactKey> keys;
+};
+
+Cluster cluster(int side, double speed, unsigned seed)
+{
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), gap(0.0, 0.02);
+  const double r = 0.5;
+  Cluster c;
+  std::vector<Vec3> x;
+  for (int k = 0; k < side; k++)
+    for (int j = 0; j < side; j++)
+      for (int i = 0; i < side; i++) {
+        const double pitch = 1.0 + gap(rng);
+        x.emplace_back(i * pitch + 0.003 * u(rng), j * pitch + 0.003 * u(rng),
+                       r + gap(rng) + k * pitch);
+        const Vec3 v(speed * u(rng), speed * u(rng), speed * u(rng) - 0.5 * speed);
+        const Vec3 w(speed * u(rng) / r, speed * u(rng) / r, speed * u(rng) / r);
+        c.bodies.push_back(Body::sphere(v, w, 1.0 + 0.2 * u(rng), r));
+        c.heights.push_back(x.back().z());
+      }
+  const ImpactModel model = dry_model(0.01);
+  const int n = static_cast<int>(x.size());
+  for (int i = 0; i < n; i++) {
+    if (x[i].z() - r < 0.03) {
+      c.contacts.push_back(floor_contact(i, x[i], r, 0.8, 0.3, model));
+      c.keys.push_back({i + 1, -1});
+    }
+    for (int j = i + 1; j < n; j++)
+      if ((x[j] - x[i]).norm() < 2 * r + 0.03) {
+        c.contacts.push_back(pair_contact(i, j, x[i], x[j], r, r, 0.8, 0.3, model));
+        c.keys.push_back({i + 1, j + 1});
+      }
+  }
+  return c;
+}
+
+std::vector<std::array<int, 2>> ends(const std::vector<SolverContact> &contacts)
+{
+  std::vector<std::array<int, 2>> out;
+  for (const SolverContact &c : contacts) out.push_back({c.body1, c.body2});
+  return out;
+}
+
+// the pass order with the contacts of each colour in reverse
+std::vector<int> reversed_within(const std::vector<int> &order, const std::vector<int> &color)
+{
+  std::vector<int> out = order;
+  for (std::size_t a = 0; a < out.size();) {
+    std::size_t b = a;
+    while (b < out.size() && color[out[b]] == color[out[a]]) b++;
+    std::reverse(out.begin() + a, out.begin() + b);
+    a = b;
+  }
+  return out;
+}
+
+bool same_bits(const std::vector<Body> &a, const std::vector<Body> &b)
+{
+  for (std::size_t k = 0; k < a.size(); k++)
+    for (int d = 0; d < 3; d++)
+      if (a[k].v[d] != b[k].v[d] || a[k].omega[d] != b[k].omega[d]) return false;
+  return true;
+}
+
+}    // namespace
+
+// The collision styles pass the contacts in the colour order of their keys (contact_coloring.h).
+// Contacts of one colour share no body, so a pass gives the same bits whatever the order within
+// each colour: what makes the passes of ranks that each apply their own contacts of a colour the
+// serial passes. Checked for the impact passes of a collision-rich cluster and for the resting
+// solve (with shock propagation) of a slow one; a "colouring" of one colour fails it.
+TEST(ContactSolver, APassInColourOrderDoesNotDependOnTheOrderWithinAColour)
+{
+  for (const double speed : {1.0, 0.01}) {
+    const Cluster c = cluster(5, speed, 7);
+    const int n = static_cast<int>(c.bodies.size());
+    const std::vector<int> color = color_contacts(c.keys, ends(c.contacts), n);
+    ASSERT_GT(*std::max_element(color.begin(), color.end()), 4) << "a network of many colours";
+    const std::vector<int> order = colored_order(color, c.keys);
+    const std::vector<int> reversed = reversed_within(order, color);
+    ASSERT_NE(order, reversed);
+    SolverOptions options;
+    options.dt = 0.01;
+    options.max_sweeps = 50;
+    if (speed < 0.1) {    // a bed: the slow approaches go to the resting solve
+      options.heights = &c.heights;
+      options.resting_velocity = 2 * speed;
+      options.closed_gap = 1e-4;
+    }
+    std::vector<Body> a = c.bodies, b = c.bodies;
+    options.order = &order;
+    const SolveResult ra = resolve_contacts(a, c.contacts, options);
+    options.order = &reversed;
+    const SolveResult rb = resolve_contacts(b, c.contacts, options);
+    ASSERT_GT(ra.impacts.size(), 20u) << "speed " << speed;
+    if (speed < 0.1) {
+      EXPECT_GT(ra.resting_sweeps, 1) << "the resting solve ran passes";
+    }
+    EXPECT_TRUE(same_bits(a, b)) << "speed " << speed;
+    EXPECT_EQ(ra.sweeps, rb.sweeps);
+    EXPECT_EQ(ra.resting_sweeps, rb.resting_sweeps);
+    EXPECT_EQ(ra.impacts.size(), rb.impacts.size());
+
+    // the same reversal of an order that is not a colouring changes the bits
+    std::vector<int> one(c.contacts.size(), 0), plain(c.contacts.size());
+    for (std::size_t k = 0; k < plain.size(); k++) plain[k] = static_cast<int>(k);
+    const std::vector<int> plain_reversed = reversed_within(plain, one);
+    std::vector<Body> p = c.bodies, q = c.bodies;
+    options.order = &plain;
+    resolve_contacts(p, c.contacts, options);
+    options.order = &plain_reversed;
+    resolve_contacts(q, c.contacts, options);
+    EXPECT_FALSE(same_bits(p, q)) << "speed " << speed;
+  }
 }
