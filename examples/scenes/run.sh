@@ -8,6 +8,8 @@
 #                                                    expansion and break-up (doc/scenes.md; 19 min)
 #   examples/scenes/run.sh sediment64-density        the study of density ratios (4, 7.06, 10) in the tall
 #                                                    box, three jitter seeds each (doc/scenes.md; ~2 h)
+#   examples/scenes/run.sh sediment64-tall-resolution  the break-up of the paper's case at d = 8 and
+#                                                    10 dx, three seeds each (doc/scenes.md; ~1.2 h more)
 #   examples/scenes/run.sh sediment64-resolution     the 64-sphere scene's first 0.2 s at d = 6, 8, 10 dx
 #   examples/scenes/run.sh report                    doc/scenes.md from the outputs (scene table, texts,
 #                                                    plots and frames copied to doc/img/scenes/)
@@ -71,6 +73,10 @@ case "$scene" in
   sediment64-density)
     /usr/bin/python3 "$here/sediment64_density.py" --np "$np" --lmp "$lmp" "$@"
     ;;
+  sediment64-tall-resolution)
+    # the break-up of the paper's case at d = 8 and 10 dx, three seeds each (doc/scenes.md)
+    /usr/bin/python3 "$here/sediment64_density.py" --resolution --np "$np" --lmp "$lmp" "$@"
+    ;;
   sediment64-resolution)
     for r in 6 8 10; do
       run "log.sediment64.res$r" in.sediment64 -var res "$r" -var time 0.2 -var tag "res$r"
@@ -85,7 +91,7 @@ case "$scene" in
     for s in settling dkt sediment64 sediment64-resolution report; do "$here/run.sh" "$s"; done
     ;;
   *)
-    echo "run.sh: unknown scene $scene (settling, dkt, sediment64, sediment64-tall, sediment64-density, sediment64-resolution, report, all)" >&2
+    echo "run.sh: unknown scene $scene (settling, dkt, sediment64, sediment64-tall, sediment64-density, sediment64-tall-resolution, sediment64-resolution, report, all)" >&2
     exit 2
     ;;
 esac

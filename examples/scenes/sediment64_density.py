@@ -8,10 +8,12 @@ cluster's centroid in initial widths (in time, denser spheres win trivially). Pr
 run, the mean and standard deviation over the seeds a ratio, and the statement True or False.
 
   sediment64_density.py [--ratios 4 7.0612 10] [--seeds 7061 7062 7063] [--np 2] [--lmp LMP]
-                        [--res 8] [--time T] [--analyse]
+                        [--res 8] [--time T] [--analyse] [--resolution]
 Runs whose log ends are kept (the study resumes); --analyse runs nothing. --res 10 runs the same
-at d = 10 dx (tags and tables with _r10; the resolution check of doc/scenes.md is
---res 10 --ratios 7.06 --time 0.62: the break-up at d = 8 dx is at 0.44 s, the landing 0.7 s). Output (in
+at d = 10 dx (tags and tables with _r10). --resolution is the resolution check of doc/scenes.md:
+the paper's ratio at d = 8 dx (the study's runs) and at d = 10 dx to 0.62 s (the break-up at
+d = 8 dx is at 0.44 s, the landing at 0.7 s), three seeds each, compared in
+sediment64_resolution.txt. Output (in
 WETLB_OUTPUT_DIR/density, default examples/scenes/output/density): log.TAG, spheres.TAG.dump,
 sediment64_density.txt, sediment64_density.png.
 
@@ -173,6 +175,37 @@ def analyse(ratios, seeds):
     plot(ratios, seeds, per_ratio, curves)
 
 
+def analyse_resolution(seeds, resolutions=(8, 10)):
+    """the paper's case (ratio 7.06) at d = 8 and 10 dx: the break-up fall per seed, its mean and
+    spread, and the difference against the seeds' combined spread"""
+    global RES
+    ratio = RHO_BRASS / RHO_F
+    lines = ["sediment64 resolution check: ratio 7.06 (brass), box 16 d x 16 d x 64 d, break-up = "
+             f"s / s(0) >= {BREAKUP_EXPANSION} with K >= {BREAKUP_CIRCULATION} (doc/scenes.md)",
+             "d/dx  seed  break-up t (s)  fall (widths)"]
+    stats = []
+    for res in resolutions:
+        RES = res
+        falls = []
+        for s in seeds:
+            t_b, fall_b, fall_land, _, _ = analyse_run(ratio, s)
+            falls.append(fall_b if np.isfinite(fall_b) else np.inf)
+            lines.append(f"{res:4d}  {s}  " + (f"{t_b:14.3f}  {fall_b:13.2f}" if np.isfinite(t_b)
+                                              else f"{'not before':>14s}  > {fall_land:.2f}"))
+        f = np.array(falls)
+        ok = np.isfinite(f).all()
+        stats.append((res, f.mean() if ok else np.inf, f.std(ddof=1) if ok else np.nan))
+    RES = 8
+    for res, mean, sd in stats:
+        lines.append(f"d = {res} dx: break-up after {mean:.2f} +- {sd:.2f} initial widths")
+    (r1, m1, s1), (r2, m2, s2) = stats[0], stats[-1]
+    lines.append(f"d = {r2} dx against {r1} dx: {m2 - m1:+.2f} widths ({(m2 - m1) / m1:+.1%}), "
+                 f"{abs(m2 - m1) / math.hypot(s1, s2):.1f} x the seeds' combined spread")
+    text = "\n".join(lines)
+    print(text)
+    open(os.path.join(OUT, "sediment64_resolution.txt"), "w").write(text + "\n")
+
+
 def plot(ratios, seeds, per_ratio, curves):
     import matplotlib
     matplotlib.use("Agg")
@@ -211,9 +244,23 @@ def main():
     p.add_argument("--res", type=int, default=8, help="d / dx")
     p.add_argument("--time", type=float, default=None, help="stop at this time at the latest (s)")
     p.add_argument("--analyse", action="store_true", help="run nothing, analyse what is there")
+    p.add_argument("--resolution", action="store_true",
+                   help="the resolution check: ratio 7.06 at d = 10 dx to 0.62 s (three seeds), "
+                   "against the d = 8 dx runs")
     a = p.parse_args()
     global RES
     RES = a.res
+    if a.resolution:
+        os.makedirs(OUT, exist_ok=True)
+        if not a.analyse:
+            RES = 8
+            for sd in a.seeds:
+                run(RHO_BRASS / RHO_F, sd, a.np, os.path.abspath(a.lmp))
+            RES = 10
+            for sd in a.seeds:
+                run(RHO_BRASS / RHO_F, sd, a.np, os.path.abspath(a.lmp), 0.62)
+        analyse_resolution(a.seeds)
+        return
     # 7.06 or 7.0612 on the command line is the brass ratio 8530 / 1208, exactly
     ratios = sorted(RHO_BRASS / RHO_F if abs(r - RHO_BRASS / RHO_F) < 2e-3 else r
                     for r in a.ratios)
