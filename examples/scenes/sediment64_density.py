@@ -175,32 +175,57 @@ def analyse(ratios, seeds):
     plot(ratios, seeds, per_ratio, curves)
 
 
+def crossing_fall(ratio, seed):
+    """the fall (initial widths) at which s / s(0) reaches BREAKUP_EXPANSION, interpolated
+    linearly between the break-up frame and the one before (the frames are 0.01 s, about 0.3
+    widths, apart); nan without a break-up"""
+    t = tag(ratio, seed)
+    m = cluster_measures(f"spheres.{t}.dump")
+    th = read_thermo(f"log.{t}")
+    land = th["v_t"][np.argmax(th["c_nfloor"] > 0)] if (th["c_nfloor"] > 0).any() else np.nan
+    t_b, _, _ = breakup(m, timestep(f"log.{t}"), land)
+    if not np.isfinite(t_b):
+        return np.nan
+    k = int(np.argmin(np.abs(m[:, 0] * timestep(f"log.{t}") - t_b)))
+    width, e = 2.0 * m[0, 2], m[:, 2] / m[0, 2]
+    if k == 0 or e[k - 1] >= BREAKUP_EXPANSION:
+        return m[k, 1] / width
+    a = (BREAKUP_EXPANSION - e[k - 1]) / (e[k] - e[k - 1])
+    return (m[k - 1, 1] + a * (m[k, 1] - m[k - 1, 1])) / width
+
+
 def analyse_resolution(seeds, resolutions=(8, 10)):
     """the paper's case (ratio 7.06) at d = 8 and 10 dx: the break-up fall per seed, its mean and
-    spread, and the difference against the seeds' combined spread"""
+    spread, and the difference against the seeds' combined spread; the same for the fall at
+    which the expansion crosses its threshold between frames"""
     global RES
     ratio = RHO_BRASS / RHO_F
     lines = ["sediment64 resolution check: ratio 7.06 (brass), box 16 d x 16 d x 64 d, break-up = "
              f"s / s(0) >= {BREAKUP_EXPANSION} with K >= {BREAKUP_CIRCULATION} (doc/scenes.md)",
-             "d/dx  seed  break-up t (s)  fall (widths)"]
-    stats = []
+             "d/dx  seed  break-up t (s)  fall (widths)  crossing, interpolated (widths)"]
+    stats = {"break-up frame": [], "interpolated crossing": []}
     for res in resolutions:
         RES = res
-        falls = []
+        falls, crossings = [], []
         for s in seeds:
             t_b, fall_b, fall_land, _, _ = analyse_run(ratio, s)
             falls.append(fall_b if np.isfinite(fall_b) else np.inf)
+            crossings.append(crossing_fall(ratio, s))
             lines.append(f"{res:4d}  {s}  " + (f"{t_b:14.3f}  {fall_b:13.2f}" if np.isfinite(t_b)
-                                              else f"{'not before':>14s}  > {fall_land:.2f}"))
-        f = np.array(falls)
-        ok = np.isfinite(f).all()
-        stats.append((res, f.mean() if ok else np.inf, f.std(ddof=1) if ok else np.nan))
+                                              else f"{'not before':>14s}  > {fall_land:.2f}") +
+                         f"  {crossings[-1]:31.2f}")
+        for name, values in (("break-up frame", falls), ("interpolated crossing", crossings)):
+            f = np.array(values)
+            ok = np.isfinite(f).all()
+            stats[name].append((res, f.mean() if ok else np.inf, f.std(ddof=1) if ok else np.nan))
     RES = 8
-    for res, mean, sd in stats:
-        lines.append(f"d = {res} dx: break-up after {mean:.2f} +- {sd:.2f} initial widths")
-    (r1, m1, s1), (r2, m2, s2) = stats[0], stats[-1]
-    lines.append(f"d = {r2} dx against {r1} dx: {m2 - m1:+.2f} widths ({(m2 - m1) / m1:+.1%}), "
-                 f"{abs(m2 - m1) / math.hypot(s1, s2):.1f} x the seeds' combined spread")
+    for name, per_res in stats.items():
+        for res, mean, sd in per_res:
+            lines.append(f"{name}, d = {res} dx: {mean:.2f} +- {sd:.2f} initial widths")
+        (r1, m1, s1), (r2, m2, s2) = per_res[0], per_res[-1]
+        lines.append(f"{name}, d = {r2} dx against {r1} dx: {m2 - m1:+.2f} widths "
+                     f"({(m2 - m1) / m1:+.1%}), {abs(m2 - m1) / math.hypot(s1, s2):.1f} x the "
+                     "seeds' combined spread")
     text = "\n".join(lines)
     print(text)
     open(os.path.join(OUT, "sediment64_resolution.txt"), "w").write(text + "\n")
