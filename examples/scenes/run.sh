@@ -9,7 +9,7 @@
 #   examples/scenes/run.sh sediment64-density        the study of density ratios (4, 7.06, 10) in the tall
 #                                                    box, three jitter seeds each (doc/scenes.md; ~2 h)
 #   examples/scenes/run.sh sediment64-tall-resolution  the break-up of the paper's case at d = 8 and
-#                                                    10 dx, three seeds each (doc/scenes.md; ~1.2 h more)
+#                                                    10 dx, three seeds each (doc/scenes.md; ~1.4 h more)
 #   examples/scenes/run.sh sediment64-resolution     the 64-sphere scene's first 0.2 s at d = 6, 8, 10 dx
 #   examples/scenes/run.sh report                    doc/scenes.md from the outputs (scene table, texts,
 #                                                    plots and frames copied to doc/img/scenes/)

@@ -10,7 +10,7 @@ run, the mean and standard deviation over the seeds a ratio, and the statement T
   sediment64_density.py [--ratios 4 7.0612 10] [--seeds 7061 7062 7063] [--np 2] [--lmp LMP]
                         [--res 8] [--time T] [--analyse] [--resolution]
 Runs whose log ends are kept (the study resumes); --analyse runs nothing. --res 10 runs the same
-at d = 10 dx (tags and tables with _r10). --resolution is the resolution check of doc/scenes.md:
+at d = 10 dx (tags and tables with _r10; --time T adds _tT). --resolution is the resolution check of doc/scenes.md:
 the paper's ratio at d = 8 dx (the study's runs) and at d = 10 dx to 0.62 s (the break-up at
 d = 8 dx is at 0.44 s, the landing at 0.7 s), three seeds each, compared in
 sediment64_resolution.txt. Output (in
@@ -45,6 +45,7 @@ D, RHO_F, MU, G = 0.0127, 1208.0, 0.05748, 9.81    # in.sediment64's spheres and
 RHO_BRASS = 8530.0
 # in.sediment64's defaults for brass: umax, the terminal Reynolds number, the rest threshold
 UMAX_BRASS, RE_BRASS, UREST_BRASS, TIME_BRASS = 1.6, 330.5544, 0.0124, 0.85
+RESOLUTION_TIME = 0.62    # the resolution check's d = 10 dx runs end here (s)
 
 
 def terminal_velocity(rho_p):
@@ -71,21 +72,23 @@ def settings(ratio):
 
 
 RES = 8      # d / dx; --res
+TIME = None  # --time: a run stopped earlier than the study's (its tag says so)
 
 
 def SUFFIX():
-    return "" if RES == 8 else f"_r{RES}"
+    return ("" if RES == 8 else f"_r{RES}") + ("" if TIME is None else f"_t{TIME:g}")
 
 
 def tag(ratio, seed):
-    return f"density{ratio:g}_s{seed}" + ("" if RES == 8 else f"_r{RES}")
+    return f"density{ratio:g}_s{seed}" + ("" if RES == 8 else f"_r{RES}") + \
+        ("" if TIME is None else f"_t{TIME:g}")
 
 
 def finished(log):
     return os.path.exists(log) and any(l.startswith("sediment64: end at") for l in open(log))
 
 
-def run(ratio, seed, np_, lmp, time_=None):
+def run(ratio, seed, np_, lmp):
     t = tag(ratio, seed)
     log = os.path.join(OUT, f"log.{t}")
     if finished(log):
@@ -93,8 +96,8 @@ def run(ratio, seed, np_, lmp, time_=None):
     args = ["-var", "height", "64", "-var", "width", "16", "-var", "seed", str(seed),
             "-var", "landing", "1", "-var", "tag", t, "-var", "res", str(RES)]
     opts = settings(ratio)
-    if time_ is not None:
-        opts["time"] = f"{time_:.4g}"
+    if TIME is not None:
+        opts["time"] = f"{TIME:.4g}"
     for k, v in opts.items():
         args += ["-var", k, v]
     cmd = ["mpirun"] + (["--allow-run-as-root"] if os.getuid() == 0 else []) + \
@@ -188,7 +191,11 @@ def crossing_fall(ratio, seed):
         return np.nan
     k = int(np.argmin(np.abs(m[:, 0] * timestep(f"log.{t}") - t_b)))
     width, e = 2.0 * m[0, 2], m[:, 2] / m[0, 2]
-    if k == 0 or e[k - 1] >= BREAKUP_EXPANSION:
+    # the crossing: the last frame below the threshold before the break-up frame and the next
+    # (the expansion may have reached it before the circulation did)
+    while k > 0 and e[k - 1] >= BREAKUP_EXPANSION:
+        k -= 1
+    if k == 0:
         return m[k, 1] / width
     a = (BREAKUP_EXPANSION - e[k - 1]) / (e[k] - e[k - 1])
     return (m[k - 1, 1] + a * (m[k, 1] - m[k - 1, 1])) / width
@@ -198,7 +205,7 @@ def analyse_resolution(seeds, resolutions=(8, 10)):
     """the paper's case (ratio 7.06) at d = 8 and 10 dx: the break-up fall per seed, its mean and
     spread, and the difference against the seeds' combined spread; the same for the fall at
     which the expansion crosses its threshold between frames"""
-    global RES
+    global RES, TIME
     ratio = RHO_BRASS / RHO_F
     lines = ["sediment64 resolution check: ratio 7.06 (brass), box 16 d x 16 d x 64 d, break-up = "
              f"s / s(0) >= {BREAKUP_EXPANSION} with K >= {BREAKUP_CIRCULATION} (doc/scenes.md)",
@@ -206,6 +213,7 @@ def analyse_resolution(seeds, resolutions=(8, 10)):
     stats = {"break-up frame": [], "interpolated crossing": []}
     for res in resolutions:
         RES = res
+        TIME = None if res == 8 else RESOLUTION_TIME
         falls, crossings = [], []
         for s in seeds:
             t_b, fall_b, fall_land, _, _ = analyse_run(ratio, s)
@@ -218,7 +226,7 @@ def analyse_resolution(seeds, resolutions=(8, 10)):
             f = np.array(values)
             ok = np.isfinite(f).all()
             stats[name].append((res, f.mean() if ok else np.inf, f.std(ddof=1) if ok else np.nan))
-    RES = 8
+    RES, TIME = 8, None
     for name, per_res in stats.items():
         for res, mean, sd in per_res:
             lines.append(f"{name}, d = {res} dx: {mean:.2f} +- {sd:.2f} initial widths")
@@ -273,17 +281,17 @@ def main():
                    help="the resolution check: ratio 7.06 at d = 10 dx to 0.62 s (three seeds), "
                    "against the d = 8 dx runs")
     a = p.parse_args()
-    global RES
-    RES = a.res
+    global RES, TIME
+    RES, TIME = a.res, a.time
     if a.resolution:
         os.makedirs(OUT, exist_ok=True)
         if not a.analyse:
-            RES = 8
+            RES, TIME = 8, None
             for sd in a.seeds:
                 run(RHO_BRASS / RHO_F, sd, a.np, os.path.abspath(a.lmp))
-            RES = 10
+            RES, TIME = 10, RESOLUTION_TIME
             for sd in a.seeds:
-                run(RHO_BRASS / RHO_F, sd, a.np, os.path.abspath(a.lmp), 0.62)
+                run(RHO_BRASS / RHO_F, sd, a.np, os.path.abspath(a.lmp))
         analyse_resolution(a.seeds)
         return
     # 7.06 or 7.0612 on the command line is the brass ratio 8530 / 1208, exactly
@@ -293,7 +301,7 @@ def main():
     if not a.analyse:
         for s in a.seeds:
             for r in ratios:
-                run(r, s, a.np, os.path.abspath(a.lmp), a.time)
+                run(r, s, a.np, os.path.abspath(a.lmp))
     analyse(ratios, a.seeds)
 
 

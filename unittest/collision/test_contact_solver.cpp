@@ -686,10 +686,13 @@ bool same_bits(const std::vector<Body> &a, const std::vector<Body> &b)
 // Contacts of one colour share no body, so a pass gives the same bits whatever the order within
 // each colour: what makes the passes of ranks that each apply their own contacts of a colour the
 // serial passes. Checked for the impact passes of a collision-rich cluster and for the resting
-// solve (with shock propagation) of a slow one; a "colouring" of one colour fails it.
+// solve (with shock propagation) of a slow one, and for the resting solve alone (every approach
+// below the resting velocity: no impact pass applies anything); a "colouring" of one colour fails
+// each.
 TEST(ContactSolver, APassInColourOrderDoesNotDependOnTheOrderWithinAColour)
 {
-  for (const double speed : {1.0, 0.01}) {
+  for (const int scene : {0, 1, 2}) {
+    const double speed = scene == 0 ? 1.0 : 0.01;
     const Cluster c = cluster(5, speed, 7);
     const int n = static_cast<int>(c.bodies.size());
     const std::vector<int> color = color_contacts(c.keys, ends(c.contacts), n);
@@ -700,9 +703,9 @@ TEST(ContactSolver, APassInColourOrderDoesNotDependOnTheOrderWithinAColour)
     SolverOptions options;
     options.dt = 0.01;
     options.max_sweeps = 50;
-    if (speed < 0.1) {    // a bed: the slow approaches go to the resting solve
+    if (scene > 0) {    // a bed: the slow approaches go to the resting solve
       options.heights = &c.heights;
-      options.resting_velocity = 2 * speed;
+      options.resting_velocity = scene == 1 ? 2 * speed : 1e9;
       options.closed_gap = 1e-4;
     }
     std::vector<Body> a = c.bodies, b = c.bodies;
@@ -710,11 +713,14 @@ TEST(ContactSolver, APassInColourOrderDoesNotDependOnTheOrderWithinAColour)
     const SolveResult ra = resolve_contacts(a, c.contacts, options);
     options.order = &reversed;
     const SolveResult rb = resolve_contacts(b, c.contacts, options);
-    ASSERT_GT(ra.impacts.size(), 20u) << "speed " << speed;
-    if (speed < 0.1) {
+    ASSERT_GT(ra.impacts.size(), 20u) << "scene " << scene;
+    if (scene > 0) {
       EXPECT_GT(ra.resting_sweeps, 1) << "the resting solve ran passes";
     }
-    EXPECT_TRUE(same_bits(a, b)) << "speed " << speed;
+    if (scene == 2) {
+      for (const ResolvedImpact &r : ra.impacts) ASSERT_TRUE(r.shock) << "no impact-law impact";
+    }
+    EXPECT_TRUE(same_bits(a, b)) << "scene " << scene;
     EXPECT_EQ(ra.sweeps, rb.sweeps);
     EXPECT_EQ(ra.resting_sweeps, rb.resting_sweeps);
     EXPECT_EQ(ra.impacts.size(), rb.impacts.size());
@@ -728,6 +734,6 @@ TEST(ContactSolver, APassInColourOrderDoesNotDependOnTheOrderWithinAColour)
     resolve_contacts(p, c.contacts, options);
     options.order = &plain_reversed;
     resolve_contacts(q, c.contacts, options);
-    EXPECT_FALSE(same_bits(p, q)) << "speed " << speed;
+    EXPECT_FALSE(same_bits(p, q)) << "scene " << scene;
   }
 }
