@@ -10,10 +10,10 @@ run, the mean and standard deviation over the seeds a ratio, and the statement T
   sediment64_density.py [--ratios 4 7.0612 10] [--seeds 7061 7062 7063] [--np 2] [--lmp LMP]
                         [--res 8] [--time T] [--analyse] [--resolution]
 Runs whose log ends are kept (the study resumes); --analyse runs nothing. --res 10 runs the same
-at d = 10 dx (tags and tables with _r10; --time T adds _tT). --resolution is the resolution check of doc/scenes.md:
-the paper's ratio at d = 8 dx (the study's runs) and at d = 10 dx to 0.62 s (the break-up at
-d = 8 dx is at 0.44 s, the landing at 0.7 s), three seeds each, compared in
-sediment64_resolution.txt. Output (in
+at d = 10 dx (tags and tables with _r10; --time T adds _tT). --resolution is the resolution
+check of doc/scenes.md: the paper's ratio at d = 8 dx (the study's runs) and at d = 10 dx to
+0.62 s (the break-up at d = 8 dx is at 0.44 s, the landing at 0.7 s), three seeds each, compared
+in sediment64_resolution.txt. Output (in
 WETLB_OUTPUT_DIR/density, default examples/scenes/output/density): log.TAG, spheres.TAG.dump,
 sediment64_density.txt, sediment64_density.png.
 
@@ -75,13 +75,13 @@ RES = 8      # d / dx; --res
 TIME = None  # --time: a run stopped earlier than the study's (its tag says so)
 
 
-def SUFFIX():
+def suffix():
+    """of the tags and tables of runs at another resolution or stopped earlier"""
     return ("" if RES == 8 else f"_r{RES}") + ("" if TIME is None else f"_t{TIME:g}")
 
 
 def tag(ratio, seed):
-    return f"density{ratio:g}_s{seed}" + ("" if RES == 8 else f"_r{RES}") + \
-        ("" if TIME is None else f"_t{TIME:g}")
+    return f"density{ratio:g}_s{seed}" + suffix()
 
 
 def finished(log):
@@ -110,14 +110,19 @@ def run(ratio, seed, np_, lmp):
         fp.write(f"log.{t} {np_} {round(time.time() - t0)}\n")
 
 
+def run_measures(ratio, seed):
+    """(the cluster measures per dump frame, the time step, the landing time or nan)"""
+    t = tag(ratio, seed)
+    th = read_thermo(f"log.{t}")
+    land = th["v_t"][np.argmax(th["c_nfloor"] > 0)] if (th["c_nfloor"] > 0).any() else np.nan
+    return cluster_measures(f"spheres.{t}.dump"), timestep(f"log.{t}"), land
+
+
 def analyse_run(ratio, seed):
     """(break-up time, its fall in initial widths, fall at the landing, landing time, wall s)"""
-    t = tag(ratio, seed)
-    log = f"log.{t}"
-    th = read_thermo(log)
-    dt = timestep(log)
-    land = th["v_t"][np.argmax(th["c_nfloor"] > 0)] if (th["c_nfloor"] > 0).any() else np.nan
-    t_b, fall_b, fall_land = breakup(cluster_measures(f"spheres.{t}.dump"), dt, land)
+    log = f"log.{tag(ratio, seed)}"
+    m, dt, land = run_measures(ratio, seed)
+    t_b, fall_b, fall_land = breakup(m, dt, land)
     wall = None
     path = os.path.join(OUT, "walltimes.txt")
     if os.path.exists(path):
@@ -174,7 +179,7 @@ def analyse(ratios, seeds):
                  f"ratio: {all(b < a for a, b in zip(t_means, t_means[1:]))}")
     text = "\n".join(lines)
     print(text)
-    open(os.path.join(OUT, f"sediment64_density{SUFFIX()}.txt"), "w").write(text + "\n")
+    open(os.path.join(OUT, f"sediment64_density{suffix()}.txt"), "w").write(text + "\n")
     plot(ratios, seeds, per_ratio, curves)
 
 
@@ -182,14 +187,11 @@ def crossing_fall(ratio, seed):
     """the fall (initial widths) at which s / s(0) reaches BREAKUP_EXPANSION, interpolated
     linearly between the break-up frame and the one before (the frames are 0.01 s, about 0.3
     widths, apart); nan without a break-up"""
-    t = tag(ratio, seed)
-    m = cluster_measures(f"spheres.{t}.dump")
-    th = read_thermo(f"log.{t}")
-    land = th["v_t"][np.argmax(th["c_nfloor"] > 0)] if (th["c_nfloor"] > 0).any() else np.nan
-    t_b, _, _ = breakup(m, timestep(f"log.{t}"), land)
+    m, dt, land = run_measures(ratio, seed)
+    t_b, _, _ = breakup(m, dt, land)
     if not np.isfinite(t_b):
         return np.nan
-    k = int(np.argmin(np.abs(m[:, 0] * timestep(f"log.{t}") - t_b)))
+    k = int(np.argmin(np.abs(m[:, 0] * dt - t_b)))
     width, e = 2.0 * m[0, 2], m[:, 2] / m[0, 2]
     # the crossing: the last frame below the threshold before the break-up frame and the next
     # (the expansion may have reached it before the circulation did)
@@ -264,7 +266,7 @@ def plot(ratios, seeds, per_ratio, curves):
                title="break-up (mean +- sd of the seeds)")
     axs[0].legend()
     fig.tight_layout()
-    fig.savefig(os.path.join(OUT, f"sediment64_density{SUFFIX()}.png"), dpi=110)
+    fig.savefig(os.path.join(OUT, f"sediment64_density{suffix()}.png"), dpi=110)
 
 
 def main():

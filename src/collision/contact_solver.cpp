@@ -7,6 +7,7 @@
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <queue>
 
@@ -573,10 +574,10 @@ namespace Collision {
     // Comput. Methods Appl. Mech. Eng. 177; Erleben 2007). Contact k has the normal impulse
     // P_n >= 0 that leaves its normal approach C0 at the Sec. 2.3 bound (0 below the detection gap
     // or closed_gap, gap / dt above them: no overlap at the next step) and a tangential impulse
-    // |P_t| <= f P_n that stops its slip. Unlike impacts applied in turn, an accumulated impulse can be taken back
-    // when the other contacts of a body have done its work: a sphere falling into a hollow by g dt
-    // ends at rest (the projection of its velocity onto the set where no contact approaches, in the
-    // metric of the masses), where applying each contact's impact in turn leaves it separating from
+    // |P_t| <= f P_n that stops its slip. Unlike impacts applied in turn, an accumulated impulse
+    // can be taken back when the other contacts of a body have done its work: a sphere falling
+    // into a hollow by g dt ends at rest (the projection of its velocity onto the set where no
+    // contact approaches, in the metric of the masses), where applying each contact's impact in turn leaves it separating from
     // some of them and, through the friction of the first contacts that saw the whole fall, spinning
     // at g dt / R every step (a spin no contact takes back; in a fluid the spinning surfaces drive
     // a steady flow). For one contact this is the stereomechanical impact with e = 0, P_n = m* C0,
@@ -729,14 +730,14 @@ namespace Collision {
       return needs_correction(c.gap, approach(c, b1, b2), dt, c.model.gap_threshold, tolerance);
     };
 
-    // the pass order
-    std::vector<int> order;
-    if (options.order) {
-      order = *options.order;
-    } else {
-      order.resize(contacts.size());
-      for (std::size_t k = 0; k < contacts.size(); ++k) order[k] = static_cast<int>(k);
+    // the pass order: the given permutation, or the list order
+    std::vector<int> list_order;
+    if (!options.order) {
+      list_order.resize(contacts.size());
+      for (std::size_t k = 0; k < contacts.size(); ++k) list_order[k] = static_cast<int>(k);
     }
+    const std::vector<int> &order = options.order ? *options.order : list_order;
+    assert(order.size() == contacts.size());
 
     // the approach velocity of Sec. 2.3's film is that of the first impact of a contact
     std::vector<double> approach_velocity(contacts.size());
