@@ -101,6 +101,7 @@ set(WETLB_STYLE_SOURCES
   src/pair_wet_stereo.cpp
   src/fix_wall_wet_stereo.cpp
   src/fix_wet_stereo_collide.cpp
+  src/fix_wet_stereo_collide_distributed.cpp
   src/compute_wet_stereo.cpp
   src/wetlb_styles.cpp
   src/wet_stereo_settings.cpp

@@ -21,6 +21,7 @@ if(WETLB_HAVE_LIGGGHTS)
     src/pair_wet_stereo.cpp
     src/fix_wall_wet_stereo.cpp
     src/fix_wet_stereo_collide.cpp
+    src/fix_wet_stereo_collide_distributed.cpp
     src/compute_wet_stereo.cpp
     src/wet_stereo_settings.cpp)
   target_compile_definitions(wetlb_styles_liggghts PUBLIC WETLB_HOST_LIGGGHTS LAMMPS_SMALLBIG)

@@ -4,6 +4,7 @@
 ------------------------------------------------------------------------- */
 
 #include "fix_wet_stereo_collide.h"
+#include "fix_wet_stereo_collide_detail.h"
 
 #include "contact_coloring.h"
 
@@ -20,6 +21,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <unordered_map>
@@ -31,27 +33,9 @@ using WETLB::Collision::Contact;
 using WETLB::Collision::kSphereInertiaFactor;
 using WETLB::Collision::SolverContact;
 using WETLB::Collision::Vec3;
+using namespace LAMMPS_NS::wet_stereo_detail;
 
 namespace {
-// records exchanged between ranks (all doubles; atom IDs are exact up to 2^53)
-enum ContactField {
-  C_TAG1,
-  C_KEY2,
-  C_NX,
-  C_NY,
-  C_NZ,
-  C_GAP,
-  C_RSTAR,
-  C_EDRY,
-  C_FRIC,
-  C_MODEL,
-  C_APPROACH,
-  C_WARMX,
-  C_WARMY,
-  C_WARMZ,
-  C_SIZE
-};
-enum BodyField { B_TAG, B_VX, B_VY, B_VZ, B_WX, B_WY, B_WZ, B_INVM, B_RAD, B_HEIGHT, B_SIZE };
 
 // spheres overlapping by more than this fraction of the reduced radius at the start of a run are an
 // error: the impact law needs separated surfaces
@@ -100,7 +84,8 @@ FixWetStereoCollide::FixWetStereoCollide(LAMMPS *lmp, int narg, char **arg) :
   restart_global = 1;
   restart_peratom = 1;
   create_attribute = 1;    // set_arrays for atoms created during a run (fix pour, deposit)
-  comm_forward = 9;
+  comm_forward = host::kVariableFixComm ? kCommValues : 9;
+  comm_reverse = host::kVariableFixComm ? kCommValues : 0;
   for (double &s : step_) s = 0.0;
   grow_arrays(atom->nmax);
   atom->add_callback(0);    // Atom::GROW
@@ -241,6 +226,12 @@ void FixWetStereoCollide::setup(int /*vflag*/)
   const int ifluid = host::find_fix_by_style_prefix(lmp, "lb/ibm");
   record_jumps_ = ifluid >= 0;
   if (!record_jumps_) impulse_jumps.clear();
+  // distributed where the host's communication allows it, and without a fluid: fix lb/ibm takes
+  // every sphere's velocity jumps on every rank (impulse_jumps), which the gathered solve gives.
+  // WETLB_GATHERED=1 in the environment solves gathered always (the reference of the tests).
+  const char *gathered = getenv("WETLB_GATHERED");
+  distributed_ = host::kVariableFixComm && !record_jumps_ &&
+      !(gathered && strcmp(gathered, "1") == 0);
   bool window = false;
   for (const auto &m : models_) window |= m.rebound > 0.0;
   ifluid_ = window ? ifluid : -1;
@@ -355,7 +346,8 @@ double FixWetStereoCollide::approach_velocity(int i, int j, const Vec3 &n) const
 // lower atom ID only. Returns the number of contacts that need an impulse; max_overlap gets the
 // largest overlap relative to R* over all candidate pairs.
 int FixWetStereoCollide::find_contacts(double near_margin, std::vector<double> &contacts,
-                                       std::vector<double> &bodies, double &max_overlap)
+                                       std::vector<double> &bodies, double &max_overlap,
+                                       std::vector<int> &partners)
 {
   const double dt = update->dt;
   double **x = atom->x;
@@ -402,6 +394,7 @@ int FixWetStereoCollide::find_contacts(double near_margin, std::vector<double> &
                                 gap,      rstar, e_dry,   friction, static_cast<double>(model),
                                 approach, warm[0], warm[1], warm[2]};
     contacts.insert(contacts.end(), rec, rec + C_SIZE);
+    partners.push_back(j);
     push_body(i);
     if (j >= 0) push_body(j);
   });
@@ -688,14 +681,16 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
 
   std::unordered_map<tagint, int> owned;    // atom ID -> local index, built when first needed
   std::vector<double> my_contacts, my_bodies, all_contacts, all_bodies;
+  std::vector<int> my_partners;
   double max_overlap = -INFINITY;
 
   for (int round = 1;; round++) {
     host::forward_comm(lmp, this);
     my_contacts.clear();
     my_bodies.clear();
+    my_partners.clear();
     double overlap = -INFINITY;
-    const int nfound = find_contacts(near_margin, my_contacts, my_bodies, overlap);
+    const int nfound = find_contacts(near_margin, my_contacts, my_bodies, overlap, my_partners);
     if (round == 1) {
       struct {
         double value;
@@ -730,6 +725,16 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
       break;
     }
     step_[ROUNDS_STEP] = round;
+    if (owned.empty())
+      for (int i = 0; i < nlocal; i++) owned[tag[i]] = i;
+
+    if (distributed_) {
+      bool more = false;
+      if (distributed_round(my_contacts, my_partners, round, owned, more)) {
+        if (!more) break;
+        continue;
+      }
+    }
 
     allgather(world, comm->nprocs, my_contacts, all_contacts);
     allgather(world, comm->nprocs, my_bodies, all_bodies);
@@ -767,15 +772,9 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
     std::vector<SolverContact> contacts(ncontacts);
     for (int c = 0; c < ncontacts; c++) {
       const double *r = &all_contacts[order[c] * C_SIZE];
-      SolverContact &sc = contacts[c];
-      sc.body1 = slot[static_cast<tagint>(r[C_TAG1])];
-      sc.body2 = r[C_KEY2] > 0.0 ? slot[static_cast<tagint>(r[C_KEY2])] : -1;
-      sc.wall = Body::wall();
-      sc.contact = Contact{Vec3(r[C_NX], r[C_NY], r[C_NZ]), r[C_RSTAR], r[C_EDRY], r[C_FRIC]};
-      sc.gap = r[C_GAP];
-      sc.model = models_[static_cast<int>(r[C_MODEL])];
-      sc.approach_velocity = r[C_APPROACH];
-      if (round == 1) sc.warm_impulse = Vec3(r[C_WARMX], r[C_WARMY], r[C_WARMZ]);
+      contacts[c] = solver_contact(r, slot[static_cast<tagint>(r[C_TAG1])],
+                                   r[C_KEY2] > 0.0 ? slot[static_cast<tagint>(r[C_KEY2])] : -1,
+                                   models_, round == 1);
     }
 
     // the passes in the colour order of the contacts' keys (contact_coloring.h), which does not
@@ -804,8 +803,6 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
     step_[SHOCK_STEP] += result.shock_propagation;
     step_[ENERGY_STEP] += result.energy_dissipated * force->mvv2e;
     step_[SWEEPS_STEP] += result.sweeps + result.resting_sweeps;
-    if (owned.empty())
-      for (int i = 0; i < nlocal; i++) owned[tag[i]] = i;
 
     // the resting impulses of this step, summed over its rounds, kept by the owner of atom 1
     for (std::size_t c = 0; c < result.resting_impulse.size(); c++) {
@@ -1137,29 +1134,6 @@ int FixWetStereoCollide::maxsize_restart()
   for (int i = 0; i < atom->nlocal; i++) most = std::max(most, size_restart(i));
   MPI_Allreduce(&most, &most_all, 1, MPI_INT, MPI_MAX, world);
   return most_all;
-}
-
-int FixWetStereoCollide::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/,
-                                           int * /*pbc*/)
-{
-  int m = 0;
-  for (int k = 0; k < n; k++) {
-    const int j = list[k];
-    for (int d = 0; d < 3; d++) buf[m++] = vdrift_[j][d];
-    for (int d = 0; d < 3; d++) buf[m++] = wdrift_[j][d];
-    for (int d = 0; d < 3; d++) buf[m++] = afluid_[j][d];
-  }
-  return m;
-}
-
-void FixWetStereoCollide::unpack_forward_comm(int n, int first, double *buf)
-{
-  int m = 0;
-  for (int i = first; i < first + n; i++) {
-    for (int d = 0; d < 3; d++) vdrift_[i][d] = buf[m++];
-    for (int d = 0; d < 3; d++) wdrift_[i][d] = buf[m++];
-    for (int d = 0; d < 3; d++) afluid_[i][d] = buf[m++];
-  }
 }
 
 double FixWetStereoCollide::memory_usage()

@@ -11,6 +11,7 @@ FixStyle(WET_STEREO_COLLIDE,FixWetStereoCollide);
 #ifndef LMP_FIX_WET_STEREO_COLLIDE_H
 #define LMP_FIX_WET_STEREO_COLLIDE_H
 
+#include "contact_coloring.h"
 #include "contact_solver.h"
 #include "wetlb_host.h"
 
@@ -71,6 +72,8 @@ class FixWetStereoCollide : public WetHostFix {
   void restart(char *) override;
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
   double memory_usage() override;
   void *extract(const char *, int &) override;
   void grow_arrays(int) override;
@@ -177,8 +180,39 @@ class FixWetStereoCollide : public WetHostFix {
 
   // the impulses for the drift from the state of step `step` (check_overlap: at a run's start)
   void resolve(bool check_overlap, bigint step);
+  // partners: the local index of each contact's second atom (-1: a wall)
   int find_contacts(double near_margin, std::vector<double> &contacts, std::vector<double> &bodies,
-                    double &max_overlap);
+                    double &max_overlap, std::vector<int> &partners);
+
+  // The distributed solve (fix_wet_stereo_collide_distributed.cpp): each rank solves the contacts
+  // it found, on its atoms and the ghosts they touch, exchanging with its neighbours only. One
+  // round of the resolution (the contacts records, their partners); false if it needs the
+  // shock-propagation pass, which only the gathered solve runs (the round is then solved again
+  // gathered, from the same records). more: whether the round applied any impact.
+  bool distributed_ = false;
+  bool distributed_round(const std::vector<double> &records, const std::vector<int> &partners,
+                         int round, const std::unordered_map<tagint, int> &owned, bool &more);
+  // the colours of the round's contacts (Jones-Plassmann rounds over the contacts of each atom)
+  int color_distributed(const std::vector<double> &records, const std::vector<int> &atom1,
+                        const std::vector<int> &atom2, std::vector<int> &colors);
+  // what pack/unpack_forward/reverse_comm carry
+  enum class CommMode { Drift, Sync, Incident, Colours, Counts };
+  CommMode comm_mode_ = CommMode::Drift;
+  void exchange(CommMode mode, bool reverse);
+  // per local atom (owned and ghost): changed in the current exchange, and the list of those
+  std::vector<char> touched_;
+  std::vector<int> touched_list_;
+  void touch(int i);
+  // per local atom: the contacts on it (their keys and colours), the colours newly known in this
+  // round, the impacts to add to its owner's count
+  std::vector<std::vector<WETLB::Collision::ColoringState>> incident_, fresh_;
+  std::vector<double> counts_;
+  // values an atom in the fix's messages at most (comm_forward, comm_reverse): 9 for the drift
+  // velocities and fluid accelerations; the distributed solve's messages are of variable
+  // length, with up to this many values an atom on average over a message
+  static constexpr int kCommValues = 50;
+  bool comm_overflow_ = false;    // a message would have exceeded comm_forward / comm_reverse
+  friend class RankExchange;
   void grow_drift_arrays();
 };
 

@@ -112,6 +112,11 @@ namespace host {
 #endif
   }
 
+  // LAMMPS's Comm sends what a fix's pack_forward_comm / pack_reverse_comm return (up to
+  // comm_forward / comm_reverse values an atom): messages of variable length, which the
+  // distributed contact solve of the collision styles uses. LIGGGHTS sends a fixed count an atom.
+  constexpr bool kVariableFixComm = true;
+
   // the fix's pack_reverse_comm of every ghost to unpack_reverse_comm of its owner (renamed in the
   // same LAMMPS release as the forward call)
   inline void reverse_comm(LAMMPS *lmp, Fix *fix)
@@ -321,6 +326,11 @@ namespace host {
   {
     lmp->comm->forward_comm_fix(fix);
   }
+  inline void reverse_comm(LAMMPS *lmp, Fix *fix)
+  {
+    lmp->comm->reverse_comm_fix(fix);
+  }
+  constexpr bool kVariableFixComm = false;
 
 }    // namespace host
 

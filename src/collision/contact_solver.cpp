@@ -569,6 +569,23 @@ namespace Collision {
       }
     }
 
+    // visit(k) for the contacts in the pass order; distributed, with the exchange after each colour
+    template <class Visit>
+    void in_colour_order(std::vector<Body> &bodies, const std::vector<int> &order,
+                         const SolverOptions &options, Visit &&visit)
+    {
+      if (!options.exchange) {
+        for (int k : order) visit(k);
+        return;
+      }
+      int begin = 0;
+      for (int end : *options.colour_ends) {
+        for (int p = begin; p < end; p++) visit(order[p]);
+        options.exchange->colour_done(bodies, order, begin, end);
+        begin = end;
+      }
+    }
+
     // Resting contacts: the simultaneous perfectly plastic impact with Coulomb friction of all
     // contacts at once, by projected Gauss-Seidel on accumulated impulses (Moreau 1988; Jean 1999,
     // Comput. Methods Appl. Mech. Eng. 177; Erleben 2007). Contact k has the normal impulse
@@ -594,9 +611,11 @@ namespace Collision {
     constexpr int kRestingSweeps = 200;
 
     bool resting_contacts(std::vector<Body> &bodies, const std::vector<SolverContact> &contacts,
-                          const std::vector<int> &order, double dt, double tolerance,
-                          double closed_gap, SolveResult &result)
+                          const std::vector<int> &order, const SolverOptions &options,
+                          double tolerance, SolveResult &result)
     {
+      const double dt = options.dt, closed_gap = options.closed_gap;
+      Exchange *exchange = options.exchange;
       const int ncontacts = static_cast<int>(contacts.size());
       std::vector<double> normal(ncontacts, 0.0), approach(ncontacts, 0.0);
       std::vector<Vec3> tangential(ncontacts, Vec3::Zero());
@@ -619,13 +638,14 @@ namespace Collision {
       // the scale of the convergence test: the fastest resting approach before any impulse
       double scale = 0.0;
       for (int k = 0; k < ncontacts; k++) scale = std::max(scale, approach[k]);
+      if (exchange) scale = exchange->max(scale);
       // warm start: the last step's impulses, within the Coulomb cone
-      for (int k : order) {
+      in_colour_order(bodies, order, options, [&](int k) {
         const SolverContact &c = contacts[k];
-        if (c.warm_impulse.isZero(0.0)) continue;
+        if (c.warm_impulse.isZero(0.0)) return;
         Body &b1 = bodies[c.body1];
         Body &b2 = c.body2 >= 0 ? bodies[c.body2] : (wall = c.wall);
-        if (!(b1.inv_mass + b2.inv_mass > 0.0)) continue;
+        if (!(b1.inv_mass + b2.inv_mass > 0.0)) return;
         const Vec3 &n = c.contact.normal;
         normal[k] = std::max(0.0, c.warm_impulse.dot(n));
         Vec3 t = c.warm_impulse - c.warm_impulse.dot(n) * n;
@@ -633,16 +653,16 @@ namespace Collision {
         if (size > limit) t *= size > 0.0 ? limit / size : 0.0;
         tangential[k] = t;
         apply_impulse(b1, b2, n, normal[k] * n + t);
-      }
+      });
       bool converged = false;
       for (int sweep = 0; sweep < kRestingSweeps && !converged; sweep++) {
         double change = 0.0;
-        for (int k : order) {
+        in_colour_order(bodies, order, options, [&](int k) {
           const SolverContact &c = contacts[k];
           Body &b1 = bodies[c.body1];
           Body &b2 = c.body2 >= 0 ? bodies[c.body2] : (wall = c.wall);
           const double inv_sum = b1.inv_mass + b2.inv_mass;
-          if (!(inv_sum > 0.0)) continue;
+          if (!(inv_sum > 0.0)) return;
           const Vec3 &n = c.contact.normal;
           const double bound =
               c.gap >= c.model.gap_threshold && c.gap > closed_gap ? c.gap / dt : 0.0;
@@ -658,7 +678,7 @@ namespace Collision {
           }
           // tangential: the slip changes by -(7/2) (1/m1 + 1/m2) dP_t
           const double limit = c.contact.friction * normal[k];
-          if (!(limit > 0.0) && tangential[k].isZero(0.0)) continue;
+          if (!(limit > 0.0) && tangential[k].isZero(0.0)) return;
           g = contact_velocity(b1, b2, n);
           Vec3 t = tangential[k] + (2.0 / 7.0) / inv_sum * (g - g.dot(n) * n);
           const double size = t.norm();
@@ -669,7 +689,8 @@ namespace Collision {
             tangential[k] = t;
             change = std::max(change, 3.5 * inv_sum * dt_impulse.norm());
           }
-        }
+        });
+        if (exchange) change = exchange->max(change);
         result.resting_sweeps = sweep + 1;
         converged = !(change > std::max(tolerance, kRestingConvergence * scale));
       }
@@ -745,21 +766,24 @@ namespace Collision {
       approach_velocity[k] = contacts[k].approach_velocity;
 
     // Gauss-Seidel passes; with shock propagation, only while some contact approaches fast
+    Exchange *exchange = options.exchange;
+    assert(!exchange || (options.colour_ends && !options.colour_ends->empty() &&
+                         options.colour_ends->back() == static_cast<int>(order.size())));
     bool fast = true;
     while (fast && result.sweeps < options.max_sweeps) {
       fast = false;
       ++result.sweeps;
-      for (int k : order) {
+      in_colour_order(bodies, order, options, [&](int k) {
         const SolverContact &c = contacts[k];
         Body &b1 = bodies[c.body1];
         Body &b2 = c.body2 >= 0 ? bodies[c.body2] : (wall = c.wall);
-        if (!active(c, b1, b2)) continue;
+        if (!active(c, b1, b2)) return;
         // with shock propagation, the slow approaches are resting contacts (resting_contacts),
         // unless the pair came in fast before the film slowed it (an impact of the law, whose St
         // is that of the approach before the film)
         if (shock && approach(c, b1, b2) <= options.resting_velocity &&
             !(approach_velocity[k] > options.resting_velocity))
-          continue;
+          return;
         const double energy_before = b1.kinetic_energy() + b2.kinetic_energy();
         ResolvedImpact r;
         r.contact = k;
@@ -771,16 +795,17 @@ namespace Collision {
         result.energy_dissipated += r.energy_loss;
         result.impacts.push_back(r);
         fast = true;
-      }
+      });
+      if (exchange) fast = exchange->max(fast ? 1.0 : 0.0) > 0.0;
     }
 
     auto count_active = [&]() {
-      int n = 0;
+      long n = 0;
       for (const SolverContact &c : contacts) {
         const Body &b2 = c.body2 >= 0 ? bodies[c.body2] : c.wall;
         if (active(c, bodies[c.body1], b2)) ++n;
       }
-      return n;
+      return static_cast<int>(exchange ? exchange->sum(n) : n);
     };
     if (fast && !shock) {
       result.unresolved = count_active();
@@ -788,7 +813,21 @@ namespace Collision {
     }
     if (shock && count_active() > 0) {
       const double shock_tolerance = kShockTolerance * tolerance;
-      resting_contacts(bodies, contacts, order, dt, tolerance, options.closed_gap, result);
+      resting_contacts(bodies, contacts, order, options, tolerance, result);
+      if (exchange) {
+        // what the serial solve gives shock propagation is among these (it takes the contacts
+        // of supported bodies only): the caller solves the step gathered if any is left
+        double left = 0.0;
+        for (const SolverContact &c : contacts) {
+          const Body &b2 = c.body2 >= 0 ? bodies[c.body2] : c.wall;
+          if (needs_correction(c.gap, approach(c, bodies[c.body1], b2), dt,
+                               c.model.gap_threshold, kShockTolerance * tolerance))
+            left = 1.0;
+        }
+        result.shock_needed = exchange->max(left) > 0.0;
+        result.unresolved = count_active();
+        return result;
+      }
       // what the passes left approaching faster than kShockTolerance of the tolerance (they end
       // at 1e-5 of the approach) goes to shock propagation, whose plastic impacts leave a column
       // or a sphere on a wall at rest. Only for bodies that rest on a wall through the network

@@ -81,6 +81,7 @@ namespace Collision {
     std::vector<Vec3> resting_impulse;
     int projections = 0;                    // levels whose velocities the pass projected (see below)
     int unresolved = 0;                     // contacts still needing correction at the end
+    bool shock_needed = false;    // distributed: a contact is left for shock propagation
     double energy_dissipated = 0.0;
     bool converged() const { return unresolved == 0; }
   };
@@ -88,6 +89,25 @@ namespace Collision {
   // Relative tolerance on the normal approach velocity below which a contact counts as resting, so that
   // Gauss-Seidel sweeps over contacts with e = 0 end in a finite number of passes.
   constexpr double kRestingVelocityTolerance = 1e-10;
+
+  // A rank's side of a solve distributed over ranks (SolverOptions::exchange). Each rank solves
+  // the contacts it owns on the bodies they touch (its own atoms and copies of its neighbours'),
+  // colour by colour: contacts of one colour share no body, so after each colour every body has
+  // been changed by one contact at most, on one rank, and the copies are made current before the
+  // next colour. The values that decide the course of the solve (whether a pass changed anything,
+  // the largest change, the number of contacts approaching) are taken over all ranks. So every
+  // contact sees the velocities it sees in the serial solve in the same order, and the bits are
+  // those of the serial solve whatever the number of ranks.
+  class Exchange {
+   public:
+    virtual ~Exchange() = default;
+    // the contacts order[begin, end) (one colour) were applied: make every copy of the bodies
+    // they touched current (the bodies in place)
+    virtual void colour_done(std::vector<Body> &bodies, const std::vector<int> &order, int begin,
+                             int end) = 0;
+    virtual double max(double value) = 0;    // the largest over the ranks
+    virtual long sum(long value) = 0;        // the sum over the ranks
+  };
 
   // Options of resolve_contacts.
   struct SolverOptions {
@@ -118,6 +138,12 @@ namespace Collision {
     // as when each rank applies its own contacts of the colour and the ranks then exchange the
     // velocities of the bodies they share.
     const std::vector<int> *order = nullptr;
+    // A distributed solve: the colours' ends in order (ascending, the last the number of
+    // contacts) and the exchange after each colour. Shock propagation, which needs the whole
+    // network, is not run: SolveResult::shock_needed says the serial solve would have run it
+    // (on the same result on every rank, so that the caller can solve that step gathered).
+    const std::vector<int> *colour_ends = nullptr;
+    Exchange *exchange = nullptr;
   };
 
   // Resolve all contacts by repeated impacts in the given (deterministic) order, Gauss-Seidel style:
