@@ -6,17 +6,21 @@ mm, 8500 kg/m^3, SI units), pair_style wet/stereo (mu = 1 Pa s, St_c = 10) and f
 (e_dry 0.97, f 0.2), fix nve/sphere, dt = 1e-4 s, no fluid, on P = 1, 2, 4 (, 8) ranks side by side
 along x (processors P 1 1). Two scenes:
 
-  bed   a resting bed: bench/bed_profile.py's staggered 10 x 10 x 10 bed settled once on one rank
-        (--settle steps, gravity 9.81, written with write_data), then `replicate P 1 1`: P copies
-        side by side, the inner walls gone (the copies' outer spheres touch across the former
-        wall planes); the contact history starts empty.
+  bed   a resting bed: bench/bed_profile.py's staggered 10 x 10 x 10 bed, periodic along x (its
+        period 10 spacings, walls in y and z), settled once on one rank (--settle steps, gravity
+        9.81, written with write_data), then `replicate P 1 1`: P copies side by side, each the
+        periodic image of the others, so that the wide bed is as settled as the one it was made
+        of (with walls between the copies removed instead, the interfaces slump for some 1000
+        steps); the contact history starts empty.
   gas   a collision-rich dry box: 10 x 10 x 10 spheres per rank on a cubic lattice of spacing
         1.3 d (solid fraction 0.24), velocities up to 2 m/s per component from sines of the
         position (the same on any number of ranks), no gravity: impacts every step.
 
 The traffic comes from ../shared/tools/mpicount (PMPI interposition, LD_PRELOAD): point-to-point
 bytes sent, collective bytes received, messages, partners. Per step: each case run for two step
-counts (--steps), the difference divided by the steps between (set-up and settling cancel). Ranks
+counts (--steps for the gas, --bed-steps for the bed), the difference divided by the steps between
+(set-up cancels). The bed's counts start at step 300: over its first 200 steps the resting
+impulses build up again from the empty history (up to 200 passes a step), then it needs 2. Ranks
 beyond the cores are oversubscribed: the counts do not depend on the cores, timings would, and
 none is taken.
 
@@ -25,7 +29,8 @@ constant within 10 % from 1 to P ranks; point-to-point bytes per rank constant w
 ranks on; at most 26 partners per rank.
 
   bench/collision_scaling.py [--lmp build/lmp] [--mpicount DIR/mpicount.so] [--ranks 1 2 4]
-                             [--scene bed|gas|both] [--steps 20 40] [--settle 2500]
+                             [--scene bed|gas|both] [--steps 20 40] [--bed-steps 300 400]
+                             [--settle 2500]
 """
 import argparse
 import os
@@ -44,17 +49,21 @@ GAS_SPACING = 1.3    # d
 GAS_SPEED = 2.0      # m/s
 
 
-def header():
+def header(boundary="f f f"):
     return f"""units           si
 atom_style      sphere
 atom_modify     map array
-boundary        f f f
+boundary        {boundary}
 comm_modify     vel yes
 """
 
 
 def styles(box, gravity):
     fixes = bed_profile.common_fixes(box)
+    if gravity:    # the bed: periodic along x
+        walls = f"xplane 0 {box[0]!r} "
+        assert walls in fixes, "bed_profile.common_fixes no longer has the x walls"
+        fixes = fixes.replace(walls, "")
     if not gravity:
         line = f"fix             grav all gravity {bed_profile.G} vector 0 0 -1\n"
         assert line in fixes, "bed_profile.common_fixes no longer has the gravity line"
@@ -67,8 +76,10 @@ pair_coeff      1 1 {bed_profile.E_DRY} {bed_profile.FRICTION}
 def settle(work, lmp, steps):
     """the 1000-sphere bed settled on one rank: bed.settled (a data file) in work"""
     pos, box = bed_profile.scene("staggered")
+    box = (N_SIDE * bed_profile.SPACING * bed_profile.D, box[1], box[2])
+    pos = [(x % box[0], y, z) for x, y, z in pos]
     bed_profile.write_data(os.path.join(work, "bed.data"), pos, box)
-    text = header() + "read_data       bed.data\n" + styles(box, True) + f"""thermo          500
+    text = header("p f f") + "read_data       bed.data\n" + styles(box, True) + f"""thermo          500
 run             {steps}
 write_data      bed.settled
 """
@@ -78,7 +89,7 @@ write_data      bed.settled
 
 def bed_input(box, P, steps):
     wide = (box[0] * P, box[1], box[2])
-    return header() + f"""processors      {P} 1 1
+    return header("p f f") + f"""processors      {P} 1 1
 read_data       bed.settled
 replicate       {P} 1 1
 {styles(wide, True)}thermo          0
@@ -135,15 +146,16 @@ def main():
     p.add_argument("--ranks", type=int, nargs="+", default=[1, 2, 4])
     p.add_argument("--scene", choices=("bed", "gas", "both"), default="both")
     p.add_argument("--steps", type=int, nargs=2, default=[20, 40])
+    p.add_argument("--bed-steps", type=int, nargs=2, default=[300, 400])
     p.add_argument("--settle", type=int, default=2500)
     args = p.parse_args()
     so = mpicount_runs.library(args.mpicount)
     scenes = ["bed", "gas"] if args.scene == "both" else [args.scene]
-    n1, n2 = args.steps
     ok = True
     with tempfile.TemporaryDirectory(prefix="wetlb-collide-weak-") as work:
         box = settle(work, args.lmp, args.settle) if "bed" in scenes else None
         for scene in scenes:
+            n1, n2 = args.bed_steps if scene == "bed" else args.steps
             print(f"{scene}: {N_SIDE ** 3} spheres per rank; per rank and step (steps {n1} -> "
                   f"{n2}), the largest over the ranks")
             print("| ranks | spheres | point-to-point bytes | collective bytes | messages | "

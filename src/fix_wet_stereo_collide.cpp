@@ -736,6 +736,7 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
       }
     }
 
+    step_[GATHERED_STEP] += 1;
     allgather(world, comm->nprocs, my_contacts, all_contacts);
     allgather(world, comm->nprocs, my_bodies, all_bodies);
 

@@ -56,6 +56,7 @@ class FixWetStereoCollide : public WetHostFix {
     MAX_OVERLAP_TOTAL,
     SHOCK_STEP,
     SHOCK_TOTAL,
+    GATHERED_STEP,
     NUM_OUTPUTS
   };
 
@@ -211,7 +212,11 @@ class FixWetStereoCollide : public WetHostFix {
   // velocities and fluid accelerations; the distributed solve's messages are of variable
   // length, with up to this many values an atom on average over a message
   static constexpr int kCommValues = 50;
-  bool comm_overflow_ = false;    // a message would have exceeded comm_forward / comm_reverse
+  bool comm_overflow_ = false;
+  // the last colouring: this rank's contact keys in key order, their colours, the colours in all
+  std::vector<WETLB::Collision::ContactKey> colored_keys_;
+  std::vector<int> colored_colors_;
+  int ncolors_ = 0;    // a message would have exceeded comm_forward / comm_reverse
   friend class RankExchange;
   void grow_drift_arrays();
 };

@@ -12,13 +12,13 @@
 // communication of the fix, of variable length (only what changed); the collective traffic is
 // a few scalars a pass. The impacts each body took and the energy the impulses removed are
 // summed where values from several ranks meet: counts as integers, energy exactly
-// (WETLB::Collision::ExactSum), so that the output has the same bits on any number of ranks.
+// (WETLB::Collision::LongSum), so that the output has the same bits on any number of ranks.
 
 #include "fix_wet_stereo_collide.h"
 #include "fix_wet_stereo_collide_detail.h"
 
 #include "contact_coloring.h"
-#include "exact_sum.h"
+#include "long_sum.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -167,11 +167,10 @@ int FixWetStereoCollide::color_distributed(const std::vector<double> &records,
   std::vector<ColoringState> adjacent;
   long left = ncontacts;
   for (;;) {
-    long left_all = 0;
-    int overflow = comm_overflow_ ? 1 : 0, overflow_all = 0;
-    MPI_Allreduce(&left, &left_all, 1, MPI_LONG, MPI_SUM, world);
-    MPI_Allreduce(&overflow, &overflow_all, 1, MPI_INT, MPI_MAX, world);
-    if (overflow_all)
+    long mine[2] = {left, comm_overflow_ ? 1 : 0}, all[2] = {0, 0};
+    MPI_Allreduce(mine, all, 2, MPI_LONG, MPI_SUM, world);
+    const long left_all = all[0];
+    if (all[1] > 0)
       host::all(error, FLERR,
                 "Wet stereomechanical collisions: the contacts of the spheres near a "
                 "processor's face do not fit the fix's messages ({} values a sphere on "
@@ -255,8 +254,33 @@ bool FixWetStereoCollide::distributed_round(const std::vector<double> &records,
   std::vector<Body> before(nlocal);
   for (int i = 0; i < nlocal; i++) before[i] = body_of(i);
 
-  std::vector<int> colors;
-  const int ncolors = color_distributed(records, atom1, atom2, colors);
+  // the colours: those of the last colouring if no rank's contacts changed since (a resting bed),
+  // else new ones
+  std::vector<int> by_key(ncontacts);
+  std::iota(by_key.begin(), by_key.end(), 0);
+  auto key_less = [](const ContactKey &a, const ContactKey &b) {
+    return a.tag1 != b.tag1 ? a.tag1 < b.tag1 : a.key2 < b.key2;
+  };
+  std::sort(by_key.begin(), by_key.end(),
+            [&](int a, int b) { return key_less(keys[a], keys[b]); });
+  bool same = static_cast<int>(colored_keys_.size()) == ncontacts;
+  for (int k = 0; same && k < ncontacts; k++) same = keys[by_key[k]] == colored_keys_[k];
+  int changed = same ? 0 : 1, changed_all = 0;
+  MPI_Allreduce(&changed, &changed_all, 1, MPI_INT, MPI_MAX, world);
+  std::vector<int> colors(ncontacts);
+  int ncolors = ncolors_;
+  if (changed_all) {
+    ncolors = color_distributed(records, atom1, atom2, colors);
+    colored_keys_.resize(ncontacts);
+    colored_colors_.resize(ncontacts);
+    for (int k = 0; k < ncontacts; k++) {
+      colored_keys_[k] = keys[by_key[k]];
+      colored_colors_[k] = colors[by_key[k]];
+    }
+    ncolors_ = ncolors;
+  } else {
+    for (int k = 0; k < ncontacts; k++) colors[by_key[k]] = colored_colors_[k];
+  }
   const std::vector<int> order = WETLB::Collision::colored_order(colors, keys);
   std::vector<int> colour_ends(ncolors, 0);
   for (int c : colors) colour_ends[c]++;
@@ -281,20 +305,20 @@ bool FixWetStereoCollide::distributed_round(const std::vector<double> &records,
 
   // the impacts and the energy they removed, summed over the ranks (the energy of the atoms
   // this rank owns, exactly); the impacts of each atom at its owner
-  WETLB::Collision::ExactSum energy;
+  WETLB::Collision::LongSum energy;
   for (int i = 0; i < nlocal; i++) {
     const Body after = body_of(i);
     if (after.v != before[i].v || after.omega != before[i].omega)
       energy.add(before[i].kinetic_energy() - after.kinetic_energy());
   }
-  std::int64_t totals[WETLB::Collision::ExactSum::kBins + 1];
+  std::int64_t totals[WETLB::Collision::LongSum::kBins + 1];
   std::copy(energy.bins.begin(), energy.bins.end(), totals);
-  totals[WETLB::Collision::ExactSum::kBins] = static_cast<std::int64_t>(result.impacts.size());
-  std::int64_t totals_all[WETLB::Collision::ExactSum::kBins + 1];
-  MPI_Allreduce(totals, totals_all, WETLB::Collision::ExactSum::kBins + 1, MPI_INT64_T, MPI_SUM,
+  totals[WETLB::Collision::LongSum::kBins] = static_cast<std::int64_t>(result.impacts.size());
+  std::int64_t totals_all[WETLB::Collision::LongSum::kBins + 1];
+  MPI_Allreduce(totals, totals_all, WETLB::Collision::LongSum::kBins + 1, MPI_INT64_T, MPI_SUM,
                 world);
-  std::copy(totals_all, totals_all + WETLB::Collision::ExactSum::kBins, energy.bins.begin());
-  const std::int64_t nimpacts = totals_all[WETLB::Collision::ExactSum::kBins];
+  std::copy(totals_all, totals_all + WETLB::Collision::LongSum::kBins, energy.bins.begin());
+  const std::int64_t nimpacts = totals_all[WETLB::Collision::LongSum::kBins];
   step_[IMPACTS_STEP] += static_cast<double>(nimpacts);
   step_[ENERGY_STEP] += energy.value() * force->mvv2e;
   step_[SWEEPS_STEP] += result.sweeps + result.resting_sweeps;

@@ -7,7 +7,8 @@ add_executable(test_collision
   collision/test_restitution.cpp
   collision/test_stereo_impact.cpp
   collision/test_contact_solver.cpp
-  collision/test_contact_coloring.cpp)
+  collision/test_contact_coloring.cpp
+  collision/test_long_sum.cpp)
 target_link_libraries(test_collision PRIVATE wetlb_kernels GTest::gtest_main)
 target_compile_options(test_collision PRIVATE ${WETLB_WARNINGS})
 gtest_add_tests(TARGET test_collision TEST_PREFIX "unit.")

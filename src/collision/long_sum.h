@@ -3,8 +3,8 @@
    Pure physics: no LAMMPS header may be included here.
 ------------------------------------------------------------------------- */
 
-#ifndef WETLB_COLLISION_EXACT_SUM_H
-#define WETLB_COLLISION_EXACT_SUM_H
+#ifndef WETLB_COLLISION_LONG_SUM_H
+#define WETLB_COLLISION_LONG_SUM_H
 
 #include <array>
 #include <cmath>
@@ -19,7 +19,9 @@ namespace Collision {
   // a carry, and two sums (the parts of ranks: MPI_Allreduce of the bins with MPI_SUM) merge by
   // adding bins. The value does not depend on the order of the terms nor on how they were split
   // over the ranks: the bins are brought to one canonical form before the conversion to double.
-  class ExactSum {
+  // (WETLB::IB::ExactSum is a fixed-point sum, at 2^-64 for terms below 2^62: one integer, for
+  // the coupling's sums of known scale. This one takes any double: energies in any units.)
+  class LongSum {
    public:
     static constexpr int kBins = 70;
     std::array<std::int64_t, kBins> bins{};
@@ -39,7 +41,7 @@ namespace Collision {
         bins[bin + d] += sign * static_cast<std::int64_t>((u >> (32 * d)) & 0xffffffffu);
     }
 
-    void add(const ExactSum &other)
+    void add(const LongSum &other)
     {
       for (int k = 0; k < kBins; k++) bins[k] += other.bins[k];
     }
@@ -47,18 +49,29 @@ namespace Collision {
     double value() const
     {
       std::array<std::int64_t, kBins> b = bins;
-      for (int k = 0; k + 1 < kBins; k++) {    // digits in [0, 2^32), the sign in the top bin
-        const std::int64_t carry = b[k] >> 32;    // floor(b / 2^32)
-        b[k] -= carry * (std::int64_t(1) << 32);
-        b[k + 1] += carry;
+      normalize(b);
+      const bool negative = b[kBins - 1] < 0;
+      if (negative) {    // the magnitude's digits
+        for (std::int64_t &digit : b) digit = -digit;
+        normalize(b);
       }
       double sum = 0.0;
       for (int k = kBins - 1; k >= 0; k--)
         sum += std::ldexp(static_cast<double>(b[k]), 32 * k - kOffset);
-      return sum;
+      return negative ? -sum : sum;
     }
 
    private:
+    // digits in [0, 2^32), the sign in the top bin: the one form of a sum
+    static void normalize(std::array<std::int64_t, kBins> &b)
+    {
+      for (int k = 0; k + 1 < kBins; k++) {
+        const std::int64_t carry = b[k] >> 32;    // floor(b / 2^32)
+        b[k] -= carry * (std::int64_t(1) << 32);
+        b[k + 1] += carry;
+      }
+    }
+
     static constexpr int kOffset = 1152;    // 36 digits below 2^0
   };
 
