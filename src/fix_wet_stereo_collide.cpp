@@ -121,6 +121,7 @@ constexpr const char *kEndOfStepVelocityFixes[] = {
 
 void FixWetStereoCollide::init()
 {
+  gathered_run_ = 0.0;
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     host::all(error, FLERR,
               "Wet stereomechanical collisions require atom attributes radius, rmass, omega "
@@ -588,6 +589,21 @@ void FixWetStereoCollide::open_rebound_windows(
   }
 }
 
+// the options of this step's solve: pass order, heights for shock propagation
+WETLB::Collision::SolverOptions FixWetStereoCollide::solver_options(
+    const std::vector<int> &order, const std::vector<double> &heights) const
+{
+  WETLB::Collision::SolverOptions options;
+  options.order = &order;
+  options.dt = update->dt;
+  options.max_sweeps = iterations_;
+  options.velocity_tolerance = velocity_tolerance_;
+  options.heights = &heights;
+  options.resting_velocity = resting_velocity_;
+  options.closed_gap = resting_velocity_ * update->dt;
+  return options;
+}
+
 void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
 {
   for (double &s : step_) s = 0.0;
@@ -736,7 +752,7 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
       }
     }
 
-    step_[GATHERED_STEP] += 1;
+    gathered_run_ += 1.0;
     allgather(world, comm->nprocs, my_contacts, all_contacts);
     allgather(world, comm->nprocs, my_bodies, all_bodies);
 
@@ -790,15 +806,8 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
     const std::vector<int> pass_order = WETLB::Collision::colored_order(
         WETLB::Collision::color_contacts(keys, ends, static_cast<int>(bodies.size())), keys);
 
-    WETLB::Collision::SolverOptions options;
-    options.order = &pass_order;
-    options.dt = update->dt;
-    options.max_sweeps = iterations_;
-    options.velocity_tolerance = velocity_tolerance_;
-    options.heights = &heights;
+    WETLB::Collision::SolverOptions options = solver_options(pass_order, heights);
     options.up = up;
-    options.resting_velocity = resting_velocity_;
-    options.closed_gap = resting_velocity_ * update->dt;
     const auto result = WETLB::Collision::resolve_contacts(bodies, contacts, options);
     step_[IMPACTS_STEP] += result.impacts.size();
     step_[SHOCK_STEP] += result.shock_propagation;
@@ -909,6 +918,8 @@ double FixWetStereoCollide::compute_vector(int n)
       return max_overlap_total_;
     case SHOCK_TOTAL:
       return shock_total_;
+    case GATHERED_RUN:
+      return gathered_run_;
     default:
       return step_[n];
   }

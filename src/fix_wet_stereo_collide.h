@@ -56,7 +56,7 @@ class FixWetStereoCollide : public WetHostFix {
     MAX_OVERLAP_TOTAL,
     SHOCK_STEP,
     SHOCK_TOTAL,
-    GATHERED_STEP,
+    GATHERED_RUN,
     NUM_OUTPUTS
   };
 
@@ -112,6 +112,7 @@ class FixWetStereoCollide : public WetHostFix {
 
   double step_[NUM_OUTPUTS];
   double impacts_total_, energy_total_, unresolved_total_, max_overlap_total_, shock_total_;
+  double gathered_run_ = 0.0;    // rounds solved gathered since the start of the run
   bigint warned_unresolved_;
   double velocity_tolerance_;    // approach speeds at or below it count as resting (this step)
   double resting_velocity_;      // slower approaches are left to shock propagation (this step)
@@ -181,6 +182,8 @@ class FixWetStereoCollide : public WetHostFix {
 
   // the impulses for the drift from the state of step `step` (check_overlap: at a run's start)
   void resolve(bool check_overlap, bigint step);
+  WETLB::Collision::SolverOptions solver_options(const std::vector<int> &order,
+                                                 const std::vector<double> &heights) const;
   // partners: the local index of each contact's second atom (-1: a wall)
   int find_contacts(double near_margin, std::vector<double> &contacts, std::vector<double> &bodies,
                     double &max_overlap, std::vector<int> &partners);

@@ -136,6 +136,30 @@ ColoringState *find_state(std::vector<ColoringState> &list, const ContactKey &ke
     if (s.key == key) return &s;
   return nullptr;
 }
+
+// an atom's contact states after its position k in the message, if they fit its capacity
+bool pack_states(const std::vector<ColoringState> &list, int k, double *buf, int &m, int capacity)
+{
+  if (m + 2 + 3 * static_cast<int>(list.size()) > capacity) return false;
+  buf[m++] = k;
+  buf[m++] = static_cast<double>(list.size());
+  for (const ColoringState &s : list) {
+    buf[m++] = static_cast<double>(s.key.tag1);
+    buf[m++] = static_cast<double>(s.key.key2);
+    buf[m++] = s.color;
+  }
+  return true;
+}
+
+// the states pack_states wrote (after the position), each given to take
+template <class Take> void unpack_states(const double *buf, int &m, Take &&take)
+{
+  const int size = static_cast<int>(buf[m++]);
+  for (int s = 0; s < size; s++, m += 3)
+    take(ColoringState{
+        {static_cast<std::int64_t>(buf[m]), static_cast<std::int64_t>(buf[m + 1])},
+        static_cast<int>(buf[m + 2])});
+}
 }    // namespace
 
 int FixWetStereoCollide::color_distributed(const std::vector<double> &records,
@@ -290,16 +314,9 @@ bool FixWetStereoCollide::distributed_round(const std::vector<double> &records,
   touched_list_.clear();
   RankExchange rank_exchange(this, atom_of, slot_of, contacts);
   const std::vector<double> heights(bodies.size(), 0.0);    // shock propagation is not run
-  WETLB::Collision::SolverOptions options;
-  options.order = &order;
+  WETLB::Collision::SolverOptions options = solver_options(order, heights);
   options.colour_ends = &colour_ends;
   options.exchange = &rank_exchange;
-  options.dt = update->dt;
-  options.max_sweeps = iterations_;
-  options.velocity_tolerance = velocity_tolerance_;
-  options.heights = &heights;
-  options.resting_velocity = resting_velocity_;
-  options.closed_gap = resting_velocity_ * update->dt;
   const auto result = WETLB::Collision::resolve_contacts(bodies, contacts, options);
   if (result.shock_needed) return false;
 
@@ -375,17 +392,7 @@ int FixWetStereoCollide::pack_reverse_comm(int n, int first, double *buf)
       case CommMode::Colours: {
         const auto &list = comm_mode_ == CommMode::Incident ? incident_[i] : fresh_[i];
         if (list.empty()) continue;
-        if (m + 2 + 3 * static_cast<int>(list.size()) > capacity) {
-          comm_overflow_ = true;
-          continue;
-        }
-        buf[m++] = k;
-        buf[m++] = static_cast<double>(list.size());
-        for (const ColoringState &s : list) {
-          buf[m++] = static_cast<double>(s.key.tag1);
-          buf[m++] = static_cast<double>(s.key.key2);
-          buf[m++] = s.color;
-        }
+        if (!pack_states(list, k, buf, m, capacity)) comm_overflow_ = true;
         break;
       }
       case CommMode::Counts:
@@ -416,21 +423,16 @@ void FixWetStereoCollide::unpack_reverse_comm(int n, int *list, double *buf)
         touch(i);
         break;
       case CommMode::Incident:
-      case CommMode::Colours: {
-        const int size = static_cast<int>(buf[m++]);
-        for (int s = 0; s < size; s++, m += 3) {
-          const ColoringState state{
-              {static_cast<std::int64_t>(buf[m]), static_cast<std::int64_t>(buf[m + 1])},
-              static_cast<int>(buf[m + 2])};
+      case CommMode::Colours:
+        unpack_states(buf, m, [&](const ColoringState &state) {
           if (comm_mode_ == CommMode::Incident) {
             incident_[i].push_back(state);
           } else if (ColoringState *own = find_state(incident_[i], state.key)) {
             own->color = state.color;
             fresh_[i].push_back(state);
           }
-        }
+        });
         break;
-      }
       case CommMode::Counts:
         counts_[i] += buf[m++];
         break;
@@ -468,16 +470,9 @@ int FixWetStereoCollide::pack_forward_comm(int n, int *list, double *buf, int /*
     }
     const auto &states = comm_mode_ == CommMode::Incident ? incident_[j] : fresh_[j];
     if (states.empty()) continue;
-    if (m + 2 + 3 * static_cast<int>(states.size()) > capacity) {
+    if (!pack_states(states, k, buf, m, capacity)) {
       comm_overflow_ = true;
       continue;
-    }
-    buf[m++] = k;
-    buf[m++] = static_cast<double>(states.size());
-    for (const ColoringState &s : states) {
-      buf[m++] = static_cast<double>(s.key.tag1);
-      buf[m++] = static_cast<double>(s.key.key2);
-      buf[m++] = s.color;
     }
     count++;
   }
@@ -507,18 +502,14 @@ void FixWetStereoCollide::unpack_forward_comm(int n, int first, double *buf)
       touch(i);
       continue;
     }
-    const int size = static_cast<int>(buf[m++]);
     if (comm_mode_ == CommMode::Incident) incident_[i].clear();
-    for (int s = 0; s < size; s++, m += 3) {
-      const ColoringState state{
-          {static_cast<std::int64_t>(buf[m]), static_cast<std::int64_t>(buf[m + 1])},
-          static_cast<int>(buf[m + 2])};
+    unpack_states(buf, m, [&](const ColoringState &state) {
       if (comm_mode_ == CommMode::Incident) {
         incident_[i].push_back(state);
       } else if (ColoringState *own = find_state(incident_[i], state.key)) {
         own->color = state.color;
         fresh_[i].push_back(state);
       }
-    }
+    });
   }
 }
