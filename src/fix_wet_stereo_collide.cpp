@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <unordered_map>
 
@@ -227,12 +228,10 @@ void FixWetStereoCollide::setup(int /*vflag*/)
   const int ifluid = host::find_fix_by_style_prefix(lmp, "lb/ibm");
   record_jumps_ = ifluid >= 0;
   if (!record_jumps_) impulse_jumps.clear();
-  // distributed where the host's communication allows it, and without a fluid: fix lb/ibm takes
-  // every sphere's velocity jumps on every rank (impulse_jumps), which the gathered solve gives.
-  // WETLB_GATHERED=1 in the environment solves gathered always (the reference of the tests).
+  // distributed where the host's communication allows it; WETLB_GATHERED=1 in the environment
+  // solves gathered always (the reference of the tests)
   const char *gathered = getenv("WETLB_GATHERED");
-  distributed_ = host::kVariableFixComm && !record_jumps_ &&
-      !(gathered && strcmp(gathered, "1") == 0);
+  distributed_ = host::kVariableFixComm && !(gathered && strcmp(gathered, "1") == 0);
   bool window = false;
   for (const auto &m : models_) window |= m.rebound > 0.0;
   ifluid_ = window ? ifluid : -1;
@@ -497,6 +496,8 @@ void FixWetStereoCollide::rebound_window(bool any_window)
     R_SEPARATION,
     R_INVM1,
     R_INVM2,
+    R_ATOM1,
+    R_ATOM2,
     R_SIZE
   };
   const double dt = update->dt;
@@ -526,19 +527,27 @@ void FixWetStereoCollide::rebound_window(bool any_window)
                                 WETLB::Collision::rebound_impulse(inv1, inv2, n, a1, a2, dt),
                                 -approach_velocity(i, j, n),
                                 inv1,
-                                inv2};
+                                inv2,
+                                static_cast<double>(i),
+                                static_cast<double>(j)};
     mine.insert(mine.end(), rec, rec + R_SIZE);
   });
   // a window whose pair is no longer a candidate ends
   for (int i = 0; i < nlocal; i++)
     for (std::size_t e = 0; e < history_[i].size(); e++)
       if (!reported[i][e]) history_[i][e].has_window = false;
-  allgather(world, comm->nprocs, mine, all);
+  // each contact's report once (the first for_each_contact gave), in key order
   std::map<std::pair<double, double>, const double *> reports;
-  for (std::size_t r = 0; r < all.size(); r += R_SIZE)
-    reports.emplace(std::make_pair(all[r + R_TAG1], all[r + R_KEY2]), &all[r]);
+  for (std::size_t r = 0; r < mine.size(); r += R_SIZE)
+    reports.emplace(std::make_pair(mine[r + R_TAG1], mine[r + R_KEY2]), &mine[r]);
   std::unordered_map<tagint, int> owned;
   for (int i = 0; i < nlocal; i++) owned[tag[i]] = i;
+  // the window's impulse on each body goes to the body's owner (a ghost's through the reverse
+  // communication), which adds them in the order of the contacts' keys: the same sums on any
+  // number of ranks
+  const int nall = nlocal + atom->nghost;
+  kicks_.resize(nall);
+  for (int a = 0; a < nall; a++) kicks_[a].clear();
   for (const auto &entry : reports) {
     const double *r = entry.second;
     if (r[R_GAP] >= r[R_END] || !(r[R_SEPARATION] > 0.0)) {
@@ -548,19 +557,29 @@ void FixWetStereoCollide::rebound_window(bool any_window)
     const double p = r[R_IMPULSE];
     if (p == 0.0) continue;
     const Vec3 n(r[R_NX], r[R_NY], r[R_NZ]);
-    auto give = [&](double body_tag, double scale) {
-      const auto t = static_cast<tagint>(body_tag);
+    auto give = [&](int a, double scale) {
+      const auto own = owned.find(tag[a]);
+      if (own != owned.end()) a = own->second;
       const Vec3 dv = scale * p * n;
-      if (record_jumps_) {
-        auto &jump = impulse_jumps.emplace(t, std::array<double, 6>{}).first->second;
-        for (int d = 0; d < 3; d++) jump[d] += dv[d];
-      }
-      const auto it = owned.find(t);
-      if (it == owned.end()) return;
-      for (int d = 0; d < 3; d++) vdrift_[it->second][d] += dv[d];
+      kicks_[a].push_back({r[R_TAG1], r[R_KEY2], dv[0], dv[1], dv[2]});
     };
-    give(r[R_TAG1], -r[R_INVM1]);
-    if (r[R_TAG2] > 0.0) give(r[R_TAG2], r[R_INVM2]);
+    give(static_cast<int>(r[R_ATOM1]), -r[R_INVM1]);
+    if (r[R_TAG2] > 0.0) give(static_cast<int>(r[R_ATOM2]), r[R_INVM2]);
+  }
+  exchange(CommMode::Kicks, true);
+  check_overflow();
+  for (int i = 0; i < nlocal; i++) {
+    auto &list = kicks_[i];
+    std::sort(list.begin(), list.end(), [](const Kick &x, const Kick &y) {
+      return x[0] != y[0] ? x[0] < y[0] : x[1] < y[1];
+    });
+    for (const Kick &k : list) {
+      for (int d = 0; d < 3; d++) vdrift_[i][d] += k[2 + d];
+      if (record_jumps_) {
+        const double change[6] = {k[2], k[3], k[4], 0.0, 0.0, 0.0};
+        record_jump(tag[i], change);
+      }
+    }
   }
   for (int i = 0; i < nlocal; i++) prune_history(i);
 }
@@ -569,21 +588,20 @@ void FixWetStereoCollide::rebound_window(bool any_window)
 // propagation) opens the pair's rebound window, from its gap at the impact over the model's rise
 // in diameters of the smaller sphere.
 void FixWetStereoCollide::open_rebound_windows(
-    const std::vector<double> &contacts, const std::vector<int> &order,
-    const std::vector<double> &bodies, const std::map<tagint, int> &index,
     const std::vector<WETLB::Collision::ResolvedImpact> &impacts,
-    const std::unordered_map<tagint, int> &owned)
+    const std::unordered_map<tagint, int> &owned,
+    const std::function<const double *(int)> &record_of,
+    const std::function<double(double)> &radius_of)
 {
   if (ifluid_ < 0) return;
   for (const auto &impact : impacts) {
-    const double *r = &contacts[order[impact.contact] * C_SIZE];
+    const double *r = record_of(impact.contact);
     const double rise = models_[static_cast<int>(r[C_MODEL])].rebound;
     if (impact.shock || !(impact.impact.restitution > 0.0) || !(rise > 0.0)) continue;
     History *h = owned_history(owned, r[C_TAG1], r[C_KEY2], true);
     if (!h) continue;    // kept by the owner of atom 1
-    double radius = bodies[index.at(static_cast<tagint>(r[C_TAG1])) + B_RAD];
-    if (r[C_KEY2] > 0.0)
-      radius = std::min(radius, bodies[index.at(static_cast<tagint>(r[C_KEY2])) + B_RAD]);
+    double radius = radius_of(r[C_TAG1]);
+    if (r[C_KEY2] > 0.0) radius = std::min(radius, radius_of(r[C_KEY2]));
     h->has_window = true;
     h->window_end = r[C_GAP] + rise * 2.0 * radius;
   }
@@ -825,7 +843,9 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
       h->has_warm = true;
       for (int d = 0; d < 3; d++) h->warm[d] += p[d];
     }
-    open_rebound_windows(all_contacts, order, all_bodies, index, result.impacts, owned);
+    open_rebound_windows(
+        result.impacts, owned, [&](int c) { return &all_contacts[order[c] * C_SIZE]; },
+        [&](double t) { return all_bodies[index.at(static_cast<tagint>(t)) + B_RAD]; });
 
     // a pair that had its impact approaches anew from the velocity it has then
     for (const auto &impact : result.impacts) {
@@ -853,14 +873,10 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
       const double change[6] = {bodies[b].v[0] - r[B_VX],     bodies[b].v[1] - r[B_VY],
                                 bodies[b].v[2] - r[B_VZ],     bodies[b].omega[0] - r[B_WX],
                                 bodies[b].omega[1] - r[B_WY], bodies[b].omega[2] - r[B_WZ]};
-      if (record_jumps_ &&
-          (change[0] != 0.0 || change[1] != 0.0 || change[2] != 0.0 || change[3] != 0.0 ||
-           change[4] != 0.0 || change[5] != 0.0)) {
-        auto inserted = impulse_jumps.emplace(body_tag[b], std::array<double, 6>{});
-        for (int d = 0; d < 6; d++) inserted.first->second[d] += change[d];
-      }
       const auto it = owned.find(body_tag[b]);
       if (it == owned.end()) continue;
+      if (record_jumps_)
+        record_jump(body_tag[b], change);
       const int i = it->second;
       for (int d = 0; d < 3; d++) {
         vdrift_[i][d] = bodies[b].v[d];
@@ -875,7 +891,7 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
     prune_history(i);
     most_entries = std::max(most_entries, static_cast<int>(history_[i].size()));
   }
-  host::exchange_size(this, kHistoryHeader + kHistoryValues * most_entries);
+  host::exchange_size(this, kHistoryHeader + kHistoryValues * most_entries + kJumpValues);
 
   // the impulses change v and omega by as much as they changed the drift velocities
   for (int i = 0; i < nlocal; i++)
@@ -1107,14 +1123,32 @@ void FixWetStereoCollide::set_arrays(int i)
   history_owner_[i] = 0.0;
 }
 
+// the history and the velocity jumps the fluid has not taken yet (impulse_jumps) go with the atom
 int FixWetStereoCollide::pack_exchange(int i, double *buf)
 {
-  return pack_history(i, buf);
+  int m = pack_history(i, buf);
+  const auto jump = impulse_jumps.find(atom->tag[i]);
+  buf[m++] = jump != impulse_jumps.end() ? 1.0 : 0.0;
+  for (int d = 0; d < 6; d++) buf[m++] = jump != impulse_jumps.end() ? jump->second[d] : 0.0;
+  if (jump != impulse_jumps.end()) impulse_jumps.erase(jump);
+  return m;
 }
 
 int FixWetStereoCollide::unpack_exchange(int nlocal, double *buf)
 {
-  return unpack_history(nlocal, buf);
+  int m = unpack_history(nlocal, buf);
+  if (buf[m++] != 0.0) record_jump(atom->tag[nlocal], &buf[m]);
+  return m + 6;
+}
+
+// a velocity jump (v, omega) of an owned atom for the fluid
+void FixWetStereoCollide::record_jump(tagint t, const double change[6])
+{
+  if (change[0] == 0.0 && change[1] == 0.0 && change[2] == 0.0 && change[3] == 0.0 &&
+      change[4] == 0.0 && change[5] == 0.0)
+    return;
+  auto inserted = impulse_jumps.emplace(t, std::array<double, 6>{});
+  for (int d = 0; d < 6; d++) inserted.first->second[d] += change[d];
 }
 
 int FixWetStereoCollide::pack_restart(int i, double *buf)

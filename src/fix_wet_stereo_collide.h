@@ -16,6 +16,7 @@ FixStyle(WET_STEREO_COLLIDE,FixWetStereoCollide);
 #include "wetlb_host.h"
 
 #include <array>
+#include <functional>
 #include <map>
 #include <unordered_map>
 #include <vector>
@@ -32,7 +33,8 @@ class FixWetStereoCollide : public WetHostFix {
   static constexpr const char *kId = "WET_STEREO_COLLIDE";
 
   // velocity and angular velocity changes (v, omega) that the impulses gave each sphere since a
-  // consumer (fix lb/ibm) last took them; the same on every rank; empty without a fix lb/ibm
+  // consumer (fix lb/ibm) last took them: those of the atoms this rank owns (they move with the
+  // atoms); empty without a fix lb/ibm
   std::map<tagint, std::array<double, 6>> impulse_jumps;
 
   // one row of local output per impact
@@ -166,10 +168,13 @@ class FixWetStereoCollide : public WetHostFix {
   int ifluid_ = -1;    // the fix lb/ibm whose "fluid_force" the window undoes (-1: none)
   void fluid_accelerations();
   void rebound_window(bool any_window);
-  void open_rebound_windows(const std::vector<double> &contacts, const std::vector<int> &order,
-                            const std::vector<double> &bodies, const std::map<tagint, int> &index,
-                            const std::vector<WETLB::Collision::ResolvedImpact> &impacts,
-                            const std::unordered_map<tagint, int> &owned);
+  // record_of(contact index of the impacts): its contact record; radius_of(atom ID)
+  void open_rebound_windows(const std::vector<WETLB::Collision::ResolvedImpact> &impacts,
+                            const std::unordered_map<tagint, int> &owned,
+                            const std::function<const double *(int)> &record_of,
+                            const std::function<double(double)> &radius_of);
+  void record_jump(tagint t, const double change[6]);
+  static constexpr int kJumpValues = 7;    // in exchange buffers: a flag, the jump
   double approach_gap(const WETLB::Collision::ImpactModel &model, double r1, double r2) const;
   void track_approaches();
   template <class Visit> void for_each_contact(Visit &&visit);
@@ -200,9 +205,10 @@ class FixWetStereoCollide : public WetHostFix {
   int color_distributed(const std::vector<double> &records, const std::vector<int> &atom1,
                         const std::vector<int> &atom2, std::vector<int> &colors);
   // what pack/unpack_forward/reverse_comm carry
-  enum class CommMode { Drift, Sync, Incident, Colours, Counts };
+  enum class CommMode { Drift, Sync, Incident, Colours, Counts, Kicks };
   CommMode comm_mode_ = CommMode::Drift;
   void exchange(CommMode mode, bool reverse);
+  void check_overflow();
   // per local atom (owned and ghost): changed in the current exchange, and the list of those
   std::vector<char> touched_;
   std::vector<int> touched_list_;
@@ -211,6 +217,9 @@ class FixWetStereoCollide : public WetHostFix {
   // round, the impacts to add to its owner's count
   std::vector<std::vector<WETLB::Collision::ColoringState>> incident_, fresh_;
   std::vector<double> counts_;
+  // per local atom: the rebound windows' velocity changes for it (tag1, key2 of the contact, dv)
+  using Kick = std::array<double, 5>;
+  std::vector<std::vector<Kick>> kicks_;
   // values an atom in the fix's messages at most (comm_forward, comm_reverse): 9 for the drift
   // velocities and fluid accelerations; the distributed solve's messages are of variable
   // length, with up to this many values an atom on average over a message

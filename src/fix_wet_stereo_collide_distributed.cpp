@@ -114,6 +114,20 @@ void FixWetStereoCollide::touch(int i)
   touched_list_.push_back(i);
 }
 
+// an ERROR on every rank if some rank's message of the distributed solve did not fit
+void FixWetStereoCollide::check_overflow()
+{
+  int mine = comm_overflow_ ? 1 : 0, any = 0;
+  MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
+  comm_overflow_ = false;
+  if (any)
+    host::all(error, FLERR,
+              "Wet stereomechanical collisions: the contacts of the spheres near a processor's "
+              "face do not fit the fix's messages ({} values a sphere on average); set "
+              "WETLB_GATHERED=1 to solve gathered",
+              kCommValues);
+}
+
 void FixWetStereoCollide::exchange(CommMode mode, bool reverse)
 {
   comm_mode_ = mode;
@@ -193,14 +207,8 @@ int FixWetStereoCollide::color_distributed(const std::vector<double> &records,
   for (;;) {
     long mine[2] = {left, comm_overflow_ ? 1 : 0}, all[2] = {0, 0};
     MPI_Allreduce(mine, all, 2, MPI_LONG, MPI_SUM, world);
-    const long left_all = all[0];
-    if (all[1] > 0)
-      host::all(error, FLERR,
-                "Wet stereomechanical collisions: the contacts of the spheres near a "
-                "processor's face do not fit the fix's messages ({} values a sphere on "
-                "average); set WETLB_GATHERED=1 to solve gathered",
-                kCommValues);
-    if (left_all == 0) break;
+    if (all[1] > 0) check_overflow();
+    if (all[0] == 0) break;
     for (int c = 0; c < ncontacts; c++) {
       if (colors[c] >= 0) continue;
       const ContactKey key = key_of(&records[c * C_SIZE]);
@@ -325,8 +333,14 @@ bool FixWetStereoCollide::distributed_round(const std::vector<double> &records,
   WETLB::Collision::LongSum energy;
   for (int i = 0; i < nlocal; i++) {
     const Body after = body_of(i);
-    if (after.v != before[i].v || after.omega != before[i].omega)
-      energy.add(before[i].kinetic_energy() - after.kinetic_energy());
+    if (after.v == before[i].v && after.omega == before[i].omega) continue;
+    energy.add(before[i].kinetic_energy() - after.kinetic_energy());
+    if (record_jumps_) {
+      const double change[6] = {after.v[0] - before[i].v[0],         after.v[1] - before[i].v[1],
+                                after.v[2] - before[i].v[2],         after.omega[0] - before[i].omega[0],
+                                after.omega[1] - before[i].omega[1], after.omega[2] - before[i].omega[2]};
+      record_jump(tag[i], change);
+    }
   }
   std::int64_t totals[WETLB::Collision::LongSum::kBins + 1];
   std::copy(energy.bins.begin(), energy.bins.end(), totals);
@@ -351,6 +365,9 @@ bool FixWetStereoCollide::distributed_round(const std::vector<double> &records,
     h->has_warm = true;
     for (int d = 0; d < 3; d++) h->warm[d] += p[d];
   }
+  open_rebound_windows(
+      result.impacts, owned, [&](int c) { return &records[c * C_SIZE]; },
+      [&](double t) { return bodies[slot_of_tag.at(static_cast<tagint>(t))].radius; });
   counts_.assign(nall, 0.0);
   for (const auto &impact : result.impacts) {
     const double *r = &records[impact.contact * C_SIZE];
@@ -400,6 +417,17 @@ int FixWetStereoCollide::pack_reverse_comm(int n, int first, double *buf)
         buf[m++] = k;
         buf[m++] = counts_[i];
         break;
+      case CommMode::Kicks:
+        if (kicks_[i].empty()) continue;
+        if (m + 2 + 5 * static_cast<int>(kicks_[i].size()) > capacity) {
+          comm_overflow_ = true;
+          continue;
+        }
+        buf[m++] = k;
+        buf[m++] = static_cast<double>(kicks_[i].size());
+        for (const Kick &kick : kicks_[i])
+          for (double value : kick) buf[m++] = value;
+        break;
       case CommMode::Drift:
         continue;
     }
@@ -436,6 +464,12 @@ void FixWetStereoCollide::unpack_reverse_comm(int n, int *list, double *buf)
       case CommMode::Counts:
         counts_[i] += buf[m++];
         break;
+      case CommMode::Kicks: {
+        const int size = static_cast<int>(buf[m++]);
+        for (int q = 0; q < size; q++, m += 5)
+          kicks_[i].push_back({buf[m], buf[m + 1], buf[m + 2], buf[m + 3], buf[m + 4]});
+        break;
+      }
       case CommMode::Drift:
         break;
     }
