@@ -297,7 +297,7 @@ void FixLbIbm::couple()
   const double start = MPI_Wtime();
   // the owners' positions, velocities and impulses' changes to their ghosts; the changes the
   // collision law's impulses made since the last lattice step are taken from its internal fix
-  // (every rank holds them all)
+  // (each rank holds those of its own atoms)
   auto *collision = collision_jumps();
   forward_spheres(collision);
   if (collision) collision->clear();

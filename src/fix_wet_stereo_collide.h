@@ -25,8 +25,10 @@ namespace LAMMPS_NS {
 
 // Internal fix, created by pair_style wet/stereo and fix wall/wet/stereo: at the end of every step it
 // finds the sphere-sphere and sphere-wall contacts that need an impulse (Sec. 2.3) and resolves them
-// by repeated impacts in the colour order of the contacts' keys (contact_coloring.h), identically
-// on every rank. It stays where the first wet style created it; init() checks that the fixes
+// by repeated impacts in the colour order of the contacts' keys (contact_coloring.h), each rank
+// its own contacts with exchanges after each colour (fix_wet_stereo_collide_distributed.cpp), or
+// gathered, every rank the whole network (resolve), with the same bits on any number of ranks.
+// It stays where the first wet style created it; init() checks that the fixes
 // around it leave the impulses the complete force of the step and of the setup (see there).
 class FixWetStereoCollide : public WetHostFix {
  public:
