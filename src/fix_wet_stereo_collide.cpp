@@ -762,7 +762,10 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
     if (owned.empty())
       for (int i = 0; i < nlocal; i++) owned[tag[i]] = i;
 
-    if (distributed_) {
+    // distributed unless the last round needed the shock-propagation pass (a landing, which
+    // would solve each round twice): then gathered until a round solves without it. Either
+    // gives the serial solve's bits, so the choice changes nothing but the cost.
+    if (distributed_ && !shock_last_) {
       bool more = false;
       if (distributed_round(my_contacts, my_partners, round, owned, more)) {
         if (!more) break;
@@ -829,6 +832,7 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
     const auto result = WETLB::Collision::resolve_contacts(bodies, contacts, options);
     step_[IMPACTS_STEP] += result.impacts.size();
     step_[SHOCK_STEP] += result.shock_propagation;
+    shock_last_ = result.shock_propagation;
     step_[ENERGY_STEP] += result.energy_dissipated * force->mvv2e;
     step_[SWEEPS_STEP] += result.sweeps + result.resting_sweeps;
 

@@ -201,6 +201,7 @@ class FixWetStereoCollide : public WetHostFix {
   // shock-propagation pass, which only the gathered solve runs (the round is then solved again
   // gathered, from the same records). more: whether the round applied any impact.
   bool distributed_ = false;
+  bool shock_last_ = false;    // the last gathered round ran the shock-propagation pass
   bool distributed_round(const std::vector<double> &records, const std::vector<int> &partners,
                          int round, const std::unordered_map<tagint, int> &owned, bool &more);
   // the colours of the round's contacts (Jones-Plassmann rounds over the contacts of each atom)
