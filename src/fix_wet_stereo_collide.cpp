@@ -230,8 +230,13 @@ void FixWetStereoCollide::setup(int /*vflag*/)
   if (!record_jumps_) impulse_jumps.clear();
   // distributed where the host's communication allows it; WETLB_GATHERED=1 in the environment
   // solves gathered always (the reference of the tests)
+  // (rank 0's environment for all); and with comm_style brick only: CommTiled sends each
+  // neighbour a message even where a fix has nothing to send
   const char *gathered = getenv("WETLB_GATHERED");
-  distributed_ = host::kVariableFixComm && !(gathered && strcmp(gathered, "1") == 0);
+  int distributed = host::kVariableFixComm && host::brick_comm(lmp) &&
+      !(gathered && strcmp(gathered, "1") == 0);
+  MPI_Bcast(&distributed, 1, MPI_INT, 0, world);
+  distributed_ = distributed != 0;
   bool window = false;
   for (const auto &m : models_) window |= m.rebound > 0.0;
   ifluid_ = window ? ifluid : -1;
@@ -833,7 +838,6 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
     step_[IMPACTS_STEP] += result.impacts.size();
     step_[SHOCK_STEP] += result.shock_propagation;
     shock_last_ = result.shock_propagation;
-    step_[ENERGY_STEP] += result.energy_dissipated * force->mvv2e;
     step_[SWEEPS_STEP] += result.sweeps + result.resting_sweeps;
 
     // the resting impulses of this step, summed over its rounds, kept by the owner of atom 1
@@ -872,6 +876,7 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
           imp.reference_velocity > 0.0 ? imp.reference_velocity : imp.normal_approach_velocity,
           atom->mask[it->second]});
     }
+    WETLB::Collision::LongSum energy;    // as the distributed solve sums it (reduce_energy)
     for (size_t b = 0; b < bodies.size(); b++) {
       const double *r = &all_bodies[index[body_tag[b]]];
       const double change[6] = {bodies[b].v[0] - r[B_VX],     bodies[b].v[1] - r[B_VY],
@@ -879,14 +884,22 @@ void FixWetStereoCollide::resolve(bool check_overlap, bigint step)
                                 bodies[b].omega[1] - r[B_WY], bodies[b].omega[2] - r[B_WZ]};
       const auto it = owned.find(body_tag[b]);
       if (it == owned.end()) continue;
-      if (record_jumps_)
-        record_jump(body_tag[b], change);
+      Body start;
+      start.v = Vec3(r[B_VX], r[B_VY], r[B_VZ]);
+      start.omega = Vec3(r[B_WX], r[B_WY], r[B_WZ]);
+      start.inv_mass = r[B_INVM];
+      start.radius = r[B_RAD];
+      if (start.v != bodies[b].v || start.omega != bodies[b].omega)
+        energy.add(start.kinetic_energy() - bodies[b].kinetic_energy());
+      if (record_jumps_) record_jump(body_tag[b], change);
       const int i = it->second;
       for (int d = 0; d < 3; d++) {
         vdrift_[i][d] = bodies[b].v[d];
         wdrift_[i][d] = bodies[b].omega[d];
       }
     }
+    std::int64_t none = 0;
+    step_[ENERGY_STEP] += reduce_energy(energy, none) * force->mvv2e;
     if (result.impacts.empty()) break;    // only resting contacts within tolerance were left
   }
 

@@ -13,6 +13,7 @@ FixStyle(WET_STEREO_COLLIDE,FixWetStereoCollide);
 
 #include "contact_coloring.h"
 #include "contact_solver.h"
+#include "long_sum.h"
 #include "wetlb_host.h"
 
 #include <array>
@@ -205,13 +206,15 @@ class FixWetStereoCollide : public WetHostFix {
   bool distributed_round(const std::vector<double> &records, const std::vector<int> &partners,
                          int round, const std::unordered_map<tagint, int> &owned, bool &more);
   // the colours of the round's contacts (Jones-Plassmann rounds over the contacts of each atom)
-  int color_distributed(const std::vector<double> &records, const std::vector<int> &atom1,
-                        const std::vector<int> &atom2, std::vector<int> &colors);
+  int color_distributed(const std::vector<WETLB::Collision::ContactKey> &keys,
+                        const std::vector<int> &atom1, const std::vector<int> &atom2,
+                        std::vector<int> &colors);
   // what pack/unpack_forward/reverse_comm carry
   enum class CommMode { Drift, Sync, Incident, Colours, Counts, Kicks };
   CommMode comm_mode_ = CommMode::Drift;
   void exchange(CommMode mode, bool reverse);
   void check_overflow();
+  double reduce_energy(WETLB::Collision::LongSum &sum, std::int64_t &count);
   // per local atom (owned and ghost): changed in the current exchange, and the list of those
   std::vector<char> touched_;
   std::vector<int> touched_list_;
@@ -227,11 +230,11 @@ class FixWetStereoCollide : public WetHostFix {
   // velocities and fluid accelerations; the distributed solve's messages are of variable
   // length, with up to this many values an atom on average over a message
   static constexpr int kCommValues = 50;
-  bool comm_overflow_ = false;
+  bool comm_overflow_ = false;    // a message of the distributed solve did not fit
   // the last colouring: this rank's contact keys in key order, their colours, the colours in all
   std::vector<WETLB::Collision::ContactKey> colored_keys_;
   std::vector<int> colored_colors_;
-  int ncolors_ = 0;    // a message would have exceeded comm_forward / comm_reverse
+  int ncolors_ = 0;
   friend class RankExchange;
   void grow_drift_arrays();
 };

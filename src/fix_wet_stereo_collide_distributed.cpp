@@ -28,6 +28,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <numeric>
 
 using namespace LAMMPS_NS;
@@ -56,9 +57,10 @@ class RankExchange : public WETLB::Collision::Exchange {
     auto changed = [&](int b) {
       const int a = atom_of_[b];
       const Body &body = bodies[b];
-      bool differs = false;
+      bool differs = false;    // bitwise: a zero that changed its sign is a change
       for (int d = 0; d < 3; d++)
-        differs = differs || body.v[d] != v[a][d] || body.omega[d] != w[a][d];
+        differs = differs || std::memcmp(&body.v[d], &v[a][d], sizeof(double)) != 0 ||
+            std::memcmp(&body.omega[d], &w[a][d], sizeof(double)) != 0;
       if (!differs) return;
       for (int d = 0; d < 3; d++) {
         v[a][d] = body.v[d];
@@ -112,6 +114,21 @@ void FixWetStereoCollide::touch(int i)
   if (touched_[i]) return;
   touched_[i] = 1;
   touched_list_.push_back(i);
+}
+
+// The exact sum over the ranks of the energies in sum, and of count (in place): the energy the
+// impulses removed, from the kinetic energy of each body before and after, added at its owner,
+// so that its bits do not depend on the ranks nor on the path of the solve
+double FixWetStereoCollide::reduce_energy(WETLB::Collision::LongSum &sum, std::int64_t &count)
+{
+  constexpr int kBins = WETLB::Collision::LongSum::kBins;
+  std::int64_t mine[kBins + 1], all[kBins + 1];
+  std::copy(sum.bins.begin(), sum.bins.end(), mine);
+  mine[kBins] = count;
+  MPI_Allreduce(mine, all, kBins + 1, MPI_INT64_T, MPI_SUM, world);
+  std::copy(all, all + kBins, sum.bins.begin());
+  count = all[kBins];
+  return sum.value();
 }
 
 // an ERROR on every rank if some rank's message of the distributed solve did not fit
@@ -176,7 +193,7 @@ template <class Take> void unpack_states(const double *buf, int &m, Take &&take)
 }
 }    // namespace
 
-int FixWetStereoCollide::color_distributed(const std::vector<double> &records,
+int FixWetStereoCollide::color_distributed(const std::vector<ContactKey> &keys,
                                            const std::vector<int> &atom1,
                                            const std::vector<int> &atom2,
                                            std::vector<int> &colors)
@@ -192,9 +209,8 @@ int FixWetStereoCollide::color_distributed(const std::vector<double> &records,
   // the contacts on each atom: those of this rank, then through the ghosts those of the others
   // to the owners, and the owners' complete lists to every ghost copy
   for (int c = 0; c < ncontacts; c++) {
-    const ContactKey key = key_of(&records[c * C_SIZE]);
-    incident_[atom1[c]].push_back({key, -1});
-    if (atom2[c] >= 0) incident_[atom2[c]].push_back({key, -1});
+    incident_[atom1[c]].push_back({keys[c], -1});
+    if (atom2[c] >= 0) incident_[atom2[c]].push_back({keys[c], -1});
   }
   comm_overflow_ = false;
   exchange(CommMode::Incident, true);
@@ -211,7 +227,7 @@ int FixWetStereoCollide::color_distributed(const std::vector<double> &records,
     if (all[0] == 0) break;
     for (int c = 0; c < ncontacts; c++) {
       if (colors[c] >= 0) continue;
-      const ContactKey key = key_of(&records[c * C_SIZE]);
+      const ContactKey &key = keys[c];
       adjacent.assign(incident_[atom1[c]].begin(), incident_[atom1[c]].end());
       if (atom2[c] >= 0)
         adjacent.insert(adjacent.end(), incident_[atom2[c]].begin(), incident_[atom2[c]].end());
@@ -270,49 +286,54 @@ bool FixWetStereoCollide::distributed_round(const std::vector<double> &records,
     bodies.push_back(body_of(a));
     return s;
   };
-  std::vector<SolverContact> contacts(ncontacts);
-  std::vector<int> atom1(ncontacts), atom2(ncontacts);
-  std::vector<ContactKey> keys(ncontacts);
-  for (int c = 0; c < ncontacts; c++) {
-    const double *r = &records[c * C_SIZE];
-    const int i = owned.at(static_cast<tagint>(r[C_TAG1]));
-    const int b1 = slot(i), b2 = partners[c] >= 0 ? slot(partners[c]) : -1;
-    contacts[c] = solver_contact(r, b1, b2, models_, round == 1);
-    atom1[c] = atom_of[b1];
-    atom2[c] = b2 >= 0 ? atom_of[b2] : -1;
-    keys[c] = key_of(r);
-  }
-  // the owned atoms' velocities before the round, for the energy the impulses remove
-  std::vector<Body> before(nlocal);
-  for (int i = 0; i < nlocal; i++) before[i] = body_of(i);
-
-  // the colours: those of the last colouring if no rank's contacts changed since (a resting bed),
-  // else new ones
+  // the contacts in the order of their keys, as the gathered solve lists them (and its output)
   std::vector<int> by_key(ncontacts);
   std::iota(by_key.begin(), by_key.end(), 0);
   auto key_less = [](const ContactKey &a, const ContactKey &b) {
     return a.tag1 != b.tag1 ? a.tag1 < b.tag1 : a.key2 < b.key2;
   };
-  std::sort(by_key.begin(), by_key.end(),
-            [&](int a, int b) { return key_less(keys[a], keys[b]); });
+  std::sort(by_key.begin(), by_key.end(), [&](int a, int b) {
+    return key_less(key_of(&records[a * C_SIZE]), key_of(&records[b * C_SIZE]));
+  });
+  std::vector<const double *> rec(ncontacts);
+  std::vector<SolverContact> contacts(ncontacts);
+  std::vector<int> atom1(ncontacts), atom2(ncontacts);
+  std::vector<ContactKey> keys(ncontacts);
+  bool duplicate = false;
+  for (int c = 0; c < ncontacts; c++) {
+    const double *r = rec[c] = &records[by_key[c] * C_SIZE];
+    const int i = owned.at(static_cast<tagint>(r[C_TAG1]));
+    const int j = partners[by_key[c]];
+    const int b1 = slot(i), b2 = j >= 0 ? slot(j) : -1;
+    contacts[c] = solver_contact(r, b1, b2, models_, round == 1);
+    atom1[c] = atom_of[b1];
+    atom2[c] = b2 >= 0 ? atom_of[b2] : -1;
+    keys[c] = key_of(r);
+    duplicate = duplicate || (c > 0 && keys[c] == keys[c - 1]);
+  }
+
+  // the colours: those of the last colouring if no rank's contacts changed since (a resting bed),
+  // else new ones. A pair found through two periodic images of one atom (a box shorter than the
+  // neighbor cutoff) is two contacts of one key, which the colouring by keys cannot tell apart:
+  // such a round is solved gathered.
   bool same = static_cast<int>(colored_keys_.size()) == ncontacts;
-  for (int k = 0; same && k < ncontacts; k++) same = keys[by_key[k]] == colored_keys_[k];
-  int changed = same ? 0 : 1, changed_all = 0;
-  MPI_Allreduce(&changed, &changed_all, 1, MPI_INT, MPI_MAX, world);
+  for (int k = 0; same && k < ncontacts; k++) same = keys[k] == colored_keys_[k];
+  int flags[2] = {same ? 0 : 1, duplicate ? 1 : 0}, flags_all[2] = {0, 0};
+  MPI_Allreduce(flags, flags_all, 2, MPI_INT, MPI_MAX, world);
+  if (flags_all[1]) return false;
   std::vector<int> colors(ncontacts);
   int ncolors = ncolors_;
-  if (changed_all) {
-    ncolors = color_distributed(records, atom1, atom2, colors);
-    colored_keys_.resize(ncontacts);
-    colored_colors_.resize(ncontacts);
-    for (int k = 0; k < ncontacts; k++) {
-      colored_keys_[k] = keys[by_key[k]];
-      colored_colors_[k] = colors[by_key[k]];
-    }
+  if (flags_all[0]) {
+    ncolors = color_distributed(keys, atom1, atom2, colors);
+    colored_keys_ = keys;
+    colored_colors_ = colors;
     ncolors_ = ncolors;
   } else {
-    for (int k = 0; k < ncontacts; k++) colors[by_key[k]] = colored_colors_[k];
+    colors = colored_colors_;
   }
+  // the owned atoms' velocities before the round, for the energy the impulses remove
+  std::vector<Body> before(nlocal);
+  for (int i = 0; i < nlocal; i++) before[i] = body_of(i);
   const std::vector<int> order = WETLB::Collision::colored_order(colors, keys);
   std::vector<int> colour_ends(ncolors, 0);
   for (int c : colors) colour_ends[c]++;
@@ -342,16 +363,9 @@ bool FixWetStereoCollide::distributed_round(const std::vector<double> &records,
       record_jump(tag[i], change);
     }
   }
-  std::int64_t totals[WETLB::Collision::LongSum::kBins + 1];
-  std::copy(energy.bins.begin(), energy.bins.end(), totals);
-  totals[WETLB::Collision::LongSum::kBins] = static_cast<std::int64_t>(result.impacts.size());
-  std::int64_t totals_all[WETLB::Collision::LongSum::kBins + 1];
-  MPI_Allreduce(totals, totals_all, WETLB::Collision::LongSum::kBins + 1, MPI_INT64_T, MPI_SUM,
-                world);
-  std::copy(totals_all, totals_all + WETLB::Collision::LongSum::kBins, energy.bins.begin());
-  const std::int64_t nimpacts = totals_all[WETLB::Collision::LongSum::kBins];
+  std::int64_t nimpacts = static_cast<std::int64_t>(result.impacts.size());
+  step_[ENERGY_STEP] += reduce_energy(energy, nimpacts) * force->mvv2e;
   step_[IMPACTS_STEP] += static_cast<double>(nimpacts);
-  step_[ENERGY_STEP] += energy.value() * force->mvv2e;
   step_[SWEEPS_STEP] += result.sweeps + result.resting_sweeps;
   more = nimpacts > 0;
 
@@ -359,18 +373,18 @@ bool FixWetStereoCollide::distributed_round(const std::vector<double> &records,
   for (std::size_t c = 0; c < result.resting_impulse.size(); c++) {
     const Vec3 &p = result.resting_impulse[c];
     if (p.isZero(0.0)) continue;
-    const double *r = &records[c * C_SIZE];
+    const double *r = rec[c];
     History *h = owned_history(owned, r[C_TAG1], r[C_KEY2], true);
     if (!h->has_warm) h->warm = {0.0, 0.0, 0.0};
     h->has_warm = true;
     for (int d = 0; d < 3; d++) h->warm[d] += p[d];
   }
   open_rebound_windows(
-      result.impacts, owned, [&](int c) { return &records[c * C_SIZE]; },
+      result.impacts, owned, [&](int c) { return rec[c]; },
       [&](double t) { return bodies[slot_of_tag.at(static_cast<tagint>(t))].radius; });
   counts_.assign(nall, 0.0);
   for (const auto &impact : result.impacts) {
-    const double *r = &records[impact.contact * C_SIZE];
+    const double *r = rec[impact.contact];
     // a pair that had its impact approaches anew from the velocity it has then
     if (History *h = owned_history(owned, r[C_TAG1], r[C_KEY2], false)) h->has_approach = false;
     counts_[atom1[impact.contact]] += 1.0;
@@ -393,6 +407,7 @@ bool FixWetStereoCollide::distributed_round(const std::vector<double> &records,
 
 int FixWetStereoCollide::pack_reverse_comm(int n, int first, double *buf)
 {
+  if (n == 0) return 0;
   int m = 1, count = 0;
   const int capacity = comm_reverse * n;
   for (int k = 0; k < n; k++) {
@@ -456,6 +471,7 @@ void FixWetStereoCollide::unpack_reverse_comm(int n, int *list, double *buf)
           if (comm_mode_ == CommMode::Incident) {
             incident_[i].push_back(state);
           } else if (ColoringState *own = find_state(incident_[i], state.key)) {
+            if (own->color >= 0) return;    // known here already (and sent on then)
             own->color = state.color;
             fresh_[i].push_back(state);
           }
@@ -489,6 +505,7 @@ int FixWetStereoCollide::pack_forward_comm(int n, int *list, double *buf, int /*
     }
     return m;
   }
+  if (n == 0) return 0;    // CommTiled sends what pack returns, into a receive of 0 values
   int count = 0;
   m = 1;
   const int capacity = comm_forward * n;
@@ -541,6 +558,7 @@ void FixWetStereoCollide::unpack_forward_comm(int n, int first, double *buf)
       if (comm_mode_ == CommMode::Incident) {
         incident_[i].push_back(state);
       } else if (ColoringState *own = find_state(incident_[i], state.key)) {
+        if (own->color >= 0) return;    // known here already (and sent on then)
         own->color = state.color;
         fresh_[i].push_back(state);
       }

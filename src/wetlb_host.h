@@ -116,6 +116,7 @@ namespace host {
   // comm_forward / comm_reverse values an atom): messages of variable length, which the
   // distributed contact solve of the collision styles uses. LIGGGHTS sends a fixed count an atom.
   constexpr bool kVariableFixComm = true;
+  inline bool brick_comm(LAMMPS *lmp) { return lmp->comm->style == 0; }
 
   // the fix's pack_reverse_comm of every ghost to unpack_reverse_comm of its owner (renamed in the
   // same LAMMPS release as the forward call)
@@ -331,6 +332,7 @@ namespace host {
     lmp->comm->reverse_comm_fix(fix);
   }
   constexpr bool kVariableFixComm = false;
+  inline bool brick_comm(LAMMPS *) { return true; }
 
 }    // namespace host
 
