@@ -30,7 +30,11 @@ ranks on; at most 26 partners per rank.
 
   bench/collision_scaling.py [--lmp build/lmp] [--mpicount DIR/mpicount.so] [--ranks 1 2 4]
                              [--scene bed|gas|both] [--steps 20 40] [--bed-steps 300 400]
-                             [--settle 2500]
+                             [--settle 2500] [--passes]
+
+--passes: for the bed, also an uncounted run per rank count that prints the passes over the
+contacts per step (compute wet/stereo's 5th value) and the gathered rounds of the run (its 13th),
+every 10 steps of the counted window: the steps whose passes the whole system makes.
 """
 import argparse
 import os
@@ -130,6 +134,30 @@ def run(work, lmp, P, name, text):
                  f"{proc.stdout.decode(errors='replace')[-3000:]}")
 
 
+def passes(work, lmp, P, text):
+    """(step, passes in the step, gathered rounds so far) every 10 steps, from an uncounted run"""
+    text = text.replace("thermo          0\n", "thermo_style    custom step c_wet[5] c_wet[13]\n"
+                        "thermo          10\n")
+    path = os.path.join(work, f"in.passes.{P}")
+    with open(path, "w") as fh:
+        fh.write(text)
+    cmd = mpicount_runs.regress.mpirun_command(P) + [os.path.abspath(lmp), "-in", path, "-log",
+                                                     "none"]
+    out = subprocess.run(cmd, cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                         check=True).stdout.decode(errors="replace")
+    rows, on = [], False
+    for line in out.splitlines():
+        words = line.split()
+        if words[:1] == ["Step"]:
+            on = True
+        elif on and len(words) == 3:
+            try:
+                rows.append((int(words[0]), float(words[1]), float(words[2])))
+            except ValueError:
+                on = False
+    return rows
+
+
 def counts(work, lmp, P, text, tag, so):
     path = os.path.join(work, f"in.{tag}")
     with open(path, "w") as fh:
@@ -148,6 +176,7 @@ def main():
     p.add_argument("--steps", type=int, nargs=2, default=[20, 40])
     p.add_argument("--bed-steps", type=int, nargs=2, default=[300, 400])
     p.add_argument("--settle", type=int, default=2500)
+    p.add_argument("--passes", action="store_true")
     args = p.parse_args()
     so = mpicount_runs.library(args.mpicount)
     scenes = ["bed", "gas"] if args.scene == "both" else [args.scene]
@@ -171,6 +200,13 @@ def main():
                 table.append((P, worst))
                 print(f"| {P} | {N_SIDE ** 3 * P} | {worst[0]:,.0f} | {worst[1]:,.0f} | "
                       f"{worst[2] + worst[3]:,.1f} | {worst[4]:.0f} |", flush=True)
+            if scene == "bed" and args.passes:
+                for P in args.ranks:
+                    rows = [r for r in passes(work, args.lmp, P, bed_input(box, P, n2))
+                            if r[0] > n1]
+                    print(f"passes a step, {P} rank(s), steps {n1 + 10}-{n2} every 10: "
+                          f"{' '.join(f'{r[1]:.0f}' for r in rows)}; gathered rounds "
+                          f"{rows[-1][2]:.0f}" if rows else f"{P} rank(s): no thermo rows")
             coll = [w[1] for _, w in table]
             p2p = [w[0] for P, w in table if P >= 4]
             checks = (("collective bytes constant within 10 %", max(coll) <= 1.1 * min(coll)),
