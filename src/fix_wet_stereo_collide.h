@@ -219,6 +219,8 @@ class FixWetStereoCollide : public WetHostFix {
   std::vector<char> touched_;
   std::vector<int> touched_list_;
   void touch(int i);
+  void take_velocity(int i, const double *buf, int &m);
+  void take_state(int i, const WETLB::Collision::ColoringState &state);
   // per local atom: the contacts on it (their keys and colours), the colours newly known in this
   // round, the impacts to add to its owner's count
   std::vector<std::vector<WETLB::Collision::ColoringState>> incident_, fresh_;

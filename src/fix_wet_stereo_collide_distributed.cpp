@@ -405,6 +405,27 @@ bool FixWetStereoCollide::distributed_round(const std::vector<double> &records,
 // The messages of the distributed solve: for the atoms of a message that have something to send,
 // their position in it and their values, after the count of such atoms.
 
+// a changed drift velocity for atom i (replacing its own), to be sent on
+void FixWetStereoCollide::take_velocity(int i, const double *buf, int &m)
+{
+  for (int d = 0; d < 3; d++) vdrift_[i][d] = buf[m++];
+  for (int d = 0; d < 3; d++) wdrift_[i][d] = buf[m++];
+  touch(i);
+}
+
+// a contact state for atom i: in Incident mode one of its contacts, in Colours mode a colour
+// newly known, to be sent on unless it was known here already
+void FixWetStereoCollide::take_state(int i, const ColoringState &state)
+{
+  if (comm_mode_ == CommMode::Incident) {
+    incident_[i].push_back(state);
+  } else if (ColoringState *own = find_state(incident_[i], state.key)) {
+    if (own->color >= 0) return;
+    own->color = state.color;
+    fresh_[i].push_back(state);
+  }
+}
+
 int FixWetStereoCollide::pack_reverse_comm(int n, int first, double *buf)
 {
   if (n == 0) return 0;
@@ -461,21 +482,11 @@ void FixWetStereoCollide::unpack_reverse_comm(int n, int *list, double *buf)
     const int i = list[static_cast<int>(buf[m++])];
     switch (comm_mode_) {
       case CommMode::Sync:
-        for (int d = 0; d < 3; d++) vdrift_[i][d] = buf[m++];
-        for (int d = 0; d < 3; d++) wdrift_[i][d] = buf[m++];
-        touch(i);
+        take_velocity(i, buf, m);
         break;
       case CommMode::Incident:
       case CommMode::Colours:
-        unpack_states(buf, m, [&](const ColoringState &state) {
-          if (comm_mode_ == CommMode::Incident) {
-            incident_[i].push_back(state);
-          } else if (ColoringState *own = find_state(incident_[i], state.key)) {
-            if (own->color >= 0) return;    // known here already (and sent on then)
-            own->color = state.color;
-            fresh_[i].push_back(state);
-          }
-        });
+        unpack_states(buf, m, [&](const ColoringState &state) { take_state(i, state); });
         break;
       case CommMode::Counts:
         counts_[i] += buf[m++];
@@ -548,20 +559,10 @@ void FixWetStereoCollide::unpack_forward_comm(int n, int first, double *buf)
   for (int e = 0; e < count; e++) {
     const int i = first + static_cast<int>(buf[m++]);
     if (comm_mode_ == CommMode::Sync) {
-      for (int d = 0; d < 3; d++) vdrift_[i][d] = buf[m++];
-      for (int d = 0; d < 3; d++) wdrift_[i][d] = buf[m++];
-      touch(i);
+      take_velocity(i, buf, m);
       continue;
     }
     if (comm_mode_ == CommMode::Incident) incident_[i].clear();
-    unpack_states(buf, m, [&](const ColoringState &state) {
-      if (comm_mode_ == CommMode::Incident) {
-        incident_[i].push_back(state);
-      } else if (ColoringState *own = find_state(incident_[i], state.key)) {
-        if (own->color >= 0) return;    // known here already (and sent on then)
-        own->color = state.color;
-        fresh_[i].push_back(state);
-      }
-    });
+    unpack_states(buf, m, [&](const ColoringState &state) { take_state(i, state); });
   }
 }
